@@ -1,0 +1,65 @@
+"""Command-line interface: ``drillstring COMMAND CASE``.
+
+Only this layer prints. Library errors (:class:`~drillstring.errors.DrillstringError`) are
+turned into one red line on stderr and exit code 2, never a traceback.
+
+Sub-commands live in :mod:`drillstring.commands`, one module each, with a
+``register(app: typer.Typer)`` function; they are added here.
+"""
+from __future__ import annotations
+
+import importlib
+import logging
+import sys
+
+import typer
+from rich.console import Console
+
+from .errors import DrillstringError
+
+app = typer.Typer(add_completion=False, no_args_is_help=True,
+                  help="Drill-string mechanics: trajectory, torque and drag, FE statics, modes, dynamics.")
+err_console = Console(stderr=True)
+
+# Each command module registers its commands on `app`. Missing optional modules are skipped
+# so a partial install still gives the commands that exist.
+COMMAND_MODULES = ("check", "well", "tnd", "static", "modal", "run", "plot")
+
+for _name in COMMAND_MODULES:
+    try:
+        _mod = importlib.import_module(f".commands.{_name}", __package__)
+    except ModuleNotFoundError as exc:  # only our own missing module, not a missing dependency
+        if exc.name != f"{__package__}.commands.{_name}":
+            raise
+        continue
+    _mod.register(app)
+
+
+@app.callback()
+def _root(verbose: bool = typer.Option(False, "--verbose", "-v", help="Log progress to stderr.")) -> None:
+    logging.basicConfig(level=logging.INFO if verbose else logging.WARNING,
+                        format="%(levelname)s %(name)s: %(message)s")
+
+
+def main() -> None:
+    """Entry point of the ``drillstring`` console script."""
+    try:
+        app(standalone_mode=False)
+    except DrillstringError as exc:
+        err_console.print(f"[bold red]error:[/] {exc}", highlight=False)
+        sys.exit(2)
+    except typer.Exit as exc:
+        sys.exit(exc.exit_code)
+    except (typer.Abort, KeyboardInterrupt):
+        err_console.print("aborted")
+        sys.exit(130)
+    except Exception as exc:  # click usage errors arrive here in non-standalone mode
+        import click
+        if isinstance(exc, click.ClickException):
+            exc.show()
+            sys.exit(exc.exit_code)
+        raise
+
+
+if __name__ == "__main__":
+    main()
