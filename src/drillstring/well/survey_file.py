@@ -36,8 +36,12 @@ def _column_unit(header: str, default: str) -> str:
     return m.group(1) if m else default
 
 
-def read_survey_csv(path: str | Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Stations (md m, inc rad, azi rad) from a CSV file."""
+def read_survey_csv(path: str | Path, md_unit: str = "m", angle_unit: str = "deg"
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Stations (md m, inc rad, azi rad) from a CSV file.
+
+    ``md_unit`` and ``angle_unit`` apply to columns whose header names no unit.
+    """
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8")
@@ -54,7 +58,7 @@ def read_survey_csv(path: str | Path) -> tuple[np.ndarray, np.ndarray, np.ndarra
         for name, pattern in _COLUMNS.items():
             if name not in index and pattern.match(key):
                 index[name] = j
-                units[name] = _column_unit(h, "m" if name == "md" else "deg")
+                units[name] = _column_unit(h, md_unit if name == "md" else angle_unit)
     missing = [n for n in ("md", "inc", "azi") if n not in index]
     if missing:
         raise CaseError("well.survey_file", str(path),
