@@ -41,7 +41,12 @@ def _from_validation_error(exc: ValidationError, data: dict, file: str | None) -
     field = _loc(loc) or "case"
     value = _lookup(data, loc)
     if isinstance(ctx_err, CaseError):
-        # a unit error raised inside a field validator: keep its own allowed text
+        # raised inside a validator: a field's unit error carries the bare field name (the
+        # location gives the full path); a whole-case check carries its own full path
+        if not loc:
+            field = ctx_err.field
+        elif str(loc[-1]) != ctx_err.field:
+            field = f"{field}.{ctx_err.field}"
         return CaseError(field, ctx_err.value, ctx_err.allowed, file=file)
     msg = err["msg"]
     if msg.startswith("Value error, "):

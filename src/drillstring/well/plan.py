@@ -10,7 +10,7 @@ A plan is a list of segments from a start point (normally the wellhead, vertical
 Each segment ends at the first of: its ``length``, its end depth ``to_md``, or the target
 angle (``to_inc`` / ``to_azi``) being reached; the whole plan may be cut at ``td``. A constant
 build at fixed azimuth is a circular arc, exactly what minimum curvature represents, so the
-stations reproduce it exactly; a build-and-turn segment is sampled every ``station_step``.
+stations reproduce it exactly; every segment is sampled every ``station_step``.
 
 Seed 000's study needs the deflecting section's curvature varied (1–12°/30 m) while the
 rest of the well stays as designed: :func:`replace_build_rate` changes the rate of one segment
@@ -99,12 +99,8 @@ class WellPlan:
                 raise CaseError(f"well.plan.segments[{k}]", seg.kind,
                                 f"segment has no length left (starts at MD {md:g} m, inc "
                                 f"{np.degrees(inc):.2f}°); check to_md/to_inc against the previous segments")
-            if seg.kind in ("build_turn", "turn"):
-                n = max(1, int(np.ceil(L / self.station_step)))
-            else:
-                n = 1  # a hold or a fixed-azimuth build is one exact min-curvature arc
-                if seg.kind == "build":
-                    n = max(1, int(np.ceil(L / self.station_step)))
+            # stations every station_step (a hold or fixed-azimuth build is exact anyway)
+            n = max(1, int(np.ceil(L / self.station_step - 1e-9)))
             s = np.linspace(0.0, L, n + 1)[1:]
             out_md.extend(md + s)
             out_inc.extend(inc + b * s)
