@@ -1,0 +1,40 @@
+"""The CLI: check and well on the examples; bad input exits non-zero with one clear line."""
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+JINQIAN = ROOT / "examples" / "jinqian_511_7_h1" / "case.toml"
+
+
+def _run(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "drillstring.cli", *map(str, args)],
+                          capture_output=True, text=True, cwd=cwd)
+
+
+def test_check_summarizes_the_case():
+    r = _run("check", JINQIAN)
+    assert r.returncode == 0, r.stderr
+    assert "case is valid" in r.stdout
+    assert "2844.0 m MD" in r.stdout and "1982.0 m TVD" in r.stdout
+
+
+def test_well_writes_table_and_figures(tmp_path):
+    r = _run("well", JINQIAN, "--out", tmp_path)
+    assert r.returncode == 0, r.stderr
+    for name in ("trajectory.csv", "string.csv", "vertical_section.png", "plan_view.png",
+                 "path_3d.png", "dls.png", "string_schematic.png"):
+        assert (tmp_path / name).stat().st_size > 0, name
+
+
+def test_bad_input_gives_a_typed_message_and_no_traceback(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text(JINQIAN.read_text().replace('blade_od = "146.1 mm"', 'blade_od = "160 mm"'))
+    r = _run("check", bad)
+    assert r.returncode == 2
+    assert "Traceback" not in r.stderr
+    assert "string.component[2].blade_od" in r.stderr and "larger than the hole" in r.stderr
+    r = _run("check", tmp_path / "missing.toml")
+    assert r.returncode == 2 and "cannot be read" in r.stderr
