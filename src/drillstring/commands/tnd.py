@@ -1,0 +1,70 @@
+"""``drillstring tnd CASE``: soft-string torque and drag, buckling limits and a broomstick chart.
+
+Prints hook loads and surface torques per load case (rich table) and writes into ``--out``:
+``tnd.csv`` (tidy: one row per MD per load case), ``tnd_summary.csv``, ``broomstick.csv`` and the
+figures ``force_torque.png``, ``side_force.png``, ``broomstick.png``.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Optional
+
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from ..case import load_case
+from ..errors import CaseError
+from ..tnd import HelicalModel, broomstick_case, evaluate_case, save_all
+
+console = Console()
+
+
+def _floats(text: str, field: str) -> list[float]:
+    try:
+        return [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise CaseError(field, text, "a comma-separated list of numbers, e.g. 0.1,0.2,0.3") from None
+
+
+def tnd(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
+        out: Path = typer.Option(Path("out/tnd"), "--out", "-o", help="Folder for the CSV files and figures."),
+        spacing: float = typer.Option(1.0, help="Station spacing (m)."),
+        friction: Optional[float] = typer.Option(None, help="Override the friction coefficient everywhere."),
+        helical: HelicalModel = typer.Option(HelicalModel.CHEN, help="Helical buckling criterion."),
+        helical_contact: bool = typer.Option(True, help="Add Mitchell's helical wall force to the drag."),
+        frictions: str = typer.Option("0.1,0.2,0.3,0.4", help="Friction coefficients of the broomstick chart."),
+        depths: int = typer.Option(50, help="Number of bit depths in the broomstick chart (0: no chart)."),
+        ) -> None:
+    """Soft-string torque and drag of CASE for the standard load cases."""
+    case = load_case(case_file)
+    res = evaluate_case(case, spacing=spacing, friction=friction, helical_model=helical,
+                        helical_contact=helical_contact)
+    table = Table(title=f"{case.name}: soft-string torque and drag (bit at {res.md[-1]:.1f} m)")
+    table.add_column("load case", no_wrap=True)
+    for col in ("WOB kN", "hook load kN", "torque kN·m", "drag kN", "sin. buckled m", "hel. buckled m",
+                "lock-up"):
+        table.add_column(col, justify="right")
+    for row in res.summary_rows():
+        table.add_row(row["load_case"], f"{row['wob_N'] / 1e3:.1f}", f"{row['hook_load_N'] / 1e3:.2f}",
+                      f"{row['surface_torque_N_m'] / 1e3:.2f}", f"{row['drag_N'] / 1e3:.2f}",
+                      f"{row['sinusoidal_buckled_m']:.0f}", f"{row['helical_buckled_m']:.0f}",
+                      "yes" if row["lockup"] else "")
+    console.print(table)
+    out.mkdir(parents=True, exist_ok=True)
+    written = [res.to_csv(out / "tnd.csv"), res.summary_csv(out / "tnd_summary.csv")]
+    broom = None
+    if not case.string.reaches_surface:
+        console.print("the string does not reach surface (BHA-only case): 'hook load' is the force at its top; "
+                      "no broomstick chart")
+    elif depths > 0:
+        broom = broomstick_case(case, frictions=_floats(frictions, "--frictions"), n_depths=depths,
+                                helical_model=helical, helical_contact=helical_contact)
+        written.append(broom.to_csv(out / "broomstick.csv"))
+    written += save_all(res, out, broom, title=case.name)
+    console.print("wrote " + ", ".join(str(p) for p in written))
+
+
+def register(app: typer.Typer) -> None:
+    """Add the ``tnd`` command to the CLI."""
+    app.command("tnd")(tnd)
