@@ -1,0 +1,96 @@
+"""Figures of seed 001 (Figs. 3-6) from lumped-model results.
+
+* :func:`plot_lumped` — for one result, per body (string = Fig. 3, BHA = Fig. 4): orbit with
+  the clearance circle, radial displacement vs time with the clearance drawn, axial
+  displacement (bit bounce), whirl velocity, rotation speed with the top-drive speed.
+* :func:`plot_study` — several results overlaid (Figs. 5-6 for the WOB study; the same for
+  inclination, top-drive speed or bit type), one figure per body.
+
+Matplotlib with the non-interactive Agg backend; files are PNG. Returns the paths written.
+"""
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import xarray as xr  # noqa: E402
+
+__all__ = ["plot_lumped", "plot_study"]
+
+_BODY = {1: "drill string below the neutral point", 2: "BHA"}
+_GAP = {1: "clearance_string", 2: "clearance_bha"}
+
+
+def _panels(fig, axes, ds: xr.Dataset, i: int, label: str | None, color=None) -> None:
+    t = ds["time"].values
+    s = float(ds.attrs[_GAP[i]])
+    ax = axes[0]
+    ax.plot(ds[f"x{i}"], ds[f"y{i}"], lw=0.5, color=color, label=label)
+    circ = np.linspace(0, 2 * np.pi, 361)
+    ax.plot(s * np.cos(circ), s * np.sin(circ), "k--", lw=0.8)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m, + high side)")
+    ax.set_ylabel("y (m, + right side)")
+    ax.set_title("(a) orbit")
+    axes[1].plot(t, ds[f"r{i}"], lw=0.5, color=color, label=label)
+    axes[1].axhline(s, color="k", ls="--", lw=0.8)
+    axes[1].set_ylabel("radial displacement (m)")
+    axes[1].set_title("(b) radial displacement")
+    axes[2].plot(t, ds[f"z{i}"], lw=0.5, color=color, label=label)
+    axes[2].set_ylabel("axial displacement (m, + down-hole)")
+    axes[2].set_title("(c) axial displacement")
+    axes[3].plot(t, ds[f"whirl_velocity{i}"], lw=0.5, color=color, label=label)
+    axes[3].set_ylabel("whirl velocity (rad/s)")
+    axes[3].set_title("(d) whirl velocity (+ forward)")
+    axes[4].plot(t, ds[f"theta{i}"] / (2 * np.pi), lw=0.5, color=color, label=label)
+    axes[4].set_ylabel("whirl angle (rev)")
+    axes[4].set_title("(e) whirl angle")
+    axes[5].plot(t, ds[f"phidot{i}"], lw=0.5, color=color, label=label)
+    axes[5].axhline(float(ds.attrs["top_drive_speed"]), color="k", ls="--", lw=0.8)
+    axes[5].set_ylabel("rotation speed (rad/s)")
+    axes[5].set_title("(f) rotation speed")
+    for ax in axes[1:]:
+        ax.set_xlabel("time (s)")
+
+
+def plot_lumped(ds: xr.Dataset, outdir: str | Path, prefix: str = "lumped") -> list[Path]:
+    """Figs. 3 and 4 of seed 001 for one result: ``<prefix>_string.png``, ``<prefix>_bha.png``."""
+    outdir = Path(outdir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for i, tag in ((1, "string"), (2, "bha")):
+        fig, axes = plt.subplots(2, 3, figsize=(14, 8), layout="constrained")
+        _panels(fig, axes.ravel(), ds, i, None)
+        fig.suptitle(f"{_BODY[i]}: WOB {ds.attrs['wob'] / 1e3:g} kN, "
+                     f"inclination {np.degrees(ds.attrs['inclination']):g} deg, "
+                     f"{ds.attrs['top_drive_speed'] * 30 / np.pi:g} rpm")
+        path = outdir / f"{prefix}_{tag}.png"
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        paths.append(path)
+    return paths
+
+
+def plot_study(results: Sequence[xr.Dataset], labels: Sequence[str], outdir: str | Path,
+               name: str = "study") -> list[Path]:
+    """Overlay several results (Figs. 5/6 style): ``<name>_string.png`` and ``<name>_bha.png``."""
+    outdir = Path(outdir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    paths = []
+    for i, tag in ((1, "string"), (2, "bha")):
+        fig, axes = plt.subplots(2, 3, figsize=(14, 8), layout="constrained")
+        for k, (ds, lab) in enumerate(zip(results, labels)):
+            _panels(fig, axes.ravel(), ds, i, lab, color=colors[k % len(colors)])
+        axes[0, 0].legend(loc="upper right", fontsize=8)
+        fig.suptitle(f"{_BODY[i]}: {name}")
+        path = outdir / f"{name}_{tag}.png"
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        paths.append(path)
+    return paths
