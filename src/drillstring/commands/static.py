@@ -1,0 +1,65 @@
+"""``drillstring static CASE``: FE static equilibrium with wall contact for the standard load cases.
+
+Prints hook load and surface torque per load case beside the soft-string values, and writes into
+``--out``: ``static.nc`` (the :class:`~drillstring.fem.results.StaticResult`, readable with
+xarray), ``static_summary.csv`` and the figures ``deflection.png``, ``contact_force.png``,
+``force_torque.png``.
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Optional
+
+import typer
+
+from ..case import load_case
+from ..errors import CaseError
+from ..fem.analysis import static_analysis
+from ..fem.build import FEOptions
+from ..fem.figures import static_figures
+from ._common import console, print_table, write_csv
+
+
+def static(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
+           out: Path = typer.Option(Path("out/static"), "--out", "-o", help="Folder for results and figures."),
+           element_length: Optional[float] = typer.Option(None, help="Override the default element length (m)."),
+           soft_string: bool = typer.Option(True, help="Compare with the soft-string model."),
+           toolface: float = typer.Option(0.0, help="Toolface of a bent housing (deg from the high side)."),
+           bit_tilt: str = typer.Option("free", help="Bit rotation: 'free' (pinned) or 'fixed' (seed 000 eq. 11)."),
+           ) -> None:
+    """Stiff-string (FE) static equilibrium of CASE: deflection, contact, axial force, torque, stress."""
+    case = load_case(case_file)
+    if bit_tilt not in ("free", "fixed"):
+        raise CaseError("--bit-tilt", bit_tilt, "'free' or 'fixed'")
+    opts = FEOptions(element_length=element_length, toolface=math.radians(toolface), bit_tilt=bit_tilt)
+    res = static_analysis(case, options=opts)
+    if not case.string.reaches_surface:
+        console.print("the string does not reach surface (BHA-only case): 'hook load' is the axial force "
+                      "at its top")
+    soft = None
+    if soft_string:
+        from ..tnd import evaluate_case
+        soft = evaluate_case(case)
+    rows = []
+    for i, name in enumerate(res.load_cases):
+        row = {"load case": name, "hook load kN": res.hook_load[i] / 1e3,
+               "surface torque kN·m": res.surface_torque[i] / 1e3}
+        if soft is not None and name in soft.cases:
+            row["soft-string hook kN"] = soft[name].hook_load / 1e3
+            row["soft-string torque kN·m"] = soft[name].surface_torque / 1e3
+        row["max contact kN"] = float(res.node["contact_force"][i].max() / 1e3)
+        row["max von Mises MPa"] = float(res.elem["von_mises"][i].max() / 1e6)
+        row["Newton its"] = int(res.iterations[i])
+        rows.append(row)
+    print_table(f"{case.name}: FE static equilibrium ({res.attrs['nodes']} nodes, "
+                f"{res.attrs['solve_seconds']:.1f} s)", rows)
+    out.mkdir(parents=True, exist_ok=True)
+    written = [res.save(out / "static.nc"), write_csv(out / "static_summary.csv", rows)]
+    written += static_figures(res, out, soft, title=case.name)
+    console.print("wrote " + ", ".join(str(p) for p in written))
+
+
+def register(app: typer.Typer) -> None:
+    """Add the ``static`` command to the CLI."""
+    app.command("static")(static)

@@ -1,0 +1,144 @@
+"""The two FE analyses of a case: static equilibrium per load case, and modes / Campbell / critical speeds.
+
+    from drillstring.case import load_case
+    from drillstring.fem.analysis import static_analysis, modal_analysis
+    case = load_case("examples/jinqian_511_7_h1/case.toml")
+    st = static_analysis(case)                 # StaticResult: pick-up, slack-off, rotating, drilling …
+    md = modal_analysis(case, n_modes=20)      # ModalResult about the rotating static state
+
+Load cases follow the soft-string module's vocabulary (:mod:`drillstring.tnd.loadcases`):
+the WOB and TOB load the bit, the hook speed (+ up) and rpm set the friction direction.
+"""
+from __future__ import annotations
+
+import logging
+import time
+
+import numpy as np
+
+from ..errors import CaseError
+from ..tnd.loadcases import LoadCase, standard_load_cases
+from .build import FEOptions, bit_loads, fe_model
+from .buckling import contact_springs
+from .modal import campbell, critical_speeds, dof_labels, solve_modes
+from .model import FEModel
+from .profiles import section_forces, stresses
+from .results import ModalResult, StaticResult
+from .static import StaticOptions, StaticState, kinematic_velocity, solve_static
+
+log = logging.getLogger(__name__)
+
+RPM = 2 * np.pi / 60
+
+
+def default_load_cases(case) -> tuple[LoadCase, ...]:
+    op = case.operation
+    rpm = op.rpm if op.rpm > 0 else 60 * RPM
+    trip = abs(op.hook_speed) if op.hook_speed else 0.3
+    return standard_load_cases(op.wob, op.torque_on_bit, rpm, trip)
+
+
+def _solve_case(model: FEModel, lc: LoadCase, q0, options: StaticOptions) -> StaticState:
+    model.set_loads(bit_loads(model, lc.wob, lc.tob))
+    v = kinematic_velocity(model, -lc.hook_speed, lc.rpm)    # hook speed + up = −t
+    return solve_static(model, v, q0=q0, options=options)
+
+
+def _profiles(model: FEModel, st: StaticState):
+    qn = st.q_full.reshape(-1, 6)
+    fc, _, _, Fn = model.contact_force(st.q_full, st.v_kin)
+    fcn = fc.reshape(-1, 6)
+    normal = model.contact_normal(st.q_full, st.v_kin)
+    n = qn[:, 1:3]
+    rad = np.linalg.norm(n, axis=1)
+    # friction = contact force less its normal part: axial drag and circumferential force
+    nn = np.where(rad[:, None] > 0, n / np.maximum(rad, 1e-300)[:, None], 0.0)
+    lat = fcn[:, 1:3] + normal[:, None] * nn
+    fr = np.sqrt(fcn[:, 0] ** 2 + np.sum(lat**2, axis=1))
+    clearance = np.zeros(model.n_nodes)
+    if model.contact is not None:
+        clearance[:] = np.nan
+        clearance[model.contact_nodes] = model.contact_clearance
+    sf = section_forces(model, st.q_full)
+    ss = stresses(model, sf)
+    node = {"offset_h": qn[:, 1], "offset_r": qn[:, 2], "radial_offset": rad, "clearance": clearance,
+            "contact_force": normal, "friction_force": fr, "friction_torque": -fcn[:, 3]}
+    elem = {"axial_force": sf["axial_force"], "torque": sf["torque"], "bending_moment": sf["bending_moment"],
+            "bending_stress": ss["bending_stress"], "von_mises": ss["von_mises"]}
+    return node, elem
+
+
+def static_analysis(case, load_cases=None, options: FEOptions = FEOptions(),
+                    static_options: StaticOptions = StaticOptions(), model=None):
+    """Static equilibrium of each load case (default: the six standard ones). Returns a :class:`StaticResult`."""
+    load_cases = default_load_cases(case) if load_cases is None else tuple(load_cases)
+    if model is None:
+        model, mesh, _ = fe_model(case, options=options)
+    names, nodes, elems, hooks, torques, its = [], [], [], [], [], []
+    q = None                # each case from the soft-string guess (a neighbouring case's shape is no better start)
+    t0 = time.perf_counter()
+    for lc in load_cases:
+        st = _solve_case(model, lc, q, static_options)
+        n, e = _profiles(model, st)
+        names.append(lc.name); nodes.append(n); elems.append(e)
+        hooks.append(-st.reactions[0]); torques.append(st.reactions[3]); its.append(st.iterations)
+        log.info("static %s: hook %.1f kN, torque %.2f kN·m, %d iterations", lc.name, hooks[-1] / 1e3,
+                 torques[-1] / 1e3, st.iterations)
+    stack = lambda ds: {k: np.stack([d[k] for d in ds]) for k in ds[0]}
+    attrs = {"case": case.name, "nodes": model.n_nodes, "unknowns": model.n,
+             "solve_seconds": time.perf_counter() - t0}
+    return StaticResult(tuple(names), model.node_md, 0.5 * (model.node_md[:-1] + model.node_md[1:]),
+                        stack(nodes), stack(elems), np.array(hooks), np.array(torques), np.array(its), attrs)
+
+
+def modal_analysis(case, n_modes: int = 20, rpm=None, orders=(1.0,), about: str = "static",
+                   options: FEOptions = FEOptions(), static_options: StaticOptions = StaticOptions()):
+    """Modes about the rotating static state (axial force and contact springs from it), Campbell, critical speeds.
+
+    ``rpm``: spin speeds (rev/min) of the Campbell diagram (default 0 to 2× the case's rpm, 9
+    points); ``about``: 'static' (linearize about the rotating off-bottom equilibrium, or
+    drilling when the case has a WOB) or 'unloaded' (no axial force, no contact).
+    """
+    if about not in ("static", "unloaded"):
+        raise CaseError("modal.about", about, "'static' or 'unloaded'")
+    for k in orders:
+        if not k > 0:
+            raise CaseError("modal.orders", k, "> 0 (multiples of the spin speed)")
+    op = case.operation
+    rpm_case = op.rpm / RPM if op.rpm > 0 else 60.0
+    rpms = np.linspace(0.0, 2 * rpm_case, 9) if rpm is None else np.asarray(rpm, float)
+    if np.any(rpms < 0):
+        raise CaseError("modal.rpm", float(rpms.min()), ">= 0 rev/min")
+    model, mesh, _ = fe_model(case, options=options)
+    if about == "static":
+        lc = LoadCase("rotary_drilling" if op.wob > 0 else "rotating_off_bottom", wob=op.wob,
+                      tob=op.torque_on_bit, rpm=rpm_case * RPM)
+        st = _solve_case(model, lc, None, static_options)
+        P = model.axial_forces(st.q_full)
+        K = model.linear_stiffness(P, contact_springs(model, st.q_full))
+    else:
+        K = model.linear_stiffness()
+    M = model.mass()
+    G = model.gyroscopic_matrix()
+    kinds, vi, wi = dof_labels(model)
+    t0 = time.perf_counter()
+    m0 = solve_modes(K, M, n_modes, G=G, spin=rpms[0] * RPM, dof_kind=kinds, v_idx=vi, w_idx=wi)
+    t_modes = time.perf_counter() - t0
+    unstable = solve_modes(K, M, n_modes, dof_kind=kinds).unstable if rpms[0] else m0.unstable
+    if unstable:
+        log.warning("modal: %d mode(s) with ω² < 0 — the static state is past buckling; "
+                    "the modes about it are not physical", unstable)
+    cd = campbell(K, M, G, rpms * RPM, n_modes, dof_kind=kinds, v_idx=vi, w_idx=wi)
+    crit = critical_speeds(cd, orders)
+    for c in crit:
+        c["rpm"] = c.pop("spin") / RPM
+        c["frequency_hz"] = c.pop("omega") / (2 * np.pi)
+    # mode shapes at the first speed: |u|, |v|, |w|, |θx| per node, each mode scaled to 1
+    full = np.zeros((model.n_nodes * 6, m0.omega.size), complex)
+    full[model.free] = m0.shapes
+    sh = np.abs(full.reshape(model.n_nodes, 6, -1)[:, [0, 1, 2, 3], :]).transpose(2, 0, 1)
+    sh /= np.maximum(sh.reshape(sh.shape[0], -1).max(axis=1), 1e-300)[:, None, None]
+    attrs = {"case": case.name, "about": about, "unknowns": model.n, "modes_seconds": t_modes,
+             "orders": list(map(float, orders)), "unstable_modes": unstable}
+    k = cd.omega.shape[1]
+    return ModalResult(rpms, cd.omega / (2 * np.pi), cd.kind, cd.whirl, model.node_md, sh[:k], crit, attrs)

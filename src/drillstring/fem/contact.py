@@ -1,0 +1,177 @@
+"""Wall contact and friction kernels (shared by static and transient analyses).
+
+Contact law, after seed 002 eqs. 1–6: at a node whose lateral offset ρ = |(v, w)| from the hole
+axis exceeds the radial clearance c = (D_hole − D_contact)/2, the wall pushes back with
+
+    F_n = k δ + c_d δ̇,   δ = ρ − c,   F_n ≥ 0 (the wall cannot pull),
+
+along −n, n = (v, w)/ρ. The elastic part is smoothed over the first δ_s of penetration
+(F = kδ²/(2δ_s) for δ < δ_s, continuous slope) and the damping fades in over the same depth,
+so Newton sees a C¹ law and the force does not jump at impact.
+
+Damping from a coefficient of restitution e (seed 002 eqs. 2–3 give c_f = −ln e/π, a
+dimensionless factor): it is read here as the damping ratio of the contact oscillator,
+ζ = −ln e/√(π² + ln² e) (the exact restitution of a linear spring–dashpot impact; → −ln e/π
+for e → 1), so c_d = 2ζ√(k m), m the node's lateral mass.
+
+Friction (eqs. 4–6): F_f = μ F_n opposing the sliding velocity of the string's contact point
+on the wall, V_s = u̇ t + (e_φ·(v̇, ẇ) + R_c θ̇x) e_φ, e_φ = t × n, R_c the contact radius of the
+string; friction torque M_x = R_c F_fφ (seed 002 writes d_o/2; the lever is the radius of the
+string where it touches the wall). Near V_s = 0 the direction is regularized,
+V_s/√(|V_s|² + v_reg²), the usual smooth Coulomb model; static analyses pass an imposed
+kinematic velocity (tripping speed, surface rotation) so the same kernel gives the stiff-string
+drag and torque.
+
+The kernel works on one 4-vector per contact node, (u, v, w, θx) in the node frame, and returns
+the force *on the string* with its exact Jacobians, so the residual −f and tangent −∂f are
+consistent (checked against finite differences in the tests).
+"""
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+
+def damping_ratio(restitution):
+    """Damping ratio ζ of a linear spring–dashpot impact with coefficient of restitution e ∈ (0, 1]."""
+    e = np.asarray(restitution, float)
+    le = np.log(e)
+    return -le / np.sqrt(np.pi**2 + le**2)
+
+
+@njit(cache=True)
+def contact_kernel(x, xd, clearance, radius, k, cd, mu, v_reg, delta_s):
+    """Contact and friction forces on the string at each node.
+
+    x, xd: (n,4) positions and velocities (u, v, w, θx) in node frames (m, rad, m/s, rad/s).
+    clearance, radius, k, cd, mu, v_reg, delta_s: (n,) radial clearance (m), contact radius (m),
+    wall stiffness (N/m), damping (N·s/m), friction coefficient, regularization speed (m/s),
+    smoothing depth (m).
+    Returns f (n,4) [axial friction N, lateral force N (2), friction torque N·m], dfdx and
+    dfdxd (n,4,4), and the normal force F_n (n,).
+    """
+    n = x.shape[0]
+    f = np.zeros((n, 4))
+    Jq = np.zeros((n, 4, 4))
+    Jv = np.zeros((n, 4, 4))
+    Fn_out = np.zeros(n)
+    for i in range(n):
+        p1 = x[i, 1]
+        p2 = x[i, 2]
+        rho = np.sqrt(p1 * p1 + p2 * p2)
+        delta = rho - clearance[i]
+        if delta <= 0.0:
+            continue
+        n1 = p1 / rho
+        n2 = p2 / rho
+        V1 = xd[i, 1]
+        V2 = xd[i, 2]
+        # P = (I − n nᵀ)/ρ = ∂n/∂x
+        P11 = (1.0 - n1 * n1) / rho
+        P12 = -n1 * n2 / rho
+        P22 = (1.0 - n2 * n2) / rho
+        ds = delta_s[i]
+        if delta >= ds:
+            Fe = k[i] * (delta - 0.5 * ds)
+            dFe = k[i]
+            s = 1.0
+            dsd = 0.0
+        else:
+            Fe = k[i] * delta * delta / (2.0 * ds)
+            dFe = k[i] * delta / ds
+            s = delta / ds
+            dsd = 1.0 / ds
+        ddot = n1 * V1 + n2 * V2
+        Fn = Fe + cd[i] * s * ddot
+        if Fn <= 0.0:
+            continue
+        Fn_out[i] = Fn
+        # ∂Fn/∂x (lateral) and ∂Fn/∂V
+        PV1 = P11 * V1 + P12 * V2
+        PV2 = P12 * V1 + P22 * V2
+        a = dFe + cd[i] * dsd * ddot
+        dFx1 = a * n1 + cd[i] * s * PV1
+        dFx2 = a * n2 + cd[i] * s * PV2
+        dFv1 = cd[i] * s * n1
+        dFv2 = cd[i] * s * n2
+        # normal force −Fn n
+        f[i, 1] += -Fn * n1
+        f[i, 2] += -Fn * n2
+        Jq[i, 1, 1] += -n1 * dFx1 - Fn * P11
+        Jq[i, 1, 2] += -n1 * dFx2 - Fn * P12
+        Jq[i, 2, 1] += -n2 * dFx1 - Fn * P12
+        Jq[i, 2, 2] += -n2 * dFx2 - Fn * P22
+        Jv[i, 1, 1] += -n1 * dFv1
+        Jv[i, 1, 2] += -n1 * dFv2
+        Jv[i, 2, 1] += -n2 * dFv1
+        Jv[i, 2, 2] += -n2 * dFv2
+        if mu[i] <= 0.0:
+            continue
+        # circumferential direction e = t × n = (−n2, n1); ∂e/∂x = Rot P, Rot = [[0,−1],[1,0]]
+        e1 = -n2
+        e2 = n1
+        de11 = -P12
+        de12 = -P22
+        de21 = P11
+        de22 = P12
+        R = radius[i]
+        Va = xd[i, 0]
+        Vp = e1 * V1 + e2 * V2 + R * xd[i, 3]
+        # ∂Vφ/∂x = (∂e/∂x)ᵀ V
+        dVpx1 = de11 * V1 + de21 * V2
+        dVpx2 = de12 * V1 + de22 * V2
+        S2 = Va * Va + Vp * Vp + v_reg[i] * v_reg[i]
+        S = np.sqrt(S2)
+        S3 = S2 * S
+        ga = Va / S
+        gp = Vp / S
+        dga_dVa = (Vp * Vp + v_reg[i] * v_reg[i]) / S3
+        dga_dVp = -Va * Vp / S3
+        dgp_dVp = (Va * Va + v_reg[i] * v_reg[i]) / S3
+        dgp_dVa = dga_dVp
+        m = mu[i]
+        fa = -m * Fn * ga
+        fp = -m * Fn * gp
+        f[i, 0] += fa
+        f[i, 1] += fp * e1
+        f[i, 2] += fp * e2
+        f[i, 3] += R * fp
+        # derivatives of fa, fp w.r.t. lateral position (x1, x2)
+        dfa_x1 = -m * (ga * dFx1 + Fn * dga_dVp * dVpx1)
+        dfa_x2 = -m * (ga * dFx2 + Fn * dga_dVp * dVpx2)
+        dfp_x1 = -m * (gp * dFx1 + Fn * dgp_dVp * dVpx1)
+        dfp_x2 = -m * (gp * dFx2 + Fn * dgp_dVp * dVpx2)
+        # w.r.t. velocities (u̇, V1, V2, ω)
+        dfa_v0 = -m * Fn * dga_dVa
+        dfa_v1 = -m * (ga * dFv1 + Fn * dga_dVp * e1)
+        dfa_v2 = -m * (ga * dFv2 + Fn * dga_dVp * e2)
+        dfa_v3 = -m * Fn * dga_dVp * R
+        dfp_v0 = -m * Fn * dgp_dVa
+        dfp_v1 = -m * (gp * dFv1 + Fn * dgp_dVp * e1)
+        dfp_v2 = -m * (gp * dFv2 + Fn * dgp_dVp * e2)
+        dfp_v3 = -m * Fn * dgp_dVp * R
+        Jq[i, 0, 1] += dfa_x1
+        Jq[i, 0, 2] += dfa_x2
+        Jq[i, 1, 1] += e1 * dfp_x1 + fp * de11
+        Jq[i, 1, 2] += e1 * dfp_x2 + fp * de12
+        Jq[i, 2, 1] += e2 * dfp_x1 + fp * de21
+        Jq[i, 2, 2] += e2 * dfp_x2 + fp * de22
+        Jq[i, 3, 1] += R * dfp_x1
+        Jq[i, 3, 2] += R * dfp_x2
+        Jv[i, 0, 0] += dfa_v0
+        Jv[i, 0, 1] += dfa_v1
+        Jv[i, 0, 2] += dfa_v2
+        Jv[i, 0, 3] += dfa_v3
+        Jv[i, 1, 0] += e1 * dfp_v0
+        Jv[i, 1, 1] += e1 * dfp_v1
+        Jv[i, 1, 2] += e1 * dfp_v2
+        Jv[i, 1, 3] += e1 * dfp_v3
+        Jv[i, 2, 0] += e2 * dfp_v0
+        Jv[i, 2, 1] += e2 * dfp_v1
+        Jv[i, 2, 2] += e2 * dfp_v2
+        Jv[i, 2, 3] += e2 * dfp_v3
+        Jv[i, 3, 0] += R * dfp_v0
+        Jv[i, 3, 1] += R * dfp_v1
+        Jv[i, 3, 2] += R * dfp_v2
+        Jv[i, 3, 3] += R * dfp_v3
+    return f, Jq, Jv, Fn_out

@@ -1,0 +1,599 @@
+"""The finite-element drill string behind a small, drilling-agnostic interface.
+
+The integrator sees only::
+
+    model.n                       number of unknowns (free DOFs)
+    model.mass()                  M (n×n CSR), constant
+    model.residual(t, q, v)       r(t, q, v) (n,): everything but M a, so that M a + r = 0
+    model.tangent(t, q, v)        (K, C) = (∂r/∂q, ∂r/∂v), both n×n CSR
+    model.expand(q, t)            full-length (n_nodes*6) vector with prescribed/fixed DOFs
+
+q and v are the free DOFs, six per node in that node's hole frame (see
+:mod:`drillstring.fem.geometry` for the formulation). Prescribed DOFs (an imposed top-drive
+spin) are filled in from their motion at time t, and their acceleration enters r through the
+mass coupling M_fp a_p.
+
+r = f_int(q) + C₀ v + f_gyro(v) − f_gravity − f_loads − f_contact(q, v) − f_unbalance(q, v)
+    − f_drag(v) + M_fp a_p(t) − Σ extra terms,
+
+with f_int = Σ Tᵀ (K₀ + P K_G)(T q + d_geom − d_free) and P the element's axial force, from the
+current state (``geometric="state"``: stress stiffening that follows the solution; the
+tangent holds its exact derivative), from a given array, or left out. This P K_G d is the
+usual stress-stiffening force, not the gradient of an energy: it is conservative only to
+first order in P (use ``geometric="fixed"`` or ``"none"`` for exact energy balance checks).
+C₀ = α M + β K₀ (Rayleigh). The gyroscopic force is Ω_e G_e v with Ω_e the element's mean
+spin speed θ̇x. Bent housings (:class:`Bend`) add a d_free that turns with the spin angle.
+
+Statics use ``static_residual(q, v_kin, λ)`` / ``static_tangent`` (no damping, gyroscopic or
+drag forces; friction direction from an imposed velocity); modal analyses use
+``linear_stiffness(P, contact_springs)``, ``mass()`` and ``gyroscopic_matrix()``.
+
+Extra terms (bit–rock laws, top drives, riser contact) plug in without touching this class:
+any object with ``evaluate(t, q_full, v_full) -> (f_full, K_full, C_full)`` (force *on* the
+string and its sparse full-size Jacobians, or None) passed in ``extra_terms``.
+"""
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+from ..errors import CaseError
+from . import elements as el
+from .assembly import NDOF, Assembler
+from .boundary import Supports
+from .contact import contact_kernel, damping_ratio
+from .kernels import scatter_gyro, scatter_node_sub, scatter_scaled, scatter_scaled_outer
+from .geometry import chord_frames, geometric_offsets, transformation_matrix, transformations
+from .loads import G_ACC, added_mass_per_length, drag_kernel, gravity_element_loads, unbalance_kernel
+from .section import area, polar_moment, poisson, second_moment, shear_coefficient
+
+log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class Sections:
+    """Element properties (all arrays (ne,), SI)."""
+
+    E: np.ndarray
+    G: np.ndarray
+    A: np.ndarray
+    I: np.ndarray
+    J: np.ndarray
+    kappa: np.ndarray
+    m_axial: np.ndarray     # kg/m, steel (+ tool joints) + mud inside
+    m_lateral: np.ndarray   # kg/m, m_axial + fluid added mass outside
+    rho_I: np.ndarray       # kg·m, diametral rotary inertia per length
+    rho_J: np.ndarray       # kg·m, polar inertia per length
+    weight: np.ndarray      # N/m, buoyed weight per length
+    od: np.ndarray
+    id: np.ndarray
+    eccentricity: np.ndarray
+
+    @classmethod
+    def from_pipe(cls, od, id_, E, G, rho, mud_density=0.0, added_mass_coefficient=0.0,
+                  linear_mass=None, eccentricity=0.0, g=G_ACC, n=None):
+        """Sections of steel tube; ``linear_mass`` (kg/m) overrides ρA (tool joints included).
+
+        Buoyed weight m g (1 − ρ_mud/ρ); the mud inside moves with the string (mass ρ_f A_i),
+        the mud outside adds C_a ρ_f π OD²/4 to lateral motion only.
+        """
+        arrs = np.broadcast_arrays(*(np.atleast_1d(np.asarray(x, float)) for x in
+                                     (od, id_, E, G, rho, eccentricity)))
+        if n is not None:
+            arrs = [np.broadcast_to(a, (n,)).copy() for a in arrs]
+        od, id_, E, G, rho, ecc = arrs
+        A = area(od, id_)
+        I = second_moment(od, id_)
+        J = polar_moment(od, id_)
+        kap = shear_coefficient(od, id_, poisson(E, G))
+        m = rho * A if linear_mass is None else np.broadcast_to(np.asarray(linear_mass, float), od.shape).copy()
+        inner = mud_density * np.pi * id_**2 / 4
+        weight = m * g * (1.0 - mud_density / rho)
+        m_ax = m + inner
+        m_lat = m_ax + added_mass_per_length(od, mud_density, added_mass_coefficient)
+        scale = m / (rho * A)   # tool joints raise rotary inertia in proportion to mass
+        return cls(E, G, A, I, J, kap, m_ax, m_lat, rho * I * scale, rho * J * scale, weight, od, id_, ecc)
+
+
+@dataclass(frozen=True)
+class WallContact:
+    """Contact parameters per node (arrays (nn,)): the wall a node can touch.
+
+    clearance = (D_hole − D_contact)/2 (m), radius = D_contact/2 (m), stiffness (N/m per
+    contact node), restitution e ∈ (0, 1], friction μ ≥ 0, active: where contact is checked.
+    v_reg (m/s) regularizes the friction direction, delta_s (m, scalar or per node) smooths
+    contact onset.
+    """
+
+    clearance: np.ndarray
+    radius: np.ndarray
+    stiffness: np.ndarray
+    restitution: np.ndarray
+    friction: np.ndarray
+    active: np.ndarray | None = None
+    v_reg: float = 1e-3
+    delta_s: float | np.ndarray = 2e-5
+
+    def __post_init__(self):
+        if np.any(~(np.asarray(self.delta_s, float) > 0)):
+            raise CaseError("contact.delta_s", self.delta_s, "> 0 m (smoothing depth of the contact onset)")
+        k = np.asarray(self.stiffness, float)
+        if np.any(~(k > 0)):
+            raise CaseError("hole.contact_stiffness", float(k[~(k > 0)][0]), "> 0 N/m")
+        e = np.asarray(self.restitution, float)
+        if np.any(~((e > 0) & (e <= 1))):
+            raise CaseError("hole.restitution", float(e[~((e > 0) & (e <= 1))][0]), "0 < e <= 1")
+        c = np.asarray(self.clearance, float)
+        if np.any(c < 0):
+            raise CaseError("string.contact_od", float(c[c < 0][0]),
+                            "a contact diameter not larger than the hole (clearance >= 0)")
+        mu = np.asarray(self.friction, float)
+        if np.any(mu < 0):
+            raise CaseError("hole.friction", float(mu[mu < 0][0]), ">= 0")
+
+
+@dataclass(frozen=True)
+class Bend:
+    """A bent housing: a stress-free kink of ``angle`` (rad) at the lower node of ``element``.
+
+    The kink turns the string below it towards ``toolface`` (rad from the high side, towards
+    the right side) plus the spin angle θx of that node, so the bend rotates with the string
+    (seed 004: the housing's pre-stress, then rotary drilling). It enters as the element's
+    stress-free end rotation d_free = γ (−sin φ, cos φ) on (θy, θz), φ = toolface + θx.
+    """
+
+    element: int
+    angle: float
+    toolface: float = 0.0
+
+
+@dataclass(frozen=True)
+class PointMass:
+    """A rigid disk at a node: mass (kg), diametral and polar inertia (kg·m²)."""
+
+    node: int
+    mass: float
+    Id: float = 0.0
+    Ip: float = 0.0
+
+
+def _rotate(T, Ke):
+    """Tᵀ K T over elements."""
+    return np.einsum("eji,ejk,ekl->eil", T, Ke, T, optimize=True)
+
+
+class FEModel:
+    """Drill string (or any chain of beam elements) along a hole; see the module docstring."""
+
+    def __init__(self, node_xyz, node_frames, sections: Sections, supports: Supports = Supports(),
+                 contact: WallContact | None = None, point_masses=(), rayleigh=(0.0, 0.0),
+                 fluid_density=0.0, drag_coefficient=0.0, lumped=False, geometric="state",
+                 axial_force=None, extra_terms=(), elem_free=None, node_md=None, bends=()):
+        self.node_xyz = np.asarray(node_xyz, float)
+        self.node_frames = np.asarray(node_frames, float)
+        nn = self.node_xyz.shape[0]
+        self.n_nodes = nn
+        self.n_elements = nn - 1
+        self.node_md = (np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(self.node_xyz, axis=0), axis=1))])
+                        if node_md is None else np.asarray(node_md, float))
+        self.sec = sections
+        self.supports = supports
+        self.contact = contact
+        self.extra_terms = tuple(extra_terms)
+        if geometric not in ("state", "fixed", "none"):
+            raise CaseError("model.geometric", geometric, "'state', 'fixed' or 'none'")
+        self.geometric = geometric
+        self.axial_force = None if axial_force is None else np.asarray(axial_force, float)
+        if geometric == "fixed" and self.axial_force is None:
+            raise CaseError("model.axial_force", None, "an array of element axial forces when geometric='fixed'")
+
+        self.elem_frames, self.L = chord_frames(self.node_xyz, self.node_frames)
+        Qa, Qb = transformations(self.node_frames, self.elem_frames)
+        self.T = transformation_matrix(Qa, Qb)
+        self.d_geom = geometric_offsets(Qa, Qb)
+        self.d_free = np.zeros_like(self.d_geom) if elem_free is None else np.asarray(elem_free, float)
+        self.bends = tuple(bends)
+        for k, b in enumerate(self.bends):
+            if not 0 <= b.element < self.n_elements:
+                raise CaseError(f"bends[{k}].element", b.element, f"an element index 0–{self.n_elements - 1}")
+            if not abs(b.angle) <= np.radians(10.0):
+                raise CaseError(f"bends[{k}].angle", b.angle, "a bend of at most 10° (0.1745 rad)")
+        s = sections
+        phi = el.shear_parameter(self.L, s.E, s.G, s.A, s.I, s.kappa)
+        K0e = el.stiffness(self.L, s.E, s.G, s.A, s.I, s.J, s.kappa)
+        KGe = el.geometric_stiffness(self.L)
+        Me = el.mass(self.L, s.m_axial, s.m_lateral, s.rho_I, s.rho_J, phi, lumped=lumped)
+        Ge = el.gyroscopic(self.L, s.rho_J, phi)
+        T = self.T
+        self.K0n = _rotate(T, K0e)
+        self.KGn = _rotate(T, KGe)
+        self.Mn = _rotate(T, Me)
+        self.Gn = _rotate(T, Ge)
+        self._K0e, self._KGe = K0e, KGe
+        dmis = self.d_geom - self.d_free
+        self.f0 = np.einsum("eji,ej->ei", T, np.einsum("eij,ej->ei", K0e, dmis))
+        self.fG = np.einsum("eji,ej->ei", T, np.einsum("eij,ej->ei", KGe, dmis))
+        self.axial_row = (s.E * s.A / self.L)[:, None] * (T[:, 6, :] - T[:, 0, :])
+
+        # node blocks: point masses (mass, rotary, gyroscopic) and grounded springs
+        Mnode = np.zeros((nn, 6, 6))
+        self.Gnode = np.zeros((nn, 6, 6))
+        for pm in point_masses:
+            Mnode[pm.node, [0, 1, 2], [0, 1, 2]] += pm.mass
+            Mnode[pm.node, 3, 3] += pm.Ip
+            Mnode[pm.node, [4, 5], [4, 5]] += pm.Id
+            self.Gnode[pm.node, 4, 5] += pm.Ip
+            self.Gnode[pm.node, 5, 4] -= pm.Ip
+        Knode = np.zeros((nn, 6, 6))
+        for dof, k in supports.springs.items():
+            Knode[dof // NDOF, dof % NDOF, dof % NDOF] += k
+
+        free = np.ones(nn * NDOF, bool)
+        free[list(supports.fixed)] = False
+        self.prescribed = tuple(supports.prescribed)
+        for p in self.prescribed:
+            free[p.dof] = False
+        self.free = free
+        self.asm = Assembler(nn, free)
+        self.n = self.asm.n
+        self.loads_full = np.zeros(nn * NDOF)
+        for dof, f in supports.loads.items():
+            self.loads_full[dof] += f
+        fg = gravity_element_loads(self.elem_frames, self.L, s.weight)
+        self.gravity_chord = fg
+        self.gravity_full = self.asm.elem_vector(np.einsum("eji,ej->ei", T, fg))
+
+        self._M_full = self.asm.full_matrix(self.Mn, Mnode)
+        self._K0_full = self.asm.full_matrix(self.K0n, Knode)
+        alpha, beta = rayleigh
+        self._C0_full = (alpha * self._M_full + beta * self._K0_full).tocsr()
+        self._M_data = self.asm.data(self.Mn, Mnode)
+        self._K0_data = self.asm.data(self.K0n, Knode)
+        self._C0_data = alpha * self._M_data + beta * self._K0_data
+        self._M = self.asm.csr(self._M_data)
+        self._M_fp = self._M_full[free][:, ~free].tocsr()
+        self._has_gyro_node = bool(np.any(self.Gnode))
+
+        # lumped lateral mass per node (for contact damping) and unbalance m·e per node
+        m_node = np.zeros(nn)
+        np.add.at(m_node, np.arange(nn - 1), s.m_lateral * self.L / 2)
+        np.add.at(m_node, np.arange(1, nn), s.m_lateral * self.L / 2)
+        m_node += Mnode[:, 1, 1]
+        self.node_mass = m_node
+        self._all_nodes = np.arange(nn)
+        me = np.zeros(nn)
+        np.add.at(me, np.arange(nn - 1), s.m_axial * self.L / 2 * s.eccentricity)
+        np.add.at(me, np.arange(1, nn), s.m_axial * self.L / 2 * s.eccentricity)
+        self.me = me
+        self.beta = np.zeros(nn)
+        self._has_unbalance = bool(np.any(me))
+        # fluid drag coefficient ½ ρ C_d D L_trib per node
+        od_node = np.zeros(nn)
+        np.maximum.at(od_node, np.arange(nn - 1), s.od)
+        np.maximum.at(od_node, np.arange(1, nn), s.od)
+        ltrib = np.zeros(nn)
+        np.add.at(ltrib, np.arange(nn - 1), self.L / 2)
+        np.add.at(ltrib, np.arange(1, nn), self.L / 2)
+        self.node_trib = ltrib
+        self.drag = 0.5 * fluid_density * drag_coefficient * od_node * ltrib
+        self._has_drag = bool(np.any(self.drag))
+        if contact is not None:
+            act = np.ones(nn, bool) if contact.active is None else np.asarray(contact.active, bool)
+            self._cidx = np.nonzero(act)[0]
+            c = contact
+            self._c_args = [np.ascontiguousarray(np.asarray(a, float)[self._cidx]) for a in
+                            (c.clearance, c.radius, c.stiffness)]
+            zeta = damping_ratio(np.asarray(c.restitution, float)[self._cidx])
+            cd = 2.0 * zeta * np.sqrt(self._c_args[2] * m_node[self._cidx])
+            mu = np.ascontiguousarray(np.asarray(c.friction, float)[self._cidx])
+            nc = self._cidx.size
+            ds = np.ascontiguousarray(np.broadcast_to(np.asarray(c.delta_s, float), (nn,))[self._cidx])
+            self._c_args += [cd, mu, np.full(nc, c.v_reg), ds]
+        log.debug("FE model: %d nodes, %d unknowns, %d nonzeros", nn, self.n, self.asm.nnz)
+
+    def set_loads(self, loads: dict[int, float]) -> None:
+        """Replace the nodal loads (full DOF → N or N·m), e.g. another WOB for the next load case."""
+        self.loads_full = np.zeros(self.n_nodes * NDOF)
+        for dof, f in loads.items():
+            self.loads_full[dof] += f
+
+    # ---- state handling -------------------------------------------------------------------
+    def expand(self, q, t=0.0, v=None):
+        """Full q (and v, a of prescribed DOFs) from the free DOFs."""
+        nf = self.n_nodes * NDOF
+        qf = np.zeros(nf)
+        qf[self.free] = q
+        vf = np.zeros(nf)
+        af = np.zeros(nf)
+        if v is not None:
+            vf[self.free] = v
+        for p in self.prescribed:
+            qf[p.dof], vf[p.dof], af[p.dof] = p.motion(t)
+        return qf, vf, af
+
+    def mass(self) -> sp.csr_matrix:
+        return self._M
+
+    def axial_forces(self, q_full):
+        """Element axial force P (N, tension > 0) from the state."""
+        return np.einsum("ej,ej->e", self.axial_row, self.asm.gather(q_full))
+
+    def _P(self, qe):
+        if self.geometric == "state":
+            return np.einsum("ej,ej->e", self.axial_row, qe)
+        if self.geometric == "fixed":
+            return self.axial_force
+        return None
+
+    # ---- pieces ---------------------------------------------------------------------------
+    def internal_force(self, q_full, scale=1.0):
+        """f_int (full) = Σ Tᵀ(K₀ + P K_G)(Tq + scale·(d_geom − d_free)) and P (ne,) or None."""
+        qe = self.asm.gather(q_full)
+        fe = np.einsum("eij,ej->ei", self.K0n, qe) + scale * self.f0
+        P = self._P(qe)
+        if P is not None:
+            fe += P[:, None] * (np.einsum("eij,ej->ei", self.KGn, qe) + scale * self.fG)
+        for b, (fb, _) in zip(self.bends, self._bend_terms(q_full, P, scale)):
+            fe[b.element] += fb
+        f = self.asm.elem_vector(fe)
+        for dof, k in self.supports.springs.items():
+            f[dof] += k * q_full[dof]
+        return f, P, qe
+
+    def _bend_dfree(self, b: Bend, q_full):
+        """d_free (12,) of a rotating bend and its derivative with respect to the node's θx."""
+        phi = b.toolface + q_full[6 * (b.element + 1) + 3]
+        df = np.zeros(12)
+        dd = np.zeros(12)
+        df[10], df[11] = -b.angle * np.sin(phi), b.angle * np.cos(phi)
+        dd[10], dd[11] = -b.angle * np.cos(phi), -b.angle * np.sin(phi)
+        return df, dd
+
+    def _bend_terms(self, q_full, P, scale):
+        """Per bend: node-frame force −scale·Tᵀ(K₀ + P K_G) d_free (12,) and its element tangent (12,12)."""
+        out = []
+        for b in self.bends:
+            e = b.element
+            df, dd = self._bend_dfree(b, q_full)
+            Ke = self._K0e[e] + (0.0 if P is None else P[e]) * self._KGe[e]
+            f = -scale * self.T[e].T @ (Ke @ df)
+            Kt = np.zeros((12, 12))
+            Kt[:, 9] = -scale * self.T[e].T @ (Ke @ dd)
+            if P is not None and self.geometric == "state":
+                Kt += np.outer(-scale * self.T[e].T @ (self._KGe[e] @ df), self.axial_row[e])
+            out.append((f, Kt))
+        return out
+
+    def _add_bend_tangent(self, kd, q_full, P, scale=1.0):
+        es = self.asm.elem_slots
+        for b, (_, Kt) in zip(self.bends, self._bend_terms(q_full, P, scale)):
+            np.add.at(kd, es[b.element * 144:(b.element + 1) * 144], Kt.ravel())
+
+    @property
+    def contact_nodes(self) -> np.ndarray:
+        """Indices of the nodes checked for wall contact."""
+        return self._cidx if self.contact is not None else np.zeros(0, int)
+
+    @property
+    def contact_clearance(self) -> np.ndarray:
+        """Radial clearance (m) at :attr:`contact_nodes`."""
+        return self._c_args[0] if self.contact is not None else np.zeros(0)
+
+    @property
+    def contact_stiffness(self) -> np.ndarray:
+        """Wall stiffness (N/m) at :attr:`contact_nodes`."""
+        return self._c_args[2] if self.contact is not None else np.zeros(0)
+
+    def _contact_raw(self, q_full, v_full, friction=True):
+        """Contact kernel at the contact nodes: f (nc,4), dfdq, dfdv (nc,4,4), F_n (nc,)."""
+        idx = self._cidx
+        x = np.ascontiguousarray(q_full.reshape(-1, 6)[idx, :4])
+        xd = np.ascontiguousarray(v_full.reshape(-1, 6)[idx, :4])
+        args = self._c_args if friction else self._c_args[:4] + [np.zeros(idx.size)] + self._c_args[5:]
+        return contact_kernel(x, xd, *args)
+
+    def contact_force(self, q_full, v_full, friction=True):
+        """Wall contact on the string: full f and node blocks dfdq, dfdv (nn,6,6), F_n per contact node.
+
+        ``friction=False`` gives the normal force alone (the frictionless contact springs of a
+        linearization).
+        """
+        nf = self.n_nodes * NDOF
+        f = np.zeros(nf)
+        if self.contact is None:
+            return f, None, None, np.zeros(0)
+        idx = self._cidx
+        fc, Jq, Jv, Fn = self._contact_raw(q_full, v_full, friction)
+        f.reshape(-1, 6)[idx, :4] = fc
+        Bq = np.zeros((self.n_nodes, 6, 6))
+        Bv = np.zeros((self.n_nodes, 6, 6))
+        Bq[idx, :4, :4] = Jq
+        Bv[idx, :4, :4] = Jv
+        return f, Bq, Bv, Fn
+
+    def contact_normal(self, q_full, v_full=None):
+        """Normal contact force (N) at every node (zero where not in contact)."""
+        out = np.zeros(self.n_nodes)
+        if self.contact is None:
+            return out
+        v_full = np.zeros_like(q_full) if v_full is None else v_full
+        _, _, _, Fn = self.contact_force(q_full, v_full)
+        out[self._cidx] = Fn
+        return out
+
+    def _gyro(self, v_full, ve):
+        """Gyroscopic force Ω_e G_e v_e (+ disks Ω_n G_n v_n), full vector."""
+        spin = 0.5 * (ve[:, 3] + ve[:, 9])
+        f = self.asm.elem_vector(spin[:, None] * np.einsum("eij,ej->ei", self.Gn, ve))
+        if self._has_gyro_node:
+            vn = v_full.reshape(-1, 6)
+            f += (vn[:, 3:4] * np.einsum("nij,nj->ni", self.Gnode, vn)).ravel()
+        return f
+
+    def _gyro_node_blocks(self, v_full):
+        """∂/∂v of the disks' gyroscopic force (nn,6,6)."""
+        vn = v_full.reshape(-1, 6)
+        nb = vn[:, 3, None, None] * self.Gnode
+        nb[:, :, 3] += np.einsum("nij,nj->ni", self.Gnode, vn)
+        return nb
+
+    def _unbalance(self, q_full, v_full):
+        qn = q_full.reshape(-1, 6)
+        vn = v_full.reshape(-1, 6)
+        fu, dth, dom = unbalance_kernel(np.ascontiguousarray(qn[:, 3]), np.ascontiguousarray(vn[:, 3]),
+                                        self.me, self.beta)
+        f = np.zeros_like(q_full)
+        f.reshape(-1, 6)[:, 1:3] = fu
+        Bq = np.zeros((self.n_nodes, 6, 6))
+        Bv = np.zeros((self.n_nodes, 6, 6))
+        Bq[:, 1:3, 3] = dth
+        Bv[:, 1:3, 3] = dom
+        return f, Bq, Bv
+
+    def _drag(self, v_full):
+        vn = v_full.reshape(-1, 6)
+        fd, J = drag_kernel(np.ascontiguousarray(vn[:, 1:3]), self.drag, 1e-4)
+        f = np.zeros_like(v_full)
+        f.reshape(-1, 6)[:, 1:3] = fd
+        B = np.zeros((self.n_nodes, 6, 6))
+        B[:, 1:3, 1:3] = J
+        return f, B
+
+    # ---- the integrator interface ---------------------------------------------------------
+    def residual(self, t, q, v):
+        """r(t, q, v) (n,) with M a + r = 0 the equations of motion of the free DOFs."""
+        qf, vf, af = self.expand(q, t, v)
+        fint, _, _ = self.internal_force(qf)
+        r = fint + self._C0_full @ vf - self.gravity_full - self.loads_full
+        ve = self.asm.gather(vf)
+        r += self._gyro(vf, ve)
+        r -= self.contact_force(qf, vf)[0]
+        if self._has_unbalance:
+            r -= self._unbalance(qf, vf)[0]
+        if self._has_drag:
+            r -= self._drag(vf)[0]
+        if self.prescribed:
+            r += self._M_full @ af
+        for term in self.extra_terms:
+            fx, _, _ = term.evaluate(t, qf, vf)
+            r -= fx
+        return r[self.free]
+
+    def tangent(self, t, q, v):
+        """(K, C) = (∂r/∂q, ∂r/∂v) as reduced CSR matrices (compiled scatter, no temporaries)."""
+        qf, vf, _ = self.expand(q, t, v)
+        qe = self.asm.gather(qf)
+        ve = self.asm.gather(vf)
+        nnz = self.asm.nnz
+        es, ns = self.asm.elem_slots, self.asm.node_slots
+        kd = np.zeros(nnz + 1)
+        kd[:nnz] = self._K0_data
+        cd = np.zeros(nnz + 1)
+        cd[:nnz] = self._C0_data
+        P = self._P(qe)
+        if P is not None:
+            if self.geometric == "state":
+                g = np.einsum("eij,ej->ei", self.KGn, qe) + self.fG
+                scatter_scaled_outer(kd, es, self.KGn, P, g, self.axial_row)
+            else:
+                scatter_scaled(kd, es, self.KGn, np.ascontiguousarray(P, dtype=float))
+        if self.bends:
+            self._add_bend_tangent(kd, qf, P)
+        if self.contact is not None:
+            _, Jq, Jv, _ = self._contact_raw(qf, vf)
+            scatter_node_sub(kd, ns, self._cidx, Jq, 0, 4, -1.0)
+            scatter_node_sub(cd, ns, self._cidx, Jv, 0, 4, -1.0)
+        spin = 0.5 * (ve[:, 3] + ve[:, 9])
+        gv = np.einsum("eij,ej->ei", self.Gn, ve)
+        scatter_gyro(cd, es, self.Gn, spin, gv)
+        if self._has_gyro_node:
+            scatter_node_sub(cd, ns, self._all_nodes, self._gyro_node_blocks(vf), 0, 6, 1.0)
+        if self._has_unbalance:
+            _, uq, uv = self._unbalance(qf, vf)
+            scatter_node_sub(kd, ns, self._all_nodes, np.ascontiguousarray(uq[:, :4, :4]), 0, 4, -1.0)
+            scatter_node_sub(cd, ns, self._all_nodes, np.ascontiguousarray(uv[:, :4, :4]), 0, 4, -1.0)
+        if self._has_drag:
+            _, db = self._drag(vf)
+            scatter_node_sub(cd, ns, self._all_nodes, np.ascontiguousarray(db[:, 1:3, 1:3]), 1, 3, -1.0)
+        K = self.asm.csr(kd[:nnz])
+        C = self.asm.csr(cd[:nnz])
+        for term in self.extra_terms:
+            _, Kx, Cx = term.evaluate(t, qf, vf)
+            f = self.free
+            if Kx is not None:
+                K = K - Kx.tocsr()[f][:, f]
+            if Cx is not None:
+                C = C - Cx.tocsr()[f][:, f]
+        return K, C
+
+    # ---- statics ---------------------------------------------------------------------------
+    def static_residual(self, q, v_kin, lam=1.0):
+        """Static residual with the friction direction from an imposed kinematic velocity.
+
+        r = f_int(q; λ·prebend) − λ(f_gravity + f_loads) − f_contact(q, v_kin) (n,). v_kin (full)
+        holds the tripping speed on u and the rotation speed on θx; damping, gyroscopic and
+        drag forces are absent in equilibrium.
+        """
+        qf, _, _ = self.expand(q, 0.0)
+        fint, _, _ = self.internal_force(qf, scale=lam)
+        r = fint - lam * (self.gravity_full + self.loads_full) - self.contact_force(qf, v_kin)[0]
+        return r[self.free]
+
+    def static_tangent(self, q, v_kin, lam=1.0):
+        """∂(static residual)/∂q (reduced CSR)."""
+        qf, _, _ = self.expand(q, 0.0)
+        qe = self.asm.gather(qf)
+        nnz = self.asm.nnz
+        kd = np.zeros(nnz + 1)
+        kd[:nnz] = self._K0_data
+        P = self._P(qe)
+        if P is not None:
+            if self.geometric == "state":
+                g = np.einsum("eij,ej->ei", self.KGn, qe) + lam * self.fG
+                scatter_scaled_outer(kd, self.asm.elem_slots, self.KGn, P, g, self.axial_row)
+            else:
+                scatter_scaled(kd, self.asm.elem_slots, self.KGn, np.ascontiguousarray(P, dtype=float))
+        if self.bends:
+            self._add_bend_tangent(kd, qf, P, lam)
+        if self.contact is not None:
+            _, Jq, _, _ = self._contact_raw(qf, v_kin)
+            scatter_node_sub(kd, self.asm.node_slots, self._cidx, Jq, 0, 4, -1.0)
+        return self.asm.csr(kd[:nnz])
+
+    def gyroscopic_matrix(self) -> sp.csr_matrix:
+        """G per rad/s of uniform spin (elements and disks), for modal / Campbell analyses."""
+        return self.asm.matrix(self.Gn, self.Gnode if self._has_gyro_node else None)
+
+    def linear_stiffness(self, axial_force=None, contact_blocks=None) -> sp.csr_matrix:
+        """K₀ + Σ P K_G (+ contact springs), for modal analyses about a given state."""
+        kb = None if axial_force is None else np.asarray(axial_force)[:, None, None] * self.KGn
+        return self.asm.csr(self._K0_data + self.asm.data(kb, contact_blocks))
+
+    # ---- post-processing -----------------------------------------------------------------
+    def element_deformation(self, q_full, scale=1.0):
+        """Chord-frame element displacements d = Tq + scale·(d_geom − d_free) (ne,12)."""
+        qe = self.asm.gather(q_full)
+        d = np.einsum("eij,ej->ei", self.T, qe) + scale * (self.d_geom - self.d_free)
+        for b in self.bends:
+            d[b.element] -= scale * self._bend_dfree(b, q_full)[0]
+        return d
+
+    def element_end_forces(self, q_full, scale=1.0, geometric=False):
+        """Chord-frame element nodal forces s = K₀ d (ne,12), d = Tq + scale·(d_geom − d_free).
+
+        K₀ d − f_eq is the constitutive part: its ends give the section's axial force, torque and
+        bending moments (M = EI × bending of the element), once the fixed-end forces f_eq of the
+        element's own weight (scaled like the loads) are taken off. ``geometric`` adds P K_G d,
+        the transverse force that the axial load exerts through the element's rotation, which
+        belongs to the nodal force balance, not to the section moment.
+        """
+        qe = self.asm.gather(q_full)
+        d = self.element_deformation(q_full, scale)
+        s = np.einsum("eij,ej->ei", self._K0e, d) - scale * self.gravity_chord
+        P = self._P(qe)
+        if geometric and P is not None:
+            s += P[:, None] * np.einsum("eij,ej->ei", self._KGe, d)
+        return s
