@@ -135,3 +135,26 @@ def test_every_full_string_example_runs(path):
     hl = res.hook_loads()
     assert hl["pick_up"] >= hl["rotating_off_bottom"] >= hl["slack_off"]
     assert all(np.isfinite(v) for v in hl.values())
+
+
+def test_bha_only_case_integrates_the_bha_alone():
+    """A string that does not reach surface: the force at its top is the BHA's own weight
+    along TVD (rotating, no axial friction) — not a string extended to the top of the survey."""
+    from pathlib import Path
+
+    import numpy as np
+
+    from drillstring.case import load_case
+    from drillstring.tnd import evaluate_case
+
+    case = load_case(Path(__file__).resolve().parents[2] / "examples" / "bent_motor_well_b" / "case.toml")
+    ds = case.drillstring()
+    res = evaluate_case(case, spacing=0.5)
+    assert res.md[0] == np.float64(ds.top_md) or abs(res.md[0] - ds.top_md) < 1e-6
+    md = np.linspace(ds.top_md, ds.bit_md, 4001)
+    w = ds.buoyed_weight(md, case.mud.density, case.g)
+    tvd = case.trajectory().at(md).xyz[:, 2]
+    weight_along_tvd = float(np.sum(0.5 * (w[1:] + w[:-1]) * np.diff(tvd)))
+    rot = [r for r in res.summary_rows() if r["load_case"] == "rotating_off_bottom"][0]
+    # 0.5 %: trapezoidal weight on a 3 cm grid vs the kernel's exact arc integration
+    assert abs(rot["hook_load_N"] - weight_along_tvd) < 5e-3 * weight_along_tvd

@@ -10,14 +10,13 @@ from pathlib import Path
 from typing import Optional
 
 import typer
-from rich.console import Console
 from rich.table import Table
 
 from ..case import load_case
 from ..errors import CaseError
 from ..tnd import HelicalModel, broomstick_case, evaluate_case, save_all
+from ._common import console
 
-console = Console()
 
 
 def _floats(text: str, field: str) -> list[float]:

@@ -22,7 +22,8 @@ def case_stations(case, *, spacing: float = 1.0, bit_depth: float | None = None)
     return build_stations(case.trajectory(), case.hole(), ds, bit_md=bit_depth,
                           mud_density=float(case.mud.density), spacing=spacing,
                           string_bit_md=float(ds.bit_md), string_top_md=float(ds.bit_md) - float(ds.length),
-                          string_breaks=np.asarray(ds.boundaries, dtype=float))
+                          string_breaks=np.asarray(ds.boundaries, dtype=float),
+                          reaches_surface=bool(ds.reaches_surface))
 
 
 def case_load_cases(case) -> tuple[LoadCase, ...]:

@@ -119,7 +119,8 @@ def _grid(top: float, bottom: float, spacing: float, breaks) -> np.ndarray:
 
 def build_stations(trajectory, hole, string, *, bit_md: float | None = None, mud_density: float = 0.0,
                    spacing: float = 1.0, g: float = G, string_bit_md: float | None = None,
-                   string_top_md: float | None = None, string_breaks=()) -> StationModel:
+                   string_top_md: float | None = None, string_breaks=(),
+                   reaches_surface: bool = True) -> StationModel:
     """Stations from surface to the bit with the string's and hole's properties.
 
     Parameters
@@ -142,6 +143,9 @@ def build_stations(trajectory, hole, string, *, bit_md: float | None = None, mud
         Nominal station spacing (m).
     string_breaks:
         MDs of the component boundaries of the string as positioned (shifted with the bit).
+    reaches_surface:
+        False for a BHA-only string: the stations then start at the string's top (shifted with
+        the bit) instead of the top of the well, and the "hook load" is the force at that top.
     """
     if string_bit_md is None:
         string_bit_md = float(getattr(string, "bit_md"))
@@ -161,6 +165,8 @@ def build_stations(trajectory, hole, string, *, bit_md: float | None = None, mud
         raise CaseError("mud.density", mud_density, "mud density must be >= 0 kg/m3")
     bit_md = min(float(bit_md), td)
     shift = string_bit_md - bit_md  # position on the string as placed in the case
+    if not reaches_surface:
+        top = max(top, string_top_md - shift)
     breaks = [trajectory.md, hole.boundaries() if hasattr(hole, "boundaries") else (),
               np.asarray(string_breaks, dtype=float) - shift]
     md = _grid(top, bit_md, spacing, breaks)
