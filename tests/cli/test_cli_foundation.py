@@ -38,3 +38,14 @@ def test_bad_input_gives_a_typed_message_and_no_traceback(tmp_path):
     assert "string.component[2].blade_od" in r.stderr and "larger than the hole" in r.stderr
     r = _run("check", tmp_path / "missing.toml")
     assert r.returncode == 2 and "cannot be read" in r.stderr
+
+
+def test_report_runs_every_quick_analysis(tmp_path):
+    case = ROOT / "examples" / "deepwater_riser" / "case.toml"
+    r = _run("report", case, "--out", tmp_path)
+    assert r.returncode == 0, r.stderr[-2000:]
+    for rel in ("well/trajectory.csv", "tnd/tnd_summary.csv", "static/static.nc", "modal/modes.csv",
+                "modal/campbell.png"):
+        assert (tmp_path / rel).stat().st_size > 0, rel
+    r = _run("report", case, "--out", tmp_path, "--skip", "nonsense")
+    assert r.returncode == 2 and "--skip" in r.stderr
