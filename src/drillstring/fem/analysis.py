@@ -140,5 +140,8 @@ def modal_analysis(case, n_modes: int = 20, rpm=None, orders=(1.0,), about: str 
     sh /= np.maximum(sh.reshape(sh.shape[0], -1).max(axis=1), 1e-300)[:, None, None]
     attrs = {"case": case.name, "about": about, "unknowns": model.n, "modes_seconds": t_modes,
              "orders": list(map(float, orders)), "unstable_modes": unstable}
-    k = cd.omega.shape[1]
-    return ModalResult(rpms, cd.omega / (2 * np.pi), cd.kind, cd.whirl, model.node_md, sh[:k], crit, attrs)
+    # the Campbell sweep and the first-speed solve may keep different numbers of modes (modes
+    # with ω² < 0 are dropped): store the modes both have
+    k = min(cd.omega.shape[1], sh.shape[0])
+    return ModalResult(rpms, cd.omega[:, :k] / (2 * np.pi), cd.kind[:, :k], cd.whirl[:, :k],
+                       model.node_md, sh[:k], crit, attrs)
