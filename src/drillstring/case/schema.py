@@ -23,7 +23,7 @@ from ..well.hole import Hole, HoleSection
 from ..well.plan import Segment, WellPlan
 from ..well.survey_file import read_survey_csv
 from ..well.trajectory import Trajectory
-from .quantities import (Angle, AngularVelocity, Curvature, Density, Force, FrozenModel, Length,
+from ..quantities import (Angle, AngularVelocity, Curvature, Density, Force, FrozenModel, Length,
                          Number, Stiffness, Torque, Velocity)
 
 __all__ = ["Case", "WellSpec", "SurveyStation", "PlanSpec", "SegmentSpec", "TieIn", "HoleSpec",

@@ -70,7 +70,7 @@ def lumped_from_case(case, use_case_string: bool = False) -> LumpedParameters:
         "drag_coefficient": float(case.mud.drag_coefficient),
         "gravity": float(case.g),
     }
-    if use_case_string:
-        fields.update(string_fields_from_case(case))
     fields.update(case.lumped or {})
+    if use_case_string:  # the bodies come from the string, even where the table gives them
+        fields.update(string_fields_from_case(case))
     return LumpedParameters(**fields)

@@ -19,7 +19,7 @@ import math
 
 from pydantic import Field, ValidationError, model_validator
 
-from ..case.quantities import (
+from ..quantities import (
     Angle, AngularVelocity, Density, Force, FrozenModel, Length, Number, Pressure,
     Stiffness, Velocity,
 )

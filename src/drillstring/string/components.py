@@ -33,7 +33,7 @@ from typing import Literal, Optional, Union
 
 from pydantic import Field, model_validator
 
-from ..case.quantities import (Angle, Density, FrozenModel, Length, LinearMass, Number, Pressure)
+from ..quantities import (Angle, Density, FrozenModel, Length, LinearMass, Number, Pressure)
 
 __all__ = ["ComponentSpec", "COMPONENT_KINDS", "STEEL"]
 

@@ -1,0 +1,81 @@
+"""``drillstring run CASE``: a transient simulation, written to a netCDF file while it runs.
+
+Dispatches on ``case.model``: ``"fem"`` → :func:`drillstring.transient.run_transient` (whole
+string, with a progress bar: simulated time, real-time factor, Newton iterations per step;
+``--resume`` continues from the checkpoint next to ``--out``); ``"lumped"`` → the lumped 8-DOF
+model of seed 001 (``[lumped]`` table); ``"torsion"`` → the torsion model's case entry point
+(``drillstring.torsion.run_case``) if it offers one.
+"""
+from __future__ import annotations
+
+import importlib
+from pathlib import Path
+
+import typer
+from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+from ..case import load_case
+from ..errors import CaseError
+from ._common import console
+
+
+def _default_out(case_file: Path) -> Path:
+    return Path("out") / Path(case_file).resolve().parent.name / f"{Path(case_file).stem}_transient.nc"
+
+
+def _run_fem(case, out: Path, resume: bool, duration: float | None) -> Path:
+    from ..transient import run_transient
+    with Progress(TextColumn("[bold]t = {task.fields[t]:.3f} s"), BarColumn(),
+                  TextColumn("{task.percentage:>5.1f} %  {task.fields[rtf]:.2f}× real time  "
+                             "{task.fields[newton]:.2f} Newton/step  {task.fields[rej]} rejected"),
+                  TimeElapsedColumn(), console=console, transient=False) as bar:
+        task = bar.add_task("run", total=1.0, t=0.0, rtf=0.0, newton=0.0, rej=0)
+
+        def progress(info):
+            bar.update(task, completed=info["t"] / info["t_end"], t=info["t"], rtf=info["rtf"],
+                       newton=info["newton_per_step"], rej=info["rejected"])
+
+        path = run_transient(case, out, resume=resume, duration=duration, progress=progress)
+    return path
+
+
+def _run_lumped(case, out: Path, duration: float | None) -> Path:
+    from ..lumped import lumped_parameters, run_lumped, save
+    params = lumped_parameters(case.lumped or {})
+    t_end = 20.0 if duration is None else duration
+    with console.status(f"lumped model: {t_end:g} s simulated"):
+        ds = run_lumped(params, t_end=t_end)
+    return save(ds, out)
+
+
+def _run_torsion(case, out: Path, duration: float | None) -> Path:
+    mod = importlib.import_module("drillstring.torsion")
+    entry = getattr(mod, "run_case", None)
+    if entry is None:
+        raise CaseError("model", "torsion", "the torsion model has no case entry point "
+                        "(drillstring.torsion.run_case) yet; use model = 'fem' or 'lumped'")
+    return entry(case, out, duration=duration)
+
+
+def run(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
+        out: Path = typer.Option(None, "--out", "-o", help="Results file (netCDF); default out/<case>/<name>_transient.nc."),
+        resume: bool = typer.Option(False, "--resume", help="Continue from the checkpoint next to --out."),
+        duration: float = typer.Option(None, "--duration", help="Simulated time (s), overrides simulation.duration."),
+        ) -> None:
+    """Transient simulation of CASE; results written while the run goes."""
+    case = load_case(case_file)
+    out = _default_out(case_file) if out is None else out
+    if resume and case.model != "fem":
+        raise CaseError("--resume", True, f"only FE runs (model = 'fem') resume; this case has model = '{case.model}'")
+    if case.model == "fem":
+        path = _run_fem(case, out, resume, duration)
+    elif case.model == "lumped":
+        path = _run_lumped(case, out, duration)
+    else:
+        path = _run_torsion(case, out, duration)
+    console.print(f"wrote {path}")
+
+
+def register(app: typer.Typer) -> None:
+    """Add the ``run`` command to the CLI."""
+    app.command("run")(run)

@@ -1,0 +1,244 @@
+"""Generalized-alpha time integration (Chung & Hulbert 1993) with Newton-Raphson per step.
+
+Balance enforced at each step (seed 000 eq. 12 with delta_r = eta_r = alpha_f, the usual choice):
+
+    M [(1 - am) a_{n+1} + am a_n] + (1 - af) g(t_{n+1}, q_{n+1}, v_{n+1}) + af g(t_n, q_n, v_n) = 0
+
+with the Newmark relations (seed 000 eqs. 13-14; epsilon_r = 1/2 - beta, mu_r = 1 - gamma)
+
+    q_{n+1} = q_n + h v_n + h^2 [(1/2 - beta) a_n + beta a_{n+1}]
+    v_{n+1} = v_n + h [(1 - gamma) a_n + gamma a_{n+1}].
+
+The unknown iterated is q_{n+1} (seed 000 eq. 15) with iteration matrix
+
+    S = (1 - am)/(beta h^2) M + (1 - af) gamma/(beta h) C + (1 - af) K.
+
+Chung-Hulbert parameters from the high-frequency spectral radius rho_inf in [0, 1]:
+am = (2 rho - 1)/(rho + 1), af = rho/(rho + 1), gamma = 1/2 - am + af, beta = (1 - am + af)^2 / 4.
+Special cases: Newmark (am = af = 0; average acceleration beta = 1/4, gamma = 1/2) and HHT-alpha
+(am = 0, af = alpha in [0, 1/3], gamma = 1/2 + alpha, beta = (1 + alpha)^2/4; Hilber's alpha is -af).
+"""
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from drillstring.errors import CaseError, ConvergenceError
+from drillstring.integrators.base import (IntegratorState, NewtonOptions, StepControl, StepStatus,
+                                          check_dt)
+from drillstring.integrators.linalg import Factorization, combine
+
+log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class GeneralizedAlpha:
+    """Generalized-alpha parameters (dimensionless) and the Newton / step-control options.
+
+    Build with ``chung_hulbert(rho_inf)``, ``newmark()`` or ``hht(alpha)`` rather than by hand.
+    """
+
+    alpha_m: float
+    alpha_f: float
+    beta: float
+    gamma: float
+    newton: NewtonOptions = field(default_factory=NewtonOptions)
+    control: StepControl = field(default_factory=StepControl)
+
+    def __post_init__(self):
+        for name in ("alpha_m", "alpha_f", "beta", "gamma"):
+            if not np.isfinite(getattr(self, name)):
+                raise CaseError(f"integrator.{name}", getattr(self, name), "a finite number")
+        if not (self.alpha_m < 1.0 and self.alpha_f < 1.0):
+            raise CaseError("integrator.alpha_m/alpha_f", (self.alpha_m, self.alpha_f),
+                            "both < 1 (the n+1 terms must carry weight)")
+        if not self.beta > 0.0:
+            raise CaseError("integrator.beta", self.beta, "a number > 0 (implicit scheme)")
+
+    # -- constructors -----------------------------------------------------------------------
+    @classmethod
+    def chung_hulbert(cls, rho_inf: float = 0.8, **options) -> "GeneralizedAlpha":
+        """Second-order, unconditionally stable scheme with high-frequency spectral radius rho_inf."""
+        if not (0.0 <= rho_inf <= 1.0):
+            raise CaseError("integrator.rho_inf", rho_inf, "a number in [0, 1]")
+        am = (2.0 * rho_inf - 1.0) / (rho_inf + 1.0)
+        af = rho_inf / (rho_inf + 1.0)
+        return cls(am, af, 0.25 * (1.0 - am + af) ** 2, 0.5 - am + af, **options)
+
+    @classmethod
+    def newmark(cls, beta: float = 0.25, gamma: float = 0.5, **options) -> "GeneralizedAlpha":
+        """Newmark's method (default: average acceleration, energy conserving on linear models)."""
+        return cls(0.0, 0.0, beta, gamma, **options)
+
+    @classmethod
+    def hht(cls, alpha: float | None = None, rho_inf: float | None = None,
+            **options) -> "GeneralizedAlpha":
+        """HHT-alpha with 0 <= alpha <= 1/3 (= -alpha of Hilber et al.), or given its rho_inf in [1/2, 1]."""
+        if (alpha is None) == (rho_inf is None):
+            raise CaseError("integrator.hht", (alpha, rho_inf), "exactly one of alpha, rho_inf")
+        if rho_inf is not None:
+            if not (0.5 <= rho_inf <= 1.0):
+                raise CaseError("integrator.rho_inf", rho_inf, "a number in [1/2, 1] for HHT-alpha")
+            alpha = (1.0 - rho_inf) / (1.0 + rho_inf)
+        if not (0.0 <= alpha <= 1.0 / 3.0):
+            raise CaseError("integrator.alpha", alpha, "a number in [0, 1/3] for HHT-alpha")
+        return cls(0.0, alpha, 0.25 * (1.0 + alpha) ** 2, 0.5 + alpha, **options)
+
+    # -- interface --------------------------------------------------------------------------
+    def init(self, problem, t0: float, q0, v0, a0=None) -> IntegratorState:
+        """State at t0; a0 = -M^{-1} g(t0, q0, v0) unless given (M must then be invertible)."""
+        q0 = np.array(q0, dtype=float)
+        v0 = np.array(v0, dtype=float)
+        if q0.shape != (problem.n_dof,) or v0.shape != (problem.n_dof,):
+            raise CaseError("initial state", (q0.shape, v0.shape),
+                            f"q0 and v0 of shape ({problem.n_dof},)")
+        g0 = np.asarray(problem.force(t0, q0, v0), dtype=float)
+        if a0 is None:
+            a0 = Factorization(problem.mass()).solve(-g0)
+        return IntegratorState(float(t0), q0, v0, np.array(a0, dtype=float), g0)
+
+    def step(self, problem, state: IntegratorState, dt: float):
+        """Advance by exactly dt (s), in substeps that shrink on failure and grow back after."""
+        dt = check_dt(dt)
+        ctl = self.control
+        h = dt if state.h is None else min(state.h, dt)
+        n_ok = state.n_ok
+        n_sub = n_rej = n_it = n_fac = 0
+        h_min = np.inf
+        t0 = state.t
+        elapsed = 0.0           # summed substeps; exact dt when one substep covers the step
+        while True:
+            remaining = dt - elapsed
+            if remaining <= 1e-12 * dt:
+                break
+            # land exactly on t_end; avoid leaving a sliver behind
+            h_try = remaining if h >= remaining * (1.0 - 1e-9) else min(h, remaining)
+            if remaining - h_try < 1e-3 * h_try:
+                h_try = remaining
+            new, it, fac = self._attempt(problem, state, h_try)
+            n_it += it
+            n_fac += fac
+            if new is None:
+                n_rej += 1
+                h = h_try * ctl.shrink
+                n_ok = 0
+                log.debug("step rejected at t=%.6g s with h=%.3g s; retrying with %.3g s",
+                          state.t, h_try, h)
+                if h < ctl.min_fraction * dt:
+                    raise ConvergenceError(
+                        f"generalized-alpha: Newton did not converge at t = {state.t:.6g} s even with "
+                        f"substep {h_try:.3g} s (requested {dt:.3g} s, {n_rej} rejections)")
+                state = replace(state, cache=None)
+                continue
+            state = new
+            elapsed += h_try
+            n_sub += 1
+            h_min = min(h_min, h_try)
+            n_ok += 1
+            if h < dt and n_ok >= ctl.grow_after:
+                h = min(h * ctl.grow, dt)
+                n_ok = 0
+        # remember a reduced substep for the next call; at full size the next call starts at its dt
+        state = replace(state, t=t0 + dt, h=h if h < dt else None, n_ok=n_ok)
+        return state, StepStatus(n_sub, n_rej, n_it, n_fac, float(h_min))
+
+    # -- one Newton solve over a substep h ---------------------------------------------------
+    def _attempt(self, problem, s: IntegratorState, h: float):
+        """Newton on the step increment x = q_{n+1} - q_n (small numbers: less round-off in a).
+
+        Returns (new state or None, iterations, factorizations).
+        """
+        am, af, beta, gamma = self.alpha_m, self.alpha_f, self.beta, self.gamma
+        opt = self.newton
+        M = problem.mass()
+        t1 = s.t + h
+        c0 = h * s.v + h * h * (0.5 - beta) * s.a       # a_{n+1} = (x - c0) / (beta h^2)
+        v_tilde = s.v + h * (1.0 - gamma) * s.a
+        cM = (1.0 - am) / (beta * h * h)
+        cC = (1.0 - af) * gamma / (beta * h)
+        cK = 1.0 - af
+        Ma_n = am * (M @ s.a)
+        assemble = getattr(problem, "iteration_matrix", None)   # optional fast assembly hook
+        f_n = af * s.force
+
+        def evaluate(x):
+            a = (x - c0) / (beta * h * h)
+            v = v_tilde + gamma * h * a
+            q = s.q + x
+            g = np.asarray(problem.force(t1, q, v), dtype=float)
+            inertia = (1.0 - am) * (M @ a) + Ma_n
+            forces = (1.0 - af) * g + f_n
+            R = inertia + forces
+            ref = max(np.linalg.norm(inertia), np.linalg.norm(forces))
+            nR = float(np.linalg.norm(R)) if np.all(np.isfinite(R)) else np.inf
+            return R, nR, ref, g, a, v, q
+
+        def factorize(x):
+            a = (x - c0) / (beta * h * h)
+            v = v_tilde + gamma * h * a
+            q = s.q + x
+            if assemble is not None:
+                S = assemble(t1, q, v, cM, cC, cK)
+            else:
+                S = combine([(cM, M), (cC, problem.tangent_damping(t1, q, v)),
+                             (cK, problem.tangent_stiffness(t1, q, v))])
+            return Factorization(S, tag=h)
+
+        x = h * s.v + 0.5 * h * h * s.a          # constant-acceleration predictor
+        R, nR, ref, g, a, v, q = evaluate(x)
+        if not np.isfinite(nR):
+            return None, 0, 0
+        n_fac = 0
+        fact = s.cache if (opt.reuse_factorization and s.cache is not None
+                           and abs(s.cache.tag - h) <= 1e-12 * h) else None
+        fresh = fact is None
+        if fact is None:
+            fact = factorize(x)
+            n_fac += 1
+        prev = np.inf
+        n_stuck = 0
+        it = 0
+        while it < opt.max_iter:
+            it += 1
+            d = -fact.solve(R)
+            nd = float(np.linalg.norm(d))
+            if not np.isfinite(nd):
+                return None, it, n_fac
+            lam = 1.0
+            trial = evaluate(x + d)
+            if trial[1] > nR:
+                if not fresh:
+                    # a stale tangent made things worse: rebuild it here and redo the iteration
+                    fact = factorize(x)
+                    n_fac += 1
+                    fresh = True
+                    prev = np.inf
+                    continue
+                if opt.line_search:
+                    for _ in range(opt.max_backtracks):
+                        lam *= 0.5
+                        trial = evaluate(x + lam * d)
+                        if trial[1] < nR:
+                            break
+                    else:
+                        n_stuck += 1
+                if not np.isfinite(trial[1]) or n_stuck > 3:
+                    return None, it, n_fac
+            x = x + lam * d
+            R, nR, ref, g, a, v, q = trial
+            if (lam * nd <= opt.rtol_q * np.linalg.norm(q) + opt.atol_q
+                    and nR <= opt.rtol_r * ref + opt.atol_r):
+                cache = fact if opt.reuse_factorization else None
+                return IntegratorState(t1, q, v, a, g, s.h, s.n_ok, cache), it, n_fac
+            ratio = nd / prev if np.isfinite(prev) and prev > 0.0 else 0.0
+            prev = nd
+            fresh = False
+            if not opt.reuse_factorization or ratio > opt.refactor_ratio:
+                # full Newton, or slow contraction of modified Newton: fresh tangent at this iterate
+                fact = factorize(x)
+                n_fac += 1
+                fresh = True
+                prev = np.inf
+        return None, it, n_fac

@@ -1,0 +1,58 @@
+"""Pydantic field types that accept a number (SI) or a string with a unit.
+
+Use them in any case-file model::
+
+    class Bit(FrozenModel):
+        diameter: Length          # "152.4 mm", "6 in" or 0.1524
+        wob: Force                # "40 kN", "16 t"
+
+The value is converted once, when the model is validated, and stored as an SI float.
+"""
+from __future__ import annotations
+
+from typing import Annotated, Any
+
+from pydantic import BaseModel, BeforeValidator, ConfigDict, ValidationInfo
+
+from .units import parse_quantity
+
+__all__ = [
+    "FrozenModel", "quantity", "Length", "Angle", "Force", "Mass", "Density", "LinearMass",
+    "Pressure", "AngularVelocity", "Velocity", "Curvature", "Time", "Torque", "Stiffness",
+    "Damping", "Inertia", "Number",
+]
+
+
+class FrozenModel(BaseModel):
+    """Base of every case model: immutable, no unknown keys, validated on assignment."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid", arbitrary_types_allowed=True)
+
+
+def quantity(kind: str) -> BeforeValidator:
+    """A validator converting numbers/strings with units of ``kind`` to SI floats."""
+
+    def _convert(value: Any, info: ValidationInfo) -> Any:
+        if value is None:
+            return value
+        return parse_quantity(value, kind, field=info.field_name or "value")
+
+    return BeforeValidator(_convert)
+
+
+Length = Annotated[float, quantity("length")]
+Angle = Annotated[float, quantity("angle")]
+Force = Annotated[float, quantity("force")]
+Mass = Annotated[float, quantity("mass")]
+Density = Annotated[float, quantity("density")]
+LinearMass = Annotated[float, quantity("linear_mass")]
+Pressure = Annotated[float, quantity("pressure")]
+AngularVelocity = Annotated[float, quantity("angular_velocity")]
+Velocity = Annotated[float, quantity("velocity")]
+Curvature = Annotated[float, quantity("curvature")]
+Time = Annotated[float, quantity("time")]
+Torque = Annotated[float, quantity("torque")]
+Stiffness = Annotated[float, quantity("stiffness")]
+Damping = Annotated[float, quantity("damping")]
+Inertia = Annotated[float, quantity("inertia")]
+Number = Annotated[float, quantity("dimensionless")]

@@ -1,0 +1,18 @@
+"""Transient simulation of the whole string: FE model + integrators + top drive + bit–rock.
+
+Quick use::
+
+    from drillstring.case import load_case
+    from drillstring.transient import run_transient
+    path = run_transient(load_case("examples/jinqian_511_7_h1/transient_short.toml"), "out/run.nc")
+    import xarray as xr; ds = xr.open_dataset(path)
+
+Modules: :mod:`.spec` (the ``[simulation]`` table), :mod:`.build` (case → FE models),
+:mod:`.static` (starting equilibrium), :mod:`.bitrock`, :mod:`.topdrive`, :mod:`.problem`
+(integrator adapter), :mod:`.run` (driver), :mod:`.output` (streamed netCDF, checkpoints),
+:mod:`.postprocess` (pure functions of a results dataset), :mod:`.figures`.
+"""
+from .run import Prepared, prepare, run_transient
+from .spec import SimulationSpec, simulation_spec
+
+__all__ = ["SimulationSpec", "simulation_spec", "prepare", "run_transient", "Prepared"]

@@ -1,0 +1,123 @@
+"""From a case to the FE models of a transient run (an adapter over :mod:`drillstring.fem`).
+
+The FE engineer's :class:`~drillstring.fem.model.FEModel` is built from the mesh here with the
+run's own end conditions (top drive inertia, prescribed hook and spin motions, bit terms),
+which ``fem.build.fe_model`` does not offer: sections from the string's properties along MD, wall
+contact per node from the hole and the string's contact diameter, end conditions from the run.
+
+Spin in curved hole: the FE model carries the spin θx as a scalar along the string
+(``fem.geometry.spin_decoupled``), so a string spun through thousands of radians in a bend does
+not bend spuriously; ``tests/transient/test_spin_in_bend.py`` guards this for the transient.
+"""
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import CaseError
+from ..fem.boundary import Prescribed, Supports
+from ..fem.model import FEModel, PointMass, Sections, WallContact
+from ..mesh import build_mesh
+
+log = logging.getLogger(__name__)
+
+U, V, W, TX, TY, TZ = range(6)
+
+
+def fe_model(node_xyz, node_frames, sections, supports, **kw) -> FEModel:
+    """An :class:`FEModel` of the given nodes, sections and supports (keywords passed on)."""
+    return FEModel(node_xyz, node_frames, sections, supports, **kw)
+
+
+def sections_of(mesh, case, eccentricity=None) -> Sections:
+    e = mesh.elem
+    ecc = e.eccentricity if eccentricity is None else np.full(mesh.n_elements, float(eccentricity))
+    return Sections.from_pipe(e.od, e.id, e.E, e.G, e.rho, case.mud.density, case.mud.added_mass_coefficient,
+                              linear_mass=e.linear_mass, eccentricity=ecc, g=case.g)
+
+
+def wall_contact(mesh, v_reg=1e-2) -> WallContact:
+    h = mesh.node_hole
+    clearance = np.maximum((h.diameter - mesh.node_contact_od) / 2.0, 0.0)
+    active = np.ones(mesh.n_nodes, bool)
+    active[[0, -1]] = False     # top and bit are held on the axis
+    return WallContact(clearance, mesh.node_contact_od / 2.0, h.contact_stiffness, h.restitution,
+                       h.friction, active=active, v_reg=v_reg)
+
+
+@dataclass(frozen=True)
+class TopBottom:
+    """End conditions of one model (full DOF numbering; node 0 top, last node bit)."""
+
+    top_axial: str          # "fixed" | "load" | "prescribed"
+    top_torsion: str        # "fixed" | "prescribed" | "free"
+    hook_load: float = 0.0
+    wob: float = 0.0        # static load on the bit (compressive)
+    tob: float = 0.0        # static torque on the bit (resisting rotation)
+    axial_motion: object = None
+    spin_motion: object = None
+
+
+def supports_of(n_nodes: int, tb: TopBottom) -> Supports:
+    top, bit = 0, 6 * (n_nodes - 1)
+    fixed = [top + V, top + W, top + TY, top + TZ, bit + V, bit + W]
+    loads: dict[int, float] = {}
+    pres: list[Prescribed] = []
+    if tb.top_axial == "fixed":
+        fixed.append(top + U)
+    elif tb.top_axial == "load":
+        loads[top + U] = -tb.hook_load
+    else:
+        pres.append(Prescribed(top + U, tb.axial_motion))
+    if tb.top_torsion == "fixed":
+        fixed.append(top + TX)
+    elif tb.top_torsion == "prescribed":
+        pres.append(Prescribed(top + TX, tb.spin_motion))
+    if tb.wob:
+        loads[bit + U] = -tb.wob
+    if tb.tob:
+        loads[bit + TX] = -tb.tob
+    return Supports(tuple(sorted(set(fixed))), tuple(pres), loads, {})
+
+
+def mesh_of(case):
+    try:
+        return build_mesh(case)
+    except CaseError:
+        raise
+    except Exception as exc:  # pragma: no cover - a mesh failure is a foundation bug
+        raise CaseError("mesh", str(exc), "the mesh could not be built") from exc
+
+
+def monitor_nodes(mesh, spec) -> tuple[np.ndarray, list[str]]:
+    """Monitor node indices (sorted, unique) and a label for each."""
+    nodes: dict[int, str] = {}
+    for k, n in enumerate(spec.monitor.nodes):
+        if not 0 <= n < mesh.n_nodes:
+            raise CaseError(f"simulation.monitor.nodes[{k}]", n, f"a node number 0–{mesh.n_nodes - 1}")
+        nodes.setdefault(int(n), f"node {n}")
+    for k, md in enumerate(spec.monitor.md):
+        try:
+            n = mesh.node_at(md)
+        except CaseError:
+            raise CaseError(f"simulation.monitor.md[{k}]", md,
+                            f"an MD on the string, {mesh.node_md[0]:g}–{mesh.node_md[-1]:g} m") from None
+        nodes.setdefault(n, f"MD {md:g} m")
+    if spec.monitor.stabilizers:
+        for n in mesh.stabilizer_nodes:
+            nodes.setdefault(int(n), "stabilizer")
+    if not nodes:   # always something to look at: five nodes spread along the string
+        for n in np.unique(np.linspace(1, mesh.n_nodes - 2, 5).astype(int)):
+            nodes[int(n)] = f"node {n}"
+    idx = np.array(sorted(nodes), dtype=int)
+    return idx, [nodes[i] for i in idx]
+
+
+def point_masses_top(inertia: float) -> list[PointMass]:
+    return [PointMass(0, 0.0, 0.0, inertia)] if inertia > 0 else []
+
+
+__all__ = ["fe_model", "sections_of", "wall_contact", "TopBottom", "supports_of", "mesh_of",
+           "monitor_nodes", "point_masses_top", "build_mesh"]

@@ -1,0 +1,56 @@
+"""Adapter from the FE model to the integrators' :class:`SecondOrderProblem` protocol.
+
+FEModel gives ``residual(t, q, v)`` (M a + r = 0) and ``tangent(t, q, v) -> (K, C)``; the
+integrators want ``force`` = r, ``tangent_stiffness`` and ``tangent_damping`` separately, and
+ask for both at the same (t, q, v) one after the other: the pair is computed once and cached.
+Call counts and time spent are kept for the benchmark.
+"""
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+
+class FEProblem:
+    """``SecondOrderProblem`` view of an :class:`~drillstring.fem.model.FEModel`."""
+
+    def __init__(self, model):
+        self.model = model
+        self.n_dof = model.n
+        self._key = None
+        self._KC = None
+        self.n_force = 0
+        self.n_tangent = 0
+        self.t_force = 0.0
+        self.t_tangent = 0.0
+
+    def mass(self):
+        return self.model.mass()
+
+    def force(self, t, q, v):
+        t0 = time.perf_counter()
+        r = self.model.residual(t, q, v)
+        self.t_force += time.perf_counter() - t0
+        self.n_force += 1
+        return r
+
+    def _tangent(self, t, q, v):
+        key = self._key
+        if key is not None and key[0] == t and np.array_equal(key[1], q) and np.array_equal(key[2], v):
+            return self._KC
+        t0 = time.perf_counter()
+        self._KC = self.model.tangent(t, q, v)
+        self.t_tangent += time.perf_counter() - t0
+        self.n_tangent += 1
+        self._key = (t, q.copy(), v.copy())
+        return self._KC
+
+    def tangent_stiffness(self, t, q, v):
+        return self._tangent(t, q, v)[0]
+
+    def tangent_damping(self, t, q, v):
+        return self._tangent(t, q, v)[1]
+
+
+__all__ = ["FEProblem"]
