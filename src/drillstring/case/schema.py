@@ -218,8 +218,9 @@ class Case(FrozenModel):
     string: StringSpec
     operation: OperationSpec = OperationSpec()
     mesh: MeshSpec = MeshSpec()
-    lumped: Optional[dict] = None  # validated by drillstring.lumped when model = "lumped"
-    simulation: Optional[dict] = None  # validated by the transient analysis
+    lumped: Optional[dict] = None  # validated by drillstring.lumped.params (model = "lumped")
+    simulation: Optional[dict] = None  # validated by drillstring.transient.spec (model = "fem")
+    torsion: Optional[dict] = None  # validated by drillstring.torsion.spec (model = "torsion")
 
     _base_dir: Path = PrivateAttr(default_factory=Path.cwd)
     _cache: dict = PrivateAttr(default_factory=dict)

@@ -7,7 +7,10 @@ import numpy as np
 import typer
 
 from ..case import load_case
+from ..lumped.from_case import lumped_from_case
 from ..mesh import build_mesh
+from ..torsion.spec import torsion_spec
+from ..transient.spec import simulation_spec
 from ._common import console, print_table
 
 
@@ -28,7 +31,14 @@ def check(case_file: Path = typer.Argument(..., help="Case file (TOML).")) -> No
     s = mesh.summary()
     console.print(f"mesh: {s['nodes']} nodes, {s['elements']} elements ({s['bha_elements']} in the BHA), "
                   f"{s['dof']} DOF, element length {s['min_element_m']:.2f}–{s['max_element_m']:.2f} m")
-    console.print("[green]case is valid[/]")
+    # the model's own table is validated too, so `check` catches what `run` would refuse
+    if case.model == "lumped":
+        lumped_from_case(case)
+    elif case.model == "torsion":
+        torsion_spec(case)
+    elif case.simulation is not None:
+        simulation_spec(case)
+    console.print(f"[green]case is valid[/] (model {case.model})")
 
 
 def register(app: typer.Typer) -> None:

@@ -22,7 +22,10 @@ def plot(result: Path = typer.Argument(..., help="Results file (netCDF) of `dril
     except (OSError, ValueError) as exc:
         raise CaseError("RESULT", str(result), f"not a readable netCDF results file ({exc})") from None
     with ds:
-        if "case_json" in ds.attrs and "monitor_node" in ds:
+        if ds.attrs.get("model") == "torsion":
+            from ..torsion.figures import plot_torsion
+            paths = plot_torsion(ds.load(), out)
+        elif "case_json" in ds.attrs and "monitor_node" in ds:
             from ..transient.figures import plot_transient
             paths = plot_transient(ds, out)
         else:

@@ -9,8 +9,10 @@ from drillstring.torsion.friction import SoftStringFriction, friction_torque, st
 from drillstring.torsion.model import TorsionModel, TorsionString, segment_nodes, string_from_arrays
 from drillstring.torsion.simulate import TorsionResult, simulate
 from drillstring.torsion.topdrive import ImposedSpeed, PITopDrive, SpeedRamp
+from drillstring.torsion.spec import TorsionSpec, torsion_spec
+from drillstring.torsion.run_case import run_case
 
 __all__ = ["ImposedSpeed", "PITopDrive", "SoftStringFriction", "SpeedRamp", "TorsionModel",
-           "TorsionResult", "TorsionString", "friction_torque", "model_from_case",
+           "TorsionResult", "TorsionSpec", "TorsionString", "run_case", "torsion_spec", "friction_torque", "model_from_case",
            "model_from_segments", "segment_nodes", "simulate",
            "static_capacity_per_metre", "string_from_arrays"]
