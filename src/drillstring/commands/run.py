@@ -40,8 +40,9 @@ def _run_fem(case, out: Path, resume: bool, duration: float | None) -> Path:
 
 
 def _run_lumped(case, out: Path, duration: float | None) -> Path:
-    from ..lumped import lumped_parameters, run_lumped, save
-    params = lumped_parameters(case.lumped or {})
+    from ..lumped import run_lumped, save
+    from ..lumped.from_case import lumped_from_case
+    params = lumped_from_case(case)  # WOB, rpm, depth, inclination, hole, mud from the case
     t_end = 20.0 if duration is None else duration
     with console.status(f"lumped model: {t_end:g} s simulated"):
         ds = run_lumped(params, t_end=t_end)
