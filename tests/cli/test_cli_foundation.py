@@ -57,9 +57,15 @@ def test_run_and_plot_dispatch_to_the_lumped_model(tmp_path):
     r = _run("run", case, "--out", out, "--duration", "1")
     assert r.returncode == 0, r.stderr[-2000:]
     import xarray as xr
+
+    from drillstring.case import load_case
+    c = load_case(case)
     with xr.open_dataset(out, engine="h5netcdf") as ds:
-        # the case's WOB reached the model (lumped_from_case), not the table's default alone
-        assert "time" in ds.dims and ds.sizes["time"] > 100
+        assert ds.attrs["model"] == "lumped" and ds.sizes["time"] > 100
+        # the case's WOB, rpm and bit depth reached the model (lumped_from_case)
+        assert float(ds.attrs["wob"]) == c.operation.wob
+        assert float(ds.attrs["top_drive_speed"]) == c.operation.rpm
+        assert float(ds.attrs["bit_depth"]) == c.bit_depth
     r = _run("plot", out, "--out", tmp_path)
     assert r.returncode == 0, r.stderr[-2000:]
     assert (tmp_path / "lumped_bha.png").exists()
