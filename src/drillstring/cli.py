@@ -42,23 +42,16 @@ def _root(verbose: bool = typer.Option(False, "--verbose", "-v", help="Log progr
 
 
 def main() -> None:
-    """Entry point of the ``drillstring`` console script."""
+    """Entry point of the ``drillstring`` console script.
+
+    Usage errors are handled by typer (standalone mode, exit 2); the package's own typed errors
+    arrive here and become one line on stderr with exit code 2.
+    """
     try:
-        app(standalone_mode=False)
+        app()
     except DrillstringError as exc:
         err_console.print(f"[bold red]error:[/] {exc}", highlight=False, soft_wrap=True)
         sys.exit(2)
-    except typer.Exit as exc:
-        sys.exit(exc.exit_code)
-    except (typer.Abort, KeyboardInterrupt):
-        err_console.print("aborted")
-        sys.exit(130)
-    except Exception as exc:  # click usage errors arrive here in non-standalone mode
-        import click
-        if isinstance(exc, click.ClickException):
-            exc.show()
-            sys.exit(exc.exit_code)
-        raise
 
 
 if __name__ == "__main__":

@@ -56,122 +56,136 @@ def contact_kernel(x, xd, clearance, radius, k, cd, mu, v_reg, delta_s):
     Jv = np.zeros((n, 4, 4))
     Fn_out = np.zeros(n)
     for i in range(n):
-        p1 = x[i, 1]
-        p2 = x[i, 2]
-        rho = np.sqrt(p1 * p1 + p2 * p2)
-        delta = rho - clearance[i]
-        if delta <= 0.0:
-            continue
-        n1 = p1 / rho
-        n2 = p2 / rho
-        V1 = xd[i, 1]
-        V2 = xd[i, 2]
-        # P = (I − n nᵀ)/ρ = ∂n/∂x
-        P11 = (1.0 - n1 * n1) / rho
-        P12 = -n1 * n2 / rho
-        P22 = (1.0 - n2 * n2) / rho
-        ds = delta_s[i]
-        if delta >= ds:
-            Fe = k[i] * (delta - 0.5 * ds)
-            dFe = k[i]
-            s = 1.0
-            dsd = 0.0
-        else:
-            Fe = k[i] * delta * delta / (2.0 * ds)
-            dFe = k[i] * delta / ds
-            s = delta / ds
-            dsd = 1.0 / ds
-        ddot = n1 * V1 + n2 * V2
-        Fn = Fe + cd[i] * s * ddot
-        if Fn <= 0.0:
-            continue
-        Fn_out[i] = Fn
-        # ∂Fn/∂x (lateral) and ∂Fn/∂V
-        PV1 = P11 * V1 + P12 * V2
-        PV2 = P12 * V1 + P22 * V2
-        a = dFe + cd[i] * dsd * ddot
-        dFx1 = a * n1 + cd[i] * s * PV1
-        dFx2 = a * n2 + cd[i] * s * PV2
-        dFv1 = cd[i] * s * n1
-        dFv2 = cd[i] * s * n2
-        # normal force −Fn n
-        f[i, 1] += -Fn * n1
-        f[i, 2] += -Fn * n2
-        Jq[i, 1, 1] += -n1 * dFx1 - Fn * P11
-        Jq[i, 1, 2] += -n1 * dFx2 - Fn * P12
-        Jq[i, 2, 1] += -n2 * dFx1 - Fn * P12
-        Jq[i, 2, 2] += -n2 * dFx2 - Fn * P22
-        Jv[i, 1, 1] += -n1 * dFv1
-        Jv[i, 1, 2] += -n1 * dFv2
-        Jv[i, 2, 1] += -n2 * dFv1
-        Jv[i, 2, 2] += -n2 * dFv2
-        if mu[i] <= 0.0:
-            continue
-        # circumferential direction e = t × n = (−n2, n1); ∂e/∂x = Rot P, Rot = [[0,−1],[1,0]]
-        e1 = -n2
-        e2 = n1
-        de11 = -P12
-        de12 = -P22
-        de21 = P11
-        de22 = P12
-        R = radius[i]
-        Va = xd[i, 0]
-        Vp = e1 * V1 + e2 * V2 + R * xd[i, 3]
-        # ∂Vφ/∂x = (∂e/∂x)ᵀ V
-        dVpx1 = de11 * V1 + de21 * V2
-        dVpx2 = de12 * V1 + de22 * V2
-        S2 = Va * Va + Vp * Vp + v_reg[i] * v_reg[i]
-        S = np.sqrt(S2)
-        S3 = S2 * S
-        ga = Va / S
-        gp = Vp / S
-        dga_dVa = (Vp * Vp + v_reg[i] * v_reg[i]) / S3
-        dga_dVp = -Va * Vp / S3
-        dgp_dVp = (Va * Va + v_reg[i] * v_reg[i]) / S3
-        dgp_dVa = dga_dVp
-        m = mu[i]
-        fa = -m * Fn * ga
-        fp = -m * Fn * gp
-        f[i, 0] += fa
-        f[i, 1] += fp * e1
-        f[i, 2] += fp * e2
-        f[i, 3] += R * fp
-        # derivatives of fa, fp w.r.t. lateral position (x1, x2)
-        dfa_x1 = -m * (ga * dFx1 + Fn * dga_dVp * dVpx1)
-        dfa_x2 = -m * (ga * dFx2 + Fn * dga_dVp * dVpx2)
-        dfp_x1 = -m * (gp * dFx1 + Fn * dgp_dVp * dVpx1)
-        dfp_x2 = -m * (gp * dFx2 + Fn * dgp_dVp * dVpx2)
-        # w.r.t. velocities (u̇, V1, V2, ω)
-        dfa_v0 = -m * Fn * dga_dVa
-        dfa_v1 = -m * (ga * dFv1 + Fn * dga_dVp * e1)
-        dfa_v2 = -m * (ga * dFv2 + Fn * dga_dVp * e2)
-        dfa_v3 = -m * Fn * dga_dVp * R
-        dfp_v0 = -m * Fn * dgp_dVa
-        dfp_v1 = -m * (gp * dFv1 + Fn * dgp_dVp * e1)
-        dfp_v2 = -m * (gp * dFv2 + Fn * dgp_dVp * e2)
-        dfp_v3 = -m * Fn * dgp_dVp * R
-        Jq[i, 0, 1] += dfa_x1
-        Jq[i, 0, 2] += dfa_x2
-        Jq[i, 1, 1] += e1 * dfp_x1 + fp * de11
-        Jq[i, 1, 2] += e1 * dfp_x2 + fp * de12
-        Jq[i, 2, 1] += e2 * dfp_x1 + fp * de21
-        Jq[i, 2, 2] += e2 * dfp_x2 + fp * de22
-        Jq[i, 3, 1] += R * dfp_x1
-        Jq[i, 3, 2] += R * dfp_x2
-        Jv[i, 0, 0] += dfa_v0
-        Jv[i, 0, 1] += dfa_v1
-        Jv[i, 0, 2] += dfa_v2
-        Jv[i, 0, 3] += dfa_v3
-        Jv[i, 1, 0] += e1 * dfp_v0
-        Jv[i, 1, 1] += e1 * dfp_v1
-        Jv[i, 1, 2] += e1 * dfp_v2
-        Jv[i, 1, 3] += e1 * dfp_v3
-        Jv[i, 2, 0] += e2 * dfp_v0
-        Jv[i, 2, 1] += e2 * dfp_v1
-        Jv[i, 2, 2] += e2 * dfp_v2
-        Jv[i, 2, 3] += e2 * dfp_v3
-        Jv[i, 3, 0] += R * dfp_v0
-        Jv[i, 3, 1] += R * dfp_v1
-        Jv[i, 3, 2] += R * dfp_v2
-        Jv[i, 3, 3] += R * dfp_v3
+        Fn_out[i] = contact_node(x[i, 0], x[i, 1], x[i, 2], x[i, 3], xd[i, 0], xd[i, 1], xd[i, 2], xd[i, 3],
+                                 clearance[i], radius[i], k[i], cd[i], mu[i], v_reg[i], delta_s[i],
+                                 f[i], Jq[i], Jv[i])
     return f, Jq, Jv, Fn_out
+
+
+@njit(cache=True)
+def contact_node(x0, x1, x2, x3, xd0, xd1, xd2, xd3, clearance, radius, k, cd, mu, v_reg, delta_s, f, Jq, Jv):
+    """One node of :func:`contact_kernel`: F_n (0 when not in contact, f, Jq, Jv then untouched).
+
+    In contact, f (4,), Jq and Jv (4,4) are overwritten with the force and its Jacobians.
+    """
+    p1 = x1
+    p2 = x2
+    rho = np.sqrt(p1 * p1 + p2 * p2)
+    delta = rho - clearance
+    if delta <= 0.0:
+        return 0.0
+    n1 = p1 / rho
+    n2 = p2 / rho
+    V1 = xd1
+    V2 = xd2
+    # P = (I − n nᵀ)/ρ = ∂n/∂x
+    P11 = (1.0 - n1 * n1) / rho
+    P12 = -n1 * n2 / rho
+    P22 = (1.0 - n2 * n2) / rho
+    ds = delta_s
+    if delta >= ds:
+        Fe = k * (delta - 0.5 * ds)
+        dFe = k
+        s = 1.0
+        dsd = 0.0
+    else:
+        Fe = k * delta * delta / (2.0 * ds)
+        dFe = k * delta / ds
+        s = delta / ds
+        dsd = 1.0 / ds
+    ddot = n1 * V1 + n2 * V2
+    Fn = Fe + cd * s * ddot
+    if Fn <= 0.0:
+        return 0.0
+    f[:] = 0.0
+    Jq[:, :] = 0.0
+    Jv[:, :] = 0.0
+    # ∂Fn/∂x (lateral) and ∂Fn/∂V
+    PV1 = P11 * V1 + P12 * V2
+    PV2 = P12 * V1 + P22 * V2
+    a = dFe + cd * dsd * ddot
+    dFx1 = a * n1 + cd * s * PV1
+    dFx2 = a * n2 + cd * s * PV2
+    dFv1 = cd * s * n1
+    dFv2 = cd * s * n2
+    # normal force −Fn n
+    f[1] += -Fn * n1
+    f[2] += -Fn * n2
+    Jq[1, 1] += -n1 * dFx1 - Fn * P11
+    Jq[1, 2] += -n1 * dFx2 - Fn * P12
+    Jq[2, 1] += -n2 * dFx1 - Fn * P12
+    Jq[2, 2] += -n2 * dFx2 - Fn * P22
+    Jv[1, 1] += -n1 * dFv1
+    Jv[1, 2] += -n1 * dFv2
+    Jv[2, 1] += -n2 * dFv1
+    Jv[2, 2] += -n2 * dFv2
+    if mu <= 0.0:
+        return Fn
+    # circumferential direction e = t × n = (−n2, n1); ∂e/∂x = Rot P, Rot = [[0,−1],[1,0]]
+    e1 = -n2
+    e2 = n1
+    de11 = -P12
+    de12 = -P22
+    de21 = P11
+    de22 = P12
+    R = radius
+    Va = xd0
+    Vp = e1 * V1 + e2 * V2 + R * xd3
+    # ∂Vφ/∂x = (∂e/∂x)ᵀ V
+    dVpx1 = de11 * V1 + de21 * V2
+    dVpx2 = de12 * V1 + de22 * V2
+    S2 = Va * Va + Vp * Vp + v_reg * v_reg
+    S = np.sqrt(S2)
+    S3 = S2 * S
+    ga = Va / S
+    gp = Vp / S
+    dga_dVa = (Vp * Vp + v_reg * v_reg) / S3
+    dga_dVp = -Va * Vp / S3
+    dgp_dVp = (Va * Va + v_reg * v_reg) / S3
+    dgp_dVa = dga_dVp
+    m = mu
+    fa = -m * Fn * ga
+    fp = -m * Fn * gp
+    f[0] += fa
+    f[1] += fp * e1
+    f[2] += fp * e2
+    f[3] += R * fp
+    # derivatives of fa, fp w.r.t. lateral position (x1, x2)
+    dfa_x1 = -m * (ga * dFx1 + Fn * dga_dVp * dVpx1)
+    dfa_x2 = -m * (ga * dFx2 + Fn * dga_dVp * dVpx2)
+    dfp_x1 = -m * (gp * dFx1 + Fn * dgp_dVp * dVpx1)
+    dfp_x2 = -m * (gp * dFx2 + Fn * dgp_dVp * dVpx2)
+    # w.r.t. velocities (u̇, V1, V2, ω)
+    dfa_v0 = -m * Fn * dga_dVa
+    dfa_v1 = -m * (ga * dFv1 + Fn * dga_dVp * e1)
+    dfa_v2 = -m * (ga * dFv2 + Fn * dga_dVp * e2)
+    dfa_v3 = -m * Fn * dga_dVp * R
+    dfp_v0 = -m * Fn * dgp_dVa
+    dfp_v1 = -m * (gp * dFv1 + Fn * dgp_dVp * e1)
+    dfp_v2 = -m * (gp * dFv2 + Fn * dgp_dVp * e2)
+    dfp_v3 = -m * Fn * dgp_dVp * R
+    Jq[0, 1] += dfa_x1
+    Jq[0, 2] += dfa_x2
+    Jq[1, 1] += e1 * dfp_x1 + fp * de11
+    Jq[1, 2] += e1 * dfp_x2 + fp * de12
+    Jq[2, 1] += e2 * dfp_x1 + fp * de21
+    Jq[2, 2] += e2 * dfp_x2 + fp * de22
+    Jq[3, 1] += R * dfp_x1
+    Jq[3, 2] += R * dfp_x2
+    Jv[0, 0] += dfa_v0
+    Jv[0, 1] += dfa_v1
+    Jv[0, 2] += dfa_v2
+    Jv[0, 3] += dfa_v3
+    Jv[1, 0] += e1 * dfp_v0
+    Jv[1, 1] += e1 * dfp_v1
+    Jv[1, 2] += e1 * dfp_v2
+    Jv[1, 3] += e1 * dfp_v3
+    Jv[2, 0] += e2 * dfp_v0
+    Jv[2, 1] += e2 * dfp_v1
+    Jv[2, 2] += e2 * dfp_v2
+    Jv[2, 3] += e2 * dfp_v3
+    Jv[3, 0] += R * dfp_v0
+    Jv[3, 1] += R * dfp_v1
+    Jv[3, 2] += R * dfp_v2
+    Jv[3, 3] += R * dfp_v3
+    return Fn

@@ -1,55 +1,315 @@
-"""Compiled scatter kernels of the tangent assembly (fused: no (ne,12,12) temporaries).
+"""Compiled kernels of the FE model's hot path: one pass over elements, one over nodes.
+
+The residual is evaluated in the elements' chord frames: d = T q + s·(d_geom − d_free), with T
+stored as its four 3×3 blocks ``Tb`` (ne,4,3,3), and the chord-frame matrices K₀, K_G, M, C₀ and
+G kept only on their nonzero pattern, row by row: ``rp`` (13,) row pointers into ``col`` (k,),
+values ``ev`` (ne,4,k) for K₀, K_G, M, C₀ = αM + βK₀, and ``grp``, ``gcol``, ``gv`` (ne,k) for G.
+That is a quarter of the work and memory of the dense node-frame blocks Tᵀ K T, and it fuses
+internal, Rayleigh, gyroscopic and inertia forces into one sweep with no temporaries.
 
 ``slots`` map every entry of an element (12×12) or node (6×6) block, in C order, to its place in
 the reduced CSR data array (the trash slot nnz for entries on fixed DOFs), see
 :class:`~drillstring.fem.assembly.Assembler`.
+
+Node terms (wall contact and friction, unbalance, fluid drag, springs, point masses) come from
+the per-node laws of :mod:`.contact` and :mod:`.loads`; ``cpar`` (nc,7) holds the contact
+parameters (clearance, radius, stiffness, damping, friction, v_reg, delta_s) of the nodes
+``cidx``. Zero-length arrays switch a term off (``me``, ``dcoef``, ``af``).
 """
 from __future__ import annotations
 
+import numpy as np
 from numba import njit
 
+from .contact import contact_node
+from .loads import drag_node, unbalance_node
+
+_DRAG_V_REG = 1e-4   # m/s, regularization of |V| in the fluid drag
+
 
 @njit(cache=True)
-def scatter_scaled_outer(data, slots, B, s, g, a):
-    """data[slot] += s_e B_e + g_e ⊗ a_e over elements (B (ne,12,12), s (ne,), g, a (ne,12))."""
-    ne = B.shape[0]
+def _gather(x, out):
+    """out[c, e] = x[6 e + c]: element DOFs (12, ne) of a full vector, elements last."""
+    ne = out.shape[1]
     for e in range(ne):
-        base = e * 144
-        for i in range(12):
-            gi = g[e, i]
-            for j in range(12):
-                data[slots[base + i * 12 + j]] += s[e] * B[e, i, j] + gi * a[e, j]
+        for c in range(12):
+            out[c, e] = x[6 * e + c]
 
 
 @njit(cache=True)
-def scatter_scaled(data, slots, B, s):
-    """data[slot] += s_e B_e over elements."""
-    ne = B.shape[0]
+def _scatter_add(fe, out):
+    """out[6 e + c] += fe[c, e]."""
+    ne = fe.shape[1]
     for e in range(ne):
-        base = e * 144
-        for i in range(12):
-            for j in range(12):
-                data[slots[base + i * 12 + j]] += s[e] * B[e, i, j]
+        for c in range(12):
+            out[6 * e + c] += fe[c, e]
 
 
 @njit(cache=True)
-def scatter_gyro(data, slots, G, spin, gv):
-    """data[slot] += Ω_e G_e + (G_e v_e) ⊗ ∂Ω_e/∂v_e, with Ω_e = (θ̇x_a + θ̇x_b)/2."""
-    ne = G.shape[0]
+def _rotate(Tb, x, out, transpose):
+    """out = T x (or Tᵀ x) per element, x and out (12, ne), Tb (36, ne) = T's 3×3 blocks (b, i, j)."""
+    ne = x.shape[1]
+    for b in range(4):
+        for i in range(3):
+            r = out[3 * b + i]
+            if transpose:
+                t0, t1, t2 = Tb[9 * b + i], Tb[9 * b + 3 + i], Tb[9 * b + 6 + i]
+            else:
+                t0, t1, t2 = Tb[9 * b + 3 * i], Tb[9 * b + 3 * i + 1], Tb[9 * b + 3 * i + 2]
+            x0, x1, x2 = x[3 * b], x[3 * b + 1], x[3 * b + 2]
+            for e in range(ne):
+                r[e] = t0[e] * x0[e] + t1[e] * x1[e] + t2[e] * x2[e]
+
+
+@njit(cache=True)
+def _rows(rp, col, vals, x, out, add):
+    """out[i] (+)= Σ_k vals[k] x[col[k]] over the pattern's row i (all (·, ne), elements last)."""
+    ne = x.shape[1]
+    for i in range(12):
+        r = out[i]
+        if not add:
+            r[:] = 0.0
+        for k in range(rp[i], rp[i + 1]):
+            vk = vals[k]
+            xk = x[col[k]]
+            for e in range(ne):
+                r[e] += vk[e] * xk[e]
+
+
+@njit(cache=True)
+def element_pass(qf, vf, af, dyn, scale, geo, Pfix, Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, f, fm, P):
+    """Element forces into full vectors, vectorized over elements (arrays (·, ne)).
+
+    f += Σ Tᵀ[(K₀ + P K_G) d + dyn·(C₀ ḋ + Ω G ḋ)], fm += Σ Tᵀ M T a (if af is given),
+    d = T q + scale·dmis, ḋ = T v, Ω the element's mean spin. P (ne,) receives the axial force:
+    geo 1 from the state (EA/L of the chord stretch of T q), 2 from Pfix, 0 none (K_G left out).
+    """
+    ne = Tb.shape[1]
+    xe = np.empty((12, ne))
+    d = np.empty((12, ne))
+    w = np.empty((12, ne))
+    fc = np.empty((12, ne))
+    _gather(qf, xe)
+    _rotate(Tb, xe, d, False)
     for e in range(ne):
-        base = e * 144
+        P[e] = EAL[e] * (d[6, e] - d[0, e]) if geo == 1 else (Pfix[e] if geo == 2 else 0.0)
+    for i in range(12):
+        di = d[i]
+        mi = dmis[i]
+        for e in range(ne):
+            di[e] += scale * mi[e]
+    _rows(rp, col, ev[0], d, fc, False)
+    if geo != 0:
+        _rows(rp, col, ev[1], d, w, False)
         for i in range(12):
-            for j in range(12):
-                data[slots[base + i * 12 + j]] += spin[e] * G[e, i, j]
-            data[slots[base + i * 12 + 3]] += 0.5 * gv[e, i]
-            data[slots[base + i * 12 + 9]] += 0.5 * gv[e, i]
+            fi = fc[i]
+            wi = w[i]
+            for e in range(ne):
+                fi[e] += P[e] * wi[e]
+    if dyn:
+        _gather(vf, xe)
+        _rotate(Tb, xe, d, False)            # d now holds ḋ
+        _rows(rp, col, ev[3], d, fc, True)
+        _rows(grp, gcol, gv, d, w, False)
+        spin = 0.5 * (xe[3] + xe[9])
+        for i in range(12):
+            fi = fc[i]
+            wi = w[i]
+            for e in range(ne):
+                fi[e] += spin[e] * wi[e]
+    _rotate(Tb, fc, w, True)
+    _scatter_add(w, f)
+    if af.shape[0] > 0:
+        _gather(af, xe)
+        _rotate(Tb, xe, d, False)
+        _rows(rp, col, ev[2], d, fc, False)
+        _rotate(Tb, fc, w, True)
+        _scatter_add(w, fm)
 
 
 @njit(cache=True)
-def scatter_node_sub(data, slots, nodes, B, k0, k1, sign):
-    """data[slot] += sign·B over the DOF sub-block [k0, k1) of the listed nodes (B (n, k, k))."""
-    for m in range(nodes.shape[0]):
-        base = nodes[m] * 36
-        for i in range(k1 - k0):
-            for j in range(k1 - k0):
-                data[slots[base + (k0 + i) * 6 + (k0 + j)]] += sign * B[m, i, j]
+def node_pass(qf, vf, af, dyn, f, fm, cidx, cpar, me, ub, dcoef, sdof, sk, bnode, bM, bG, ray_a, ray_b):
+    """Node forces into full vectors: f += springs − contact, and with dyn the Rayleigh and
+    gyroscopic forces of point masses, − unbalance, − drag; fm += point-mass inertia."""
+    fq = np.empty(4)
+    jq = np.empty((4, 4))
+    jv = np.empty((4, 4))
+    for m in range(cidx.shape[0]):
+        o = 6 * cidx[m]
+        Fn = contact_node(qf[o], qf[o + 1], qf[o + 2], qf[o + 3], vf[o], vf[o + 1], vf[o + 2], vf[o + 3],
+                          cpar[m, 0], cpar[m, 1], cpar[m, 2], cpar[m, 3], cpar[m, 4], cpar[m, 5], cpar[m, 6],
+                          fq, jq, jv)
+        if Fn > 0.0:
+            for k in range(4):
+                f[o + k] -= fq[k]
+    for m in range(sdof.shape[0]):
+        i = sdof[m]
+        f[i] += sk[m] * qf[i]
+        if dyn:
+            f[i] += ray_b * sk[m] * vf[i]
+    if not dyn:
+        return
+    for n in range(me.shape[0]):
+        if me[n] != 0.0:
+            o = 6 * n
+            fv, fw, _, _, _, _ = unbalance_node(qf[o + 3], vf[o + 3], me[n], ub[n])
+            f[o + 1] -= fv
+            f[o + 2] -= fw
+    for n in range(dcoef.shape[0]):
+        if dcoef[n] != 0.0:
+            o = 6 * n
+            fv, fw, _, _, _ = drag_node(vf[o + 1], vf[o + 2], dcoef[n], _DRAG_V_REG)
+            f[o + 1] -= fv
+            f[o + 2] -= fw
+    inertia = af.shape[0] > 0
+    for m in range(bnode.shape[0]):
+        o = 6 * bnode[m]
+        w = vf[o + 3]
+        for i in range(6):
+            s = 0.0
+            for j in range(6):
+                s += (ray_a * bM[m, i, j] + w * bG[m, i, j]) * vf[o + j]
+            f[o + i] += s
+            if inertia:
+                s = 0.0
+                for j in range(6):
+                    s += bM[m, i, j] * af[o + j]
+                fm[o + i] += s
+
+
+@njit(cache=True)
+def residual_kernel(q, v, a, free, pdof, pq, pv, pa, Mfp, grav, loads, Pfix, geo, ray_a, ray_b,
+                    Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, cidx, cpar, me, ub, dcoef, sdof, sk, bnode, bM, bG):
+    """Reduced residual r (n,) and, if a is given, M a (n,), from the free DOFs q, v, a.
+
+    Expands to full vectors (prescribed DOFs ``pdof`` at pq, pv), runs both passes, takes off
+    gravity and loads, adds the mass coupling M_fp a_p (``Mfp`` (np,n) dense columns).
+    Returns r, M a (empty without a), the full q and v, and the element axial forces P.
+    """
+    nf = grav.shape[0]
+    n = free.shape[0]
+    qf = np.zeros(nf)
+    vf = np.zeros(nf)
+    for k in range(n):
+        qf[free[k]] = q[k]
+        vf[free[k]] = v[k]
+    for p in range(pdof.shape[0]):
+        qf[pdof[p]] = pq[p]
+        vf[pdof[p]] = pv[p]
+    inertia = a.shape[0] > 0
+    if inertia:
+        af = np.zeros(nf)
+        for k in range(n):
+            af[free[k]] = a[k]
+        fm = np.zeros(nf)
+    else:
+        af = np.zeros(0)
+        fm = np.zeros(0)
+    f = np.zeros(nf)
+    P = np.empty(Tb.shape[1])
+    element_pass(qf, vf, af, True, 1.0, geo, Pfix, Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, f, fm, P)
+    node_pass(qf, vf, af, True, f, fm, cidx, cpar, me, ub, dcoef, sdof, sk, bnode, bM, bG, ray_a, ray_b)
+    r = np.empty(n)
+    for k in range(n):
+        i = free[k]
+        r[k] = f[i] - grav[i] - loads[i]
+    for p in range(pdof.shape[0]):
+        for k in range(n):
+            r[k] += Mfp[p, k] * pa[p]
+    ma = np.empty(n if inertia else 0)
+    if inertia:
+        for k in range(n):
+            ma[k] = fm[free[k]]
+    return r, ma, qf, vf, P
+
+
+@njit(cache=True)
+def tangent_kernel(qf, vf, dyn, scale, geo, Pfix, Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, KGn, Gn, axial_row,
+                   es, ns, kd, cd, cidx, cpar, me, ub, dcoef, bnode, bG):
+    """Add the state-dependent parts of K = ∂r/∂q and (with dyn) C = ∂r/∂v to CSR data kd, cd.
+
+    Elements: P K_G and, for geo 1, (K_G d) ⊗ ∂P/∂q; Ω G and (G v) ⊗ ∂Ω/∂v. Nodes: − the
+    contact and friction Jacobians (Jv only with dyn), − unbalance, − drag, point-mass gyroscopics.
+    P: geo as in :func:`element_pass`. Returns P (ne,).
+    """
+    ne = Tb.shape[1]
+    xe = np.empty((12, ne))
+    d = np.empty((12, ne))
+    gc = np.empty((12, ne))
+    g = np.empty((12, ne))
+    P = np.empty(ne)
+    _gather(qf, xe)
+    _rotate(Tb, xe, d, False)
+    for e in range(ne):
+        P[e] = EAL[e] * (d[6, e] - d[0, e]) if geo == 1 else (Pfix[e] if geo == 2 else 0.0)
+    if geo != 0:
+        for i in range(12):
+            for e in range(ne):
+                d[i, e] += scale * dmis[i, e]
+        _rows(rp, col, ev[1], d, gc, False)
+        _rotate(Tb, gc, g, True)           # g = K_G d in node frames
+        for e in range(ne):
+            base = e * 144
+            for i in range(12):
+                for j in range(12):
+                    val = P[e] * KGn[e, i, j]
+                    if geo == 1:
+                        val += g[i, e] * axial_row[e, j]
+                    kd[es[base + i * 12 + j]] += val
+    if dyn:
+        _gather(vf, xe)
+        _rotate(Tb, xe, d, False)
+        _rows(grp, gcol, gv, d, gc, False)
+        _rotate(Tb, gc, g, True)           # g = G v in node frames
+        for e in range(ne):
+            base = e * 144
+            spin = 0.5 * (xe[3, e] + xe[9, e])
+            for i in range(12):
+                for j in range(12):
+                    cd[es[base + i * 12 + j]] += spin * Gn[e, i, j]
+                cd[es[base + i * 12 + 3]] += 0.5 * g[i, e]
+                cd[es[base + i * 12 + 9]] += 0.5 * g[i, e]
+    fq = np.empty(4)
+    jq = np.empty((4, 4))
+    jv = np.empty((4, 4))
+    for m in range(cidx.shape[0]):
+        nd = cidx[m]
+        o = 6 * nd
+        Fn = contact_node(qf[o], qf[o + 1], qf[o + 2], qf[o + 3], vf[o], vf[o + 1], vf[o + 2], vf[o + 3],
+                          cpar[m, 0], cpar[m, 1], cpar[m, 2], cpar[m, 3], cpar[m, 4], cpar[m, 5], cpar[m, 6],
+                          fq, jq, jv)
+        if Fn > 0.0:
+            for i in range(4):
+                for j in range(4):
+                    kd[ns[nd * 36 + i * 6 + j]] -= jq[i, j]
+                    if dyn:
+                        cd[ns[nd * 36 + i * 6 + j]] -= jv[i, j]
+    if not dyn:
+        return P
+    for n in range(me.shape[0]):
+        if me[n] != 0.0:
+            o = 6 * n
+            _, _, tv, tw, wv, ww = unbalance_node(qf[o + 3], vf[o + 3], me[n], ub[n])
+            kd[ns[n * 36 + 1 * 6 + 3]] -= tv
+            kd[ns[n * 36 + 2 * 6 + 3]] -= tw
+            cd[ns[n * 36 + 1 * 6 + 3]] -= wv
+            cd[ns[n * 36 + 2 * 6 + 3]] -= ww
+    for n in range(dcoef.shape[0]):
+        if dcoef[n] != 0.0:
+            o = 6 * n
+            _, _, j11, j12, j22 = drag_node(vf[o + 1], vf[o + 2], dcoef[n], _DRAG_V_REG)
+            cd[ns[n * 36 + 1 * 6 + 1]] -= j11
+            cd[ns[n * 36 + 1 * 6 + 2]] -= j12
+            cd[ns[n * 36 + 2 * 6 + 1]] -= j12
+            cd[ns[n * 36 + 2 * 6 + 2]] -= j22
+    for m in range(bnode.shape[0]):
+        nd = bnode[m]
+        o = 6 * nd
+        w = vf[o + 3]
+        for i in range(6):
+            s = 0.0
+            for j in range(6):
+                cd[ns[nd * 36 + i * 6 + j]] += w * bG[m, i, j]
+                s += bG[m, i, j] * vf[o + j]
+            cd[ns[nd * 36 + i * 6 + 3]] += s
+    return P

@@ -49,47 +49,26 @@ def added_mass_per_length(od, fluid_density, Ca):
 
 
 @njit(cache=True)
-def unbalance_kernel(theta, omega, me, beta):
-    """Centrifugal unbalance forces at nodes.
+def unbalance_node(theta, omega, me, beta):
+    """Centrifugal unbalance force at one node.
 
-    theta, omega: (n,) spin angle θx (rad) and speed θ̇x (rad/s); me: (n,) m·e (kg·m);
-    beta: (n,) phase (rad). Returns f (n,2) on (v, w), df/dθx (n,2), df/dθ̇x (n,2).
+    theta, omega: spin angle θx (rad) and speed θ̇x (rad/s); me: m·e (kg·m); beta: phase (rad).
+    Returns (f_v, f_w, ∂f_v/∂θx, ∂f_w/∂θx, ∂f_v/∂θ̇x, ∂f_w/∂θ̇x).
     """
-    n = theta.shape[0]
-    f = np.zeros((n, 2))
-    dth = np.zeros((n, 2))
-    dom = np.zeros((n, 2))
-    for i in range(n):
-        c = np.cos(theta[i] + beta[i])
-        s = np.sin(theta[i] + beta[i])
-        w2 = omega[i] * omega[i]
-        f[i, 0] = me[i] * w2 * c
-        f[i, 1] = me[i] * w2 * s
-        dth[i, 0] = -me[i] * w2 * s
-        dth[i, 1] = me[i] * w2 * c
-        dom[i, 0] = 2.0 * me[i] * omega[i] * c
-        dom[i, 1] = 2.0 * me[i] * omega[i] * s
-    return f, dth, dom
+    c = np.cos(theta + beta)
+    s = np.sin(theta + beta)
+    w2 = omega * omega
+    return (me * w2 * c, me * w2 * s, -me * w2 * s, me * w2 * c,
+            2.0 * me * omega * c, 2.0 * me * omega * s)
 
 
 @njit(cache=True)
-def drag_kernel(V, coef, v_reg):
-    """Quadratic fluid drag on lateral velocity V (n,2): f = −coef |V| V, coef = ½ρ C_d D L (kg/m).
+def drag_node(a, b, coef, v_reg):
+    """Quadratic fluid drag on the lateral velocity (a, b) of one node: f = −coef |V| V.
 
-    |V| is regularized as √(V² + v_reg²) so the Jacobian stays finite at rest.
-    Returns f (n,2) and df/dV (n,2,2).
+    coef = ½ρ C_d D L (kg/m); |V| is regularized as √(V² + v_reg²) so the Jacobian stays
+    finite at rest. Returns (f_v, f_w, ∂f_v/∂v̇, ∂f_v/∂ẇ = ∂f_w/∂v̇, ∂f_w/∂ẇ).
     """
-    n = V.shape[0]
-    f = np.zeros((n, 2))
-    J = np.zeros((n, 2, 2))
-    for i in range(n):
-        a = V[i, 0]
-        b = V[i, 1]
-        s = np.sqrt(a * a + b * b + v_reg * v_reg)
-        f[i, 0] = -coef[i] * s * a
-        f[i, 1] = -coef[i] * s * b
-        J[i, 0, 0] = -coef[i] * (s + a * a / s)
-        J[i, 0, 1] = -coef[i] * a * b / s
-        J[i, 1, 0] = J[i, 0, 1]
-        J[i, 1, 1] = -coef[i] * (s + b * b / s)
-    return f, J
+    s = np.sqrt(a * a + b * b + v_reg * v_reg)
+    return (-coef * s * a, -coef * s * b, -coef * (s + a * a / s), -coef * a * b / s,
+            -coef * (s + b * b / s))

@@ -44,10 +44,11 @@ from ..errors import CaseError
 from . import elements as el
 from .assembly import NDOF, Assembler
 from .boundary import Supports
+from ..integrators.linalg import BandedMatrix
 from .contact import contact_kernel, damping_ratio
-from .kernels import scatter_gyro, scatter_node_sub, scatter_scaled, scatter_scaled_outer
 from .geometry import chord_frames, geometric_offsets, transformation_matrix, transformations
-from .loads import G_ACC, added_mass_per_length, drag_kernel, gravity_element_loads, unbalance_kernel
+from .kernels import element_pass, residual_kernel, tangent_kernel
+from .loads import G_ACC, added_mass_per_length, gravity_element_loads
 from .section import area, polar_moment, poisson, second_moment, shear_coefficient
 
 log = logging.getLogger(__name__)
@@ -165,6 +166,22 @@ def _rotate(T, Ke):
     return np.einsum("eji,ejk,ekl->eil", T, Ke, T, optimize=True)
 
 
+def _sparse_pattern(*mats):
+    """Row pointers (13,) and columns (k,) where any of the (ne,12,12) matrices is nonzero."""
+    nz = np.zeros((12, 12), bool)
+    for A in mats:
+        nz |= np.any(A != 0.0, axis=0)
+    rows, cols = np.nonzero(nz)    # row-major order
+    rp = np.searchsorted(rows, np.arange(13)).astype(np.int64)
+    return rp, cols.astype(np.int64)
+
+
+def _blocks_of(T):
+    """The four 3×3 diagonal blocks of block-diagonal T (ne,12,12), as (36, ne): (b, i, j) first."""
+    B = np.stack([T[:, 3 * b:3 * b + 3, 3 * b:3 * b + 3] for b in range(4)], axis=1)
+    return np.ascontiguousarray(B.reshape(-1, 36).T)
+
+
 class FEModel:
     """Drill string (or any chain of beam elements) along a hole; see the module docstring."""
 
@@ -215,8 +232,20 @@ class FEModel:
         self._K0e, self._KGe = K0e, KGe
         dmis = self.d_geom - self.d_free
         self.f0 = np.einsum("eji,ej->ei", T, np.einsum("eij,ej->ei", K0e, dmis))
-        self.fG = np.einsum("eji,ej->ei", T, np.einsum("eij,ej->ei", KGe, dmis))
         self.axial_row = (s.E * s.A / self.L)[:, None] * (T[:, 6, :] - T[:, 0, :])
+        # chord-frame data of the compiled kernels (module fem.kernels)
+        self._Tb = _blocks_of(T)
+        self._dmis = np.ascontiguousarray(dmis.T)
+        self._EAL = np.ascontiguousarray(s.E * s.A / self.L)
+        self._rp, self._col = _sparse_pattern(K0e, KGe, Me)
+        r = np.repeat(np.arange(12), np.diff(self._rp))
+        c = self._col
+        alpha, beta = rayleigh
+        self._ev = np.ascontiguousarray(np.stack([K0e[:, r, c].T, KGe[:, r, c].T, Me[:, r, c].T,
+                                                  (alpha * Me[:, r, c] + beta * K0e[:, r, c]).T]))
+        self._grp, self._gcol = _sparse_pattern(Ge)
+        r = np.repeat(np.arange(12), np.diff(self._grp))
+        self._gv = np.ascontiguousarray(Ge[:, r, self._gcol].T)
 
         # node blocks: point masses (mass, rotary, gyroscopic) and grounded springs
         Mnode = np.zeros((nn, 6, 6))
@@ -246,16 +275,31 @@ class FEModel:
         self.gravity_chord = fg
         self.gravity_full = self.asm.elem_vector(np.einsum("eji,ej->ei", T, fg))
 
-        self._M_full = self.asm.full_matrix(self.Mn, Mnode)
-        self._K0_full = self.asm.full_matrix(self.K0n, Knode)
+        M_full = self.asm.full_matrix(self.Mn, Mnode)
         alpha, beta = rayleigh
-        self._C0_full = (alpha * self._M_full + beta * self._K0_full).tocsr()
+        self._rayleigh = (float(alpha), float(beta))
         self._M_data = self.asm.data(self.Mn, Mnode)
         self._K0_data = self.asm.data(self.K0n, Knode)
         self._C0_data = alpha * self._M_data + beta * self._K0_data
         self._M = self.asm.csr(self._M_data)
-        self._M_fp = self._M_full[free][:, ~free].tocsr()
+        self._free_idx = np.nonzero(free)[0].astype(np.int64)
+        self._pdof = np.array([p.dof for p in self.prescribed], dtype=np.int64)
+        # M_fp a_p: the mass coupling of the prescribed DOFs, as dense columns over the free DOFs
+        self._Mfp = np.ascontiguousarray(M_full[free][:, self._pdof].toarray().T)
         self._has_gyro_node = bool(np.any(self.Gnode))
+        # point masses and springs, for the node pass of the kernels
+        bn = np.nonzero(np.any(Mnode != 0.0, axis=(1, 2)) | np.any(self.Gnode != 0.0, axis=(1, 2)))[0]
+        self._bnode = bn.astype(np.int64)
+        self._bM = np.ascontiguousarray(Mnode[bn])
+        self._bG = np.ascontiguousarray(self.Gnode[bn])
+        self._sdof = np.array(list(supports.springs.keys()), dtype=np.int64)
+        self._sk = np.array(list(supports.springs.values()), dtype=float)
+        # banded storage of the reduced matrices (MD ordering): slot → place in LAPACK band form
+        rows = np.repeat(np.arange(self.n), np.diff(self.asm.indptr))
+        cols = self.asm.indices.astype(np.int64)
+        self._band = int(np.max(np.abs(rows - cols))) if rows.size else 0
+        self._band_ld = 3 * self._band + 1
+        self._band_pos = cols * self._band_ld + (2 * self._band + rows - cols)
 
         # lumped lateral mass per node (for contact damping) and unbalance m·e per node
         m_node = np.zeros(nn)
@@ -263,7 +307,6 @@ class FEModel:
         np.add.at(m_node, np.arange(1, nn), s.m_lateral * self.L / 2)
         m_node += Mnode[:, 1, 1]
         self.node_mass = m_node
-        self._all_nodes = np.arange(nn)
         me = np.zeros(nn)
         np.add.at(me, np.arange(nn - 1), s.m_axial * self.L / 2 * s.eccentricity)
         np.add.at(me, np.arange(1, nn), s.m_axial * self.L / 2 * s.eccentricity)
@@ -292,6 +335,12 @@ class FEModel:
             nc = self._cidx.size
             ds = np.ascontiguousarray(np.broadcast_to(np.asarray(c.delta_s, float), (nn,))[self._cidx])
             self._c_args += [cd, mu, np.full(nc, c.v_reg), ds]
+            self._cpar = np.ascontiguousarray(np.stack(self._c_args, axis=1))
+        else:
+            self._cidx = np.zeros(0, np.int64)
+            self._cpar = np.zeros((0, 7))
+        self._Pfix = np.ascontiguousarray(self.axial_force if geometric == "fixed" else np.zeros(nn - 1), dtype=float)
+        self._geo = {"none": 0, "state": 1, "fixed": 2}[geometric]
         log.debug("FE model: %d nodes, %d unknowns, %d nonzeros", nn, self.n, self.asm.nnz)
 
     def set_loads(self, loads: dict[int, float]) -> None:
@@ -331,17 +380,19 @@ class FEModel:
     # ---- pieces ---------------------------------------------------------------------------
     def internal_force(self, q_full, scale=1.0):
         """f_int (full) = Σ Tᵀ(K₀ + P K_G)(Tq + scale·(d_geom − d_free)) and P (ne,) or None."""
-        qe = self.asm.gather(q_full)
-        fe = np.einsum("eij,ej->ei", self.K0n, qe) + scale * self.f0
-        P = self._P(qe)
-        if P is not None:
-            fe += P[:, None] * (np.einsum("eij,ej->ei", self.KGn, qe) + scale * self.fG)
-        for b, (fb, _) in zip(self.bends, self._bend_terms(q_full, P, scale)):
-            fe[b.element] += fb
-        f = self.asm.elem_vector(fe)
+        f = np.zeros(self.n_nodes * NDOF)
+        P = np.empty(self.n_elements)
+        element_pass(q_full, q_full, np.zeros(0), False, float(scale), self._geo, self._Pfix, self._Tb,
+                     self._dmis, self._EAL, self._rp, self._col, self._ev, self._grp, self._gcol, self._gv, f, f, P)
+        P = None if self.geometric == "none" else P
+        self._add_bend_forces(f, q_full, P, scale)
         for dof, k in self.supports.springs.items():
             f[dof] += k * q_full[dof]
-        return f, P, qe
+        return f, P, self.asm.gather(q_full)
+
+    def _add_bend_forces(self, f, q_full, P, scale):
+        for b, (fb, _) in zip(self.bends, self._bend_terms(q_full, P, scale)):
+            f[6 * b.element:6 * b.element + 12] += fb
 
     def _bend_dfree(self, b: Bend, q_full):
         """d_free (12,) of a rotating bend and its derivative with respect to the node's θx."""
@@ -424,110 +475,112 @@ class FEModel:
         out[self._cidx] = Fn
         return out
 
-    def _gyro(self, v_full, ve):
-        """Gyroscopic force Ω_e G_e v_e (+ disks Ω_n G_n v_n), full vector."""
-        spin = 0.5 * (ve[:, 3] + ve[:, 9])
-        f = self.asm.elem_vector(spin[:, None] * np.einsum("eij,ej->ei", self.Gn, ve))
-        if self._has_gyro_node:
-            vn = v_full.reshape(-1, 6)
-            f += (vn[:, 3:4] * np.einsum("nij,nj->ni", self.Gnode, vn)).ravel()
-        return f
-
-    def _gyro_node_blocks(self, v_full):
-        """∂/∂v of the disks' gyroscopic force (nn,6,6)."""
-        vn = v_full.reshape(-1, 6)
-        nb = vn[:, 3, None, None] * self.Gnode
-        nb[:, :, 3] += np.einsum("nij,nj->ni", self.Gnode, vn)
-        return nb
-
-    def _unbalance(self, q_full, v_full):
-        qn = q_full.reshape(-1, 6)
-        vn = v_full.reshape(-1, 6)
-        fu, dth, dom = unbalance_kernel(np.ascontiguousarray(qn[:, 3]), np.ascontiguousarray(vn[:, 3]),
-                                        self.me, self.beta)
-        f = np.zeros_like(q_full)
-        f.reshape(-1, 6)[:, 1:3] = fu
-        Bq = np.zeros((self.n_nodes, 6, 6))
-        Bv = np.zeros((self.n_nodes, 6, 6))
-        Bq[:, 1:3, 3] = dth
-        Bv[:, 1:3, 3] = dom
-        return f, Bq, Bv
-
-    def _drag(self, v_full):
-        vn = v_full.reshape(-1, 6)
-        fd, J = drag_kernel(np.ascontiguousarray(vn[:, 1:3]), self.drag, 1e-4)
-        f = np.zeros_like(v_full)
-        f.reshape(-1, 6)[:, 1:3] = fd
-        B = np.zeros((self.n_nodes, 6, 6))
-        B[:, 1:3, 1:3] = J
-        return f, B
+    def contact_node_forces(self, q_full, v_full):
+        """Wall contact at :attr:`contact_nodes` without Jacobians: f (nc,4) on (u, v, w, θx), F_n (nc,)."""
+        if self.contact is None:
+            return np.zeros((0, 4)), np.zeros(0)
+        f, _, _, Fn = self._contact_raw(q_full, v_full)
+        return f, Fn
 
     # ---- the integrator interface ---------------------------------------------------------
-    def residual(self, t, q, v):
-        """r(t, q, v) (n,) with M a + r = 0 the equations of motion of the free DOFs."""
-        qf, vf, af = self.expand(q, t, v)
-        fint, _, _ = self.internal_force(qf)
-        r = fint + self._C0_full @ vf - self.gravity_full - self.loads_full
-        ve = self.asm.gather(vf)
-        r += self._gyro(vf, ve)
-        r -= self.contact_force(qf, vf)[0]
-        if self._has_unbalance:
-            r -= self._unbalance(qf, vf)[0]
-        if self._has_drag:
-            r -= self._drag(vf)[0]
-        if self.prescribed:
-            r += self._M_full @ af
+    def _evaluate(self, t, q, v, a):
+        """One compiled pass: reduced r and M a (a may be empty), full q and v."""
+        n_p = len(self.prescribed)
+        pq, pv, pa = np.empty(n_p), np.empty(n_p), np.empty(n_p)
+        for i, p in enumerate(self.prescribed):
+            pq[i], pv[i], pa[i] = p.motion(t)
+        r, ma, qf, vf, P = residual_kernel(
+            q, v, a, self._free_idx, self._pdof, pq, pv, pa, self._Mfp, self.gravity_full, self.loads_full,
+            self._Pfix, self._geo, self._rayleigh[0], self._rayleigh[1], self._Tb, self._dmis, self._EAL,
+            self._rp, self._col, self._ev, self._grp, self._gcol, self._gv, self._cidx, self._cpar,
+            self.me if self._has_unbalance else np.zeros(0), self.beta,
+            self.drag if self._has_drag else np.zeros(0), self._sdof, self._sk, self._bnode, self._bM, self._bG)
+        if self.bends:
+            fb = np.zeros(qf.size)
+            self._add_bend_forces(fb, qf, None if self.geometric == "none" else P, 1.0)
+            r += fb[self._free_idx]
         for term in self.extra_terms:
             fx, _, _ = term.evaluate(t, qf, vf)
-            r -= fx
-        return r[self.free]
+            r -= fx[self._free_idx]
+        return r, ma
+
+    def residual(self, t, q, v):
+        """r(t, q, v) (n,) with M a + r = 0 the equations of motion of the free DOFs."""
+        return self._evaluate(t, np.asarray(q, float), np.asarray(v, float), np.zeros(0))[0]
+
+    def residual_inertia(self, t, q, v, a):
+        """(r(t, q, v), M a), both (n,), from one pass over the elements."""
+        return self._evaluate(t, np.asarray(q, float), np.asarray(v, float), np.asarray(a, float))
+
+    def _tangent_data(self, qf, vf, dyn, scale):
+        """CSR data (nnz+1, last = trash) of K (and C with dyn) at full qf, vf, bends included."""
+        nnz = self.asm.nnz
+        kd = np.zeros(nnz + 1)
+        kd[:nnz] = self._K0_data
+        cd = np.zeros(nnz + 1)
+        if dyn:
+            cd[:nnz] = self._C0_data
+        P = tangent_kernel(qf, vf, dyn, float(scale), self._geo, self._Pfix, self._Tb, self._dmis, self._EAL,
+                           self._rp, self._col, self._ev, self._grp, self._gcol, self._gv, self.KGn, self.Gn,
+                           self.axial_row,
+                           self.asm.elem_slots, self.asm.node_slots, kd, cd, self._cidx, self._cpar,
+                           self.me if (dyn and self._has_unbalance) else np.zeros(0), self.beta,
+                           self.drag if (dyn and self._has_drag) else np.zeros(0), self._bnode, self._bG)
+        if self.bends:
+            self._add_bend_tangent(kd, qf, None if self.geometric == "none" else P, scale)
+        return kd, cd
+
+    def _extra_jacobians(self, t, qf, vf):
+        """(K_x, C_x) of each extra term, sparse full-size or None."""
+        return [term.evaluate(t, qf, vf)[1:] for term in self.extra_terms]
 
     def tangent(self, t, q, v):
         """(K, C) = (∂r/∂q, ∂r/∂v) as reduced CSR matrices (compiled scatter, no temporaries)."""
         qf, vf, _ = self.expand(q, t, v)
-        qe = self.asm.gather(qf)
-        ve = self.asm.gather(vf)
         nnz = self.asm.nnz
-        es, ns = self.asm.elem_slots, self.asm.node_slots
-        kd = np.zeros(nnz + 1)
-        kd[:nnz] = self._K0_data
-        cd = np.zeros(nnz + 1)
-        cd[:nnz] = self._C0_data
-        P = self._P(qe)
-        if P is not None:
-            if self.geometric == "state":
-                g = np.einsum("eij,ej->ei", self.KGn, qe) + self.fG
-                scatter_scaled_outer(kd, es, self.KGn, P, g, self.axial_row)
-            else:
-                scatter_scaled(kd, es, self.KGn, np.ascontiguousarray(P, dtype=float))
-        if self.bends:
-            self._add_bend_tangent(kd, qf, P)
-        if self.contact is not None:
-            _, Jq, Jv, _ = self._contact_raw(qf, vf)
-            scatter_node_sub(kd, ns, self._cidx, Jq, 0, 4, -1.0)
-            scatter_node_sub(cd, ns, self._cidx, Jv, 0, 4, -1.0)
-        spin = 0.5 * (ve[:, 3] + ve[:, 9])
-        gv = np.einsum("eij,ej->ei", self.Gn, ve)
-        scatter_gyro(cd, es, self.Gn, spin, gv)
-        if self._has_gyro_node:
-            scatter_node_sub(cd, ns, self._all_nodes, self._gyro_node_blocks(vf), 0, 6, 1.0)
-        if self._has_unbalance:
-            _, uq, uv = self._unbalance(qf, vf)
-            scatter_node_sub(kd, ns, self._all_nodes, np.ascontiguousarray(uq[:, :4, :4]), 0, 4, -1.0)
-            scatter_node_sub(cd, ns, self._all_nodes, np.ascontiguousarray(uv[:, :4, :4]), 0, 4, -1.0)
-        if self._has_drag:
-            _, db = self._drag(vf)
-            scatter_node_sub(cd, ns, self._all_nodes, np.ascontiguousarray(db[:, 1:3, 1:3]), 1, 3, -1.0)
+        kd, cd = self._tangent_data(qf, vf, True, 1.0)
         K = self.asm.csr(kd[:nnz])
         C = self.asm.csr(cd[:nnz])
-        for term in self.extra_terms:
-            _, Kx, Cx = term.evaluate(t, qf, vf)
-            f = self.free
+        f = self.free
+        for Kx, Cx in self._extra_jacobians(t, qf, vf):
             if Kx is not None:
                 K = K - Kx.tocsr()[f][:, f]
             if Cx is not None:
                 C = C - Cx.tocsr()[f][:, f]
         return K, C
+
+    def iteration_matrix(self, t, q, v, cM, cC, cK):
+        """cM M + cC C + cK K, in LAPACK band storage (the MD ordering is banded).
+
+        Falls back to a sparse matrix when an extra term couples DOFs outside the band.
+        """
+        qf, vf, _ = self.expand(q, t, v)
+        nnz = self.asm.nnz
+        kd, cd = self._tangent_data(qf, vf, True, 1.0)
+        S = cM * self._M_data + cC * cd[:nnz] + cK * kd[:nnz]
+        red = self.asm.reduced_index
+        w = self._band
+        rows, cols, vals = [], [], []
+        for Kx, Cx in self._extra_jacobians(t, qf, vf):
+            for c, X in ((cK, Kx), (cC, Cx)):
+                if X is None or c == 0.0:
+                    continue
+                X = X.tocsr().tocoo()
+                i, j = red[X.row], red[X.col]
+                ok = (i >= 0) & (j >= 0)
+                rows.append(i[ok])
+                cols.append(j[ok])
+                vals.append(-c * X.data[ok])
+        if rows:
+            rows, cols, vals = np.concatenate(rows), np.concatenate(cols), np.concatenate(vals)
+            if rows.size and np.max(np.abs(rows - cols)) > w:
+                return self.asm.csr(S) + sp.csr_matrix((vals, (rows, cols)), shape=(self.n, self.n))
+        ab = np.zeros((self.n, self._band_ld))     # C order (n, ld) = Fortran order (ld, n)
+        flat = ab.reshape(-1)
+        flat[self._band_pos] = S
+        if len(rows):
+            np.add.at(flat, cols * self._band_ld + (2 * w + rows - cols), vals)
+        return BandedMatrix(ab.T, w, w)
 
     # ---- statics ---------------------------------------------------------------------------
     def static_residual(self, q, v_kin, lam=1.0):
@@ -545,23 +598,8 @@ class FEModel:
     def static_tangent(self, q, v_kin, lam=1.0):
         """∂(static residual)/∂q (reduced CSR)."""
         qf, _, _ = self.expand(q, 0.0)
-        qe = self.asm.gather(qf)
-        nnz = self.asm.nnz
-        kd = np.zeros(nnz + 1)
-        kd[:nnz] = self._K0_data
-        P = self._P(qe)
-        if P is not None:
-            if self.geometric == "state":
-                g = np.einsum("eij,ej->ei", self.KGn, qe) + lam * self.fG
-                scatter_scaled_outer(kd, self.asm.elem_slots, self.KGn, P, g, self.axial_row)
-            else:
-                scatter_scaled(kd, self.asm.elem_slots, self.KGn, np.ascontiguousarray(P, dtype=float))
-        if self.bends:
-            self._add_bend_tangent(kd, qf, P, lam)
-        if self.contact is not None:
-            _, Jq, _, _ = self._contact_raw(qf, v_kin)
-            scatter_node_sub(kd, self.asm.node_slots, self._cidx, Jq, 0, 4, -1.0)
-        return self.asm.csr(kd[:nnz])
+        kd, _ = self._tangent_data(qf, np.asarray(v_kin, float), False, lam)
+        return self.asm.csr(kd[:self.asm.nnz])
 
     def gyroscopic_matrix(self) -> sp.csr_matrix:
         """G per rad/s of uniform spin (elements and disks), for modal / Campbell analyses."""

@@ -161,14 +161,18 @@ class GeneralizedAlpha:
         cK = 1.0 - af
         Ma_n = am * (M @ s.a)
         assemble = getattr(problem, "iteration_matrix", None)   # optional fast assembly hook
+        fused = getattr(problem, "force_inertia", None)          # optional (g, M a) in one pass
         f_n = af * s.force
 
         def evaluate(x):
             a = (x - c0) / (beta * h * h)
             v = v_tilde + gamma * h * a
             q = s.q + x
-            g = np.asarray(problem.force(t1, q, v), dtype=float)
-            inertia = (1.0 - am) * (M @ a) + Ma_n
+            if fused is not None:
+                g, Ma = fused(t1, q, v, a)
+            else:
+                g, Ma = np.asarray(problem.force(t1, q, v), dtype=float), M @ a
+            inertia = (1.0 - am) * Ma + Ma_n
             forces = (1.0 - af) * g + f_n
             R = inertia + forces
             ref = max(np.linalg.norm(inertia), np.linalg.norm(forces))

@@ -5,6 +5,8 @@ import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
+from numba import njit
+from scipy.linalg import lapack
 
 
 def combine(terms) -> "np.ndarray | sp.csc_matrix":
@@ -25,8 +27,40 @@ def combine(terms) -> "np.ndarray | sp.csc_matrix":
     return out
 
 
+class BandedMatrix:
+    """A square band matrix in LAPACK ``gbtrf`` storage: ``ab`` (2 kl + ku + 1, n), A[i, j] at
+    ab[kl + ku + i − j, j], the first kl rows workspace for the pivoting."""
+
+    def __init__(self, ab, kl: int, ku: int):
+        self.ab, self.kl, self.ku = ab, int(kl), int(ku)
+        self.shape = (ab.shape[1], ab.shape[1])
+
+
+@njit(cache=True)
+def _gb_solve(lu, piv, kl, ku, b):
+    """x = A⁻¹ b from the ``gbtrf`` factors (the column-oriented loops of LAPACK ``gbtrs``)."""
+    n = b.shape[0]
+    x = b.copy()
+    kd = kl + ku
+    for j in range(n - 1):
+        p = piv[j]
+        if p != j:
+            tmp = x[p]
+            x[p] = x[j]
+            x[j] = tmp
+        xj = x[j]
+        for i in range(1, min(kl, n - 1 - j) + 1):
+            x[j + i] -= lu[kd + i, j] * xj
+    for j in range(n - 1, -1, -1):
+        x[j] /= lu[kd, j]
+        xj = x[j]
+        for i in range(max(0, j - kd), j):
+            x[i] -= lu[kd + i - j, j] * xj
+    return x
+
+
 class Factorization:
-    """LU factorization of a square matrix, dense (LAPACK) or sparse (SuperLU).
+    """LU factorization of a square matrix: dense or banded (LAPACK) or sparse (SuperLU).
 
     ``tag`` lets the caller remember what the matrix was built for (e.g. the step size), so a
     factorization is only reused where it applies.
@@ -34,15 +68,26 @@ class Factorization:
 
     def __init__(self, A, tag=None):
         self.tag = tag
-        if sp.issparse(A):
+        if isinstance(A, BandedMatrix):
+            if not np.all(np.isfinite(A.ab)):
+                raise ValueError("array must not contain infs or NaNs")
+            lu, piv, info = lapack.dgbtrf(A.ab, A.kl, A.ku, overwrite_ab=True)
+            if info > 0:
+                raise np.linalg.LinAlgError(f"singular matrix: U[{info - 1}, {info - 1}] is zero")
+            self._lu = (np.asfortranarray(lu), piv.astype(np.int64), A.kl, A.ku)
+            self._kind = "banded"
+        elif sp.issparse(A):
             self._lu = spla.splu(sp.csc_matrix(A))
-            self._dense = False
+            self._kind = "sparse"
         else:
             self._lu = sla.lu_factor(np.asarray(A, dtype=float), check_finite=True)
-            self._dense = True
+            self._kind = "dense"
 
     def solve(self, b: np.ndarray) -> np.ndarray:
-        if self._dense:
+        if self._kind == "banded":
+            lu, piv, kl, ku = self._lu
+            return _gb_solve(lu, piv, kl, ku, np.asarray(b, dtype=float))
+        if self._kind == "dense":
             return sla.lu_solve(self._lu, b, check_finite=False)
         return self._lu.solve(b)
 

@@ -3,7 +3,9 @@
 FEModel gives ``residual(t, q, v)`` (M a + r = 0) and ``tangent(t, q, v) -> (K, C)``; the
 integrators want ``force`` = r, ``tangent_stiffness`` and ``tangent_damping`` separately, and
 ask for both at the same (t, q, v) one after the other: the pair is computed once and cached.
-Call counts and time spent are kept for the benchmark.
+The implicit integrators use the fused hooks instead: ``force_inertia`` (g and M a in one pass
+over the elements) and ``iteration_matrix`` (the Newton matrix in band storage). Call counts
+and time spent are kept for the benchmark.
 """
 from __future__ import annotations
 
@@ -34,6 +36,22 @@ class FEProblem:
         self.t_force += time.perf_counter() - t0
         self.n_force += 1
         return r
+
+    def force_inertia(self, t, q, v, a):
+        """(g, M a) from one pass over the model (the integrators' optional fused hook)."""
+        t0 = time.perf_counter()
+        r, ma = self.model.residual_inertia(t, q, v, a)
+        self.t_force += time.perf_counter() - t0
+        self.n_force += 1
+        return r, ma
+
+    def iteration_matrix(self, t, q, v, cM, cC, cK):
+        """cM M + cC C + cK K assembled by the model (banded LAPACK storage)."""
+        t0 = time.perf_counter()
+        S = self.model.iteration_matrix(t, q, v, cM, cC, cK)
+        self.t_tangent += time.perf_counter() - t0
+        self.n_tangent += 1
+        return S
 
     def _tangent(self, t, q, v):
         key = self._key
