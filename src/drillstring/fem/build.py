@@ -84,13 +84,21 @@ def bends_of(case, mesh, toolface=0.0) -> list[Bend]:
     return out
 
 
-def fe_model(case, mesh=None, ec: EndConditions | None = None, options: FEOptions = FEOptions()):
-    """The :class:`FEModel` of a case, and its mesh and end conditions."""
-    mesh = build_mesh(case, element_length=options.element_length) if mesh is None else mesh
-    check_mesh(case, mesh)
+def sections_of(case, mesh, eccentricity: float | None = None) -> Sections:
+    """Element sections from the string's properties (tool joints in the linear mass, mud
+    inside and added mass outside); ``eccentricity`` (m) overrides the components' own."""
     e = mesh.elem
-    sec = Sections.from_pipe(e.od, e.id, e.E, e.G, e.rho, case.mud.density, case.mud.added_mass_coefficient,
-                             linear_mass=e.linear_mass, eccentricity=e.eccentricity, g=case.g)
+    ecc = e.eccentricity if eccentricity is None else np.full(mesh.n_elements, float(eccentricity))
+    return Sections.from_pipe(e.od, e.id, e.E, e.G, e.rho, case.mud.density, case.mud.added_mass_coefficient,
+                              linear_mass=e.linear_mass, eccentricity=ecc, g=case.g)
+
+
+def wall_contact_of(mesh, v_reg: float = 1e-3, delta_s: float | None = 3e-4) -> WallContact:
+    """Wall contact at every node but the top and the bit (held on the hole axis).
+
+    ``delta_s`` (m): contact-onset smoothing, capped at a tenth of each node's clearance;
+    None for the contact law's own (sharp) default.
+    """
     h = mesh.node_hole
     clearance = (h.diameter - mesh.node_contact_od) / 2.0
     active = np.ones(mesh.n_nodes, bool)
@@ -100,9 +108,17 @@ def fe_model(case, mesh=None, ec: EndConditions | None = None, options: FEOption
         i = int(np.nonzero(clearance < 0)[0][0])
         raise CaseError("string.contact_od", float(mesh.node_contact_od[i]),
                         f"not larger than the hole ({h.diameter[i]:.4f} m at MD {mesh.node_md[i]:.1f} m)")
-    contact = WallContact(clearance, mesh.node_contact_od / 2.0, h.contact_stiffness, h.restitution,
-                          h.friction, active=active, v_reg=options.v_reg,
-                          delta_s=np.minimum(options.delta_s, np.maximum(0.1 * clearance, 1e-6)))
+    smooth = {} if delta_s is None else {"delta_s": np.minimum(delta_s, np.maximum(0.1 * clearance, 1e-6))}
+    return WallContact(clearance, mesh.node_contact_od / 2.0, h.contact_stiffness, h.restitution,
+                       h.friction, active=active, v_reg=v_reg, **smooth)
+
+
+def fe_model(case, mesh=None, ec: EndConditions | None = None, options: FEOptions = FEOptions()):
+    """The :class:`FEModel` of a case, and its mesh and end conditions."""
+    mesh = build_mesh(case, element_length=options.element_length) if mesh is None else mesh
+    check_mesh(case, mesh)
+    sec = sections_of(case, mesh)
+    contact = wall_contact_of(mesh, options.v_reg, options.delta_s)
     op = case.operation
     if ec is None:
         ec = EndConditions(bit_axial="force" if op.wob > 0 else "free", wob=op.wob,

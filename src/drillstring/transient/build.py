@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import CaseError
+from ..fem import build as fem_build
 from ..fem.boundary import Prescribed, Supports
 from ..fem.model import FEModel, PointMass, Sections, WallContact
 from ..mesh import build_mesh
@@ -32,19 +33,13 @@ def fe_model(node_xyz, node_frames, sections, supports, **kw) -> FEModel:
 
 
 def sections_of(mesh, case, eccentricity=None) -> Sections:
-    e = mesh.elem
-    ecc = e.eccentricity if eccentricity is None else np.full(mesh.n_elements, float(eccentricity))
-    return Sections.from_pipe(e.od, e.id, e.E, e.G, e.rho, case.mud.density, case.mud.added_mass_coefficient,
-                              linear_mass=e.linear_mass, eccentricity=ecc, g=case.g)
+    """The FE sections of the case (:func:`drillstring.fem.build.sections_of`)."""
+    return fem_build.sections_of(case, mesh, eccentricity)
 
 
 def wall_contact(mesh, v_reg=1e-2) -> WallContact:
-    h = mesh.node_hole
-    clearance = np.maximum((h.diameter - mesh.node_contact_od) / 2.0, 0.0)
-    active = np.ones(mesh.n_nodes, bool)
-    active[[0, -1]] = False     # top and bit are held on the axis
-    return WallContact(clearance, mesh.node_contact_od / 2.0, h.contact_stiffness, h.restitution,
-                       h.friction, active=active, v_reg=v_reg)
+    """Wall contact with a sharp onset (:func:`drillstring.fem.build.wall_contact_of`)."""
+    return fem_build.wall_contact_of(mesh, v_reg=v_reg, delta_s=None)
 
 
 @dataclass(frozen=True)
