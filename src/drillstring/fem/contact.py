@@ -56,17 +56,18 @@ def contact_kernel(x, xd, clearance, radius, k, cd, mu, v_reg, delta_s):
     Jv = np.zeros((n, 4, 4))
     Fn_out = np.zeros(n)
     for i in range(n):
-        Fn_out[i] = contact_node(x[i, 0], x[i, 1], x[i, 2], x[i, 3], xd[i, 0], xd[i, 1], xd[i, 2], xd[i, 3],
+        Fn_out[i] = contact_node(x[i, 1], x[i, 2], xd[i, 0], xd[i, 1], xd[i, 2], xd[i, 3],
                                  clearance[i], radius[i], k[i], cd[i], mu[i], v_reg[i], delta_s[i],
-                                 f[i], Jq[i], Jv[i])
+                                 f[i], Jq[i], Jv[i], True)
     return f, Jq, Jv, Fn_out
 
 
 @njit(cache=True)
-def contact_node(x0, x1, x2, x3, xd0, xd1, xd2, xd3, clearance, radius, k, cd, mu, v_reg, delta_s, f, Jq, Jv):
-    """One node of :func:`contact_kernel`: F_n (0 when not in contact, f, Jq, Jv then untouched).
+def contact_node(x1, x2, xd0, xd1, xd2, xd3, clearance, radius, k, cd, mu, v_reg, delta_s, f, Jq, Jv, jac):
+    """One node of :func:`contact_kernel`: F_n (0 when not in contact: f, Jq, Jv untouched).
 
-    In contact, f (4,), Jq and Jv (4,4) are overwritten with the force and its Jacobians.
+    In contact f (4,) is overwritten with the force and, if ``jac``, Jq and Jv (4,4) with its
+    Jacobians (the residual alone needs no Jacobians).
     """
     p1 = x1
     p2 = x2
@@ -78,10 +79,6 @@ def contact_node(x0, x1, x2, x3, xd0, xd1, xd2, xd3, clearance, radius, k, cd, m
     n2 = p2 / rho
     V1 = xd1
     V2 = xd2
-    # P = (I − n nᵀ)/ρ = ∂n/∂x
-    P11 = (1.0 - n1 * n1) / rho
-    P12 = -n1 * n2 / rho
-    P22 = (1.0 - n2 * n2) / rho
     ds = delta_s
     if delta >= ds:
         Fe = k * (delta - 0.5 * ds)
@@ -97,9 +94,37 @@ def contact_node(x0, x1, x2, x3, xd0, xd1, xd2, xd3, clearance, radius, k, cd, m
     Fn = Fe + cd * s * ddot
     if Fn <= 0.0:
         return 0.0
-    f[:] = 0.0
+    # normal force −Fn n
+    f[0] = 0.0
+    f[1] = -Fn * n1
+    f[2] = -Fn * n2
+    f[3] = 0.0
+    # friction: circumferential direction e = t × n = (−n2, n1)
+    e1 = -n2
+    e2 = n1
+    R = radius
+    Va = xd0
+    Vp = e1 * V1 + e2 * V2 + R * xd3
+    S2 = Va * Va + Vp * Vp + v_reg * v_reg
+    S = np.sqrt(S2)
+    ga = Va / S
+    gp = Vp / S
+    m = mu
+    fa = -m * Fn * ga
+    fp = -m * Fn * gp
+    if mu > 0.0:
+        f[0] += fa
+        f[1] += fp * e1
+        f[2] += fp * e2
+        f[3] += R * fp
+    if not jac:
+        return Fn
     Jq[:, :] = 0.0
     Jv[:, :] = 0.0
+    # P = (I − n nᵀ)/ρ = ∂n/∂x
+    P11 = (1.0 - n1 * n1) / rho
+    P12 = -n1 * n2 / rho
+    P22 = (1.0 - n2 * n2) / rho
     # ∂Fn/∂x (lateral) and ∂Fn/∂V
     PV1 = P11 * V1 + P12 * V2
     PV2 = P12 * V1 + P22 * V2
@@ -108,9 +133,6 @@ def contact_node(x0, x1, x2, x3, xd0, xd1, xd2, xd3, clearance, radius, k, cd, m
     dFx2 = a * n2 + cd * s * PV2
     dFv1 = cd * s * n1
     dFv2 = cd * s * n2
-    # normal force −Fn n
-    f[1] += -Fn * n1
-    f[2] += -Fn * n2
     Jq[1, 1] += -n1 * dFx1 - Fn * P11
     Jq[1, 2] += -n1 * dFx2 - Fn * P12
     Jq[2, 1] += -n2 * dFx1 - Fn * P12
@@ -121,35 +143,19 @@ def contact_node(x0, x1, x2, x3, xd0, xd1, xd2, xd3, clearance, radius, k, cd, m
     Jv[2, 2] += -n2 * dFv2
     if mu <= 0.0:
         return Fn
-    # circumferential direction e = t × n = (−n2, n1); ∂e/∂x = Rot P, Rot = [[0,−1],[1,0]]
-    e1 = -n2
-    e2 = n1
+    # ∂e/∂x = Rot P, Rot = [[0,−1],[1,0]]
     de11 = -P12
     de12 = -P22
     de21 = P11
     de22 = P12
-    R = radius
-    Va = xd0
-    Vp = e1 * V1 + e2 * V2 + R * xd3
     # ∂Vφ/∂x = (∂e/∂x)ᵀ V
     dVpx1 = de11 * V1 + de21 * V2
     dVpx2 = de12 * V1 + de22 * V2
-    S2 = Va * Va + Vp * Vp + v_reg * v_reg
-    S = np.sqrt(S2)
     S3 = S2 * S
-    ga = Va / S
-    gp = Vp / S
     dga_dVa = (Vp * Vp + v_reg * v_reg) / S3
     dga_dVp = -Va * Vp / S3
     dgp_dVp = (Va * Va + v_reg * v_reg) / S3
     dgp_dVa = dga_dVp
-    m = mu
-    fa = -m * Fn * ga
-    fp = -m * Fn * gp
-    f[0] += fa
-    f[1] += fp * e1
-    f[2] += fp * e2
-    f[3] += R * fp
     # derivatives of fa, fp w.r.t. lateral position (x1, x2)
     dfa_x1 = -m * (ga * dFx1 + Fn * dga_dVp * dVpx1)
     dfa_x2 = -m * (ga * dFx2 + Fn * dga_dVp * dVpx2)

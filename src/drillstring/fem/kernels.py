@@ -1,11 +1,12 @@
 """Compiled kernels of the FE model's hot path: one pass over elements, one over nodes.
 
 The residual is evaluated in the elements' chord frames: d = T q + s·(d_geom − d_free), with T
-stored as its four 3×3 blocks ``Tb`` (ne,4,3,3), and the chord-frame matrices K₀, K_G, M, C₀ and
+stored as its four 3×3 blocks ``Tb`` (36,ne), and the chord-frame matrices K₀, K_G, M, C₀ and
 G kept only on their nonzero pattern, row by row: ``rp`` (13,) row pointers into ``col`` (k,),
-values ``ev`` (ne,4,k) for K₀, K_G, M, C₀ = αM + βK₀, and ``grp``, ``gcol``, ``gv`` (ne,k) for G.
-That is a quarter of the work and memory of the dense node-frame blocks Tᵀ K T, and it fuses
-internal, Rayleigh, gyroscopic and inertia forces into one sweep with no temporaries.
+values ``ev`` (3,k,ne) for K₀, K_G, M (Rayleigh C₀ = αM + βK₀), and ``grp``, ``gcol``, ``gv``
+(k,ne) for G. That is a quarter of the work and memory of the dense node-frame blocks Tᵀ K T;
+internal, Rayleigh, gyroscopic and inertia forces come from the same few sweeps, laid out with
+the elements last so that each sweep vectorizes over elements.
 
 ``slots`` map every entry of an element (12×12) or node (6×6) block, in C order, to its place in
 the reduced CSR data array (the trash slot nnz for entries on fixed DOFs), see
@@ -77,10 +78,38 @@ def _rows(rp, col, vals, x, out, add):
 
 
 @njit(cache=True)
-def element_pass(qf, vf, af, dyn, scale, geo, Pfix, Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, f, fm, P):
+def _rows_dynamic(rp, col, ev, d, dd, da, P, ray_a, ray_b, fc, fa):
+    """fc[i] = Σ_k (K₀ + P K_G)[k] d[col k] + (αM + βK₀)[k] ḋ[col k] and, if da has rows,
+    fa[i] = Σ_k M[k] a[col k], over the pattern's row i: one sweep for all of the element
+    matrices that share the pattern (Rayleigh C₀ formed on the fly: less memory to stream)."""
+    ne = d.shape[1]
+    inertia = da.shape[0] > 0
+    for i in range(12):
+        r = fc[i]
+        r[:] = 0.0
+        if inertia:
+            ra = fa[i]
+            ra[:] = 0.0
+        for k in range(rp[i], rp[i + 1]):
+            j = col[k]
+            k0, kg, mk = ev[0, k], ev[1, k], ev[2, k]
+            dj, ddj = d[j], dd[j]
+            if inertia:
+                daj = da[j]
+                for e in range(ne):
+                    r[e] += (k0[e] + P[e] * kg[e]) * dj[e] + (ray_b * k0[e] + ray_a * mk[e]) * ddj[e]
+                    ra[e] += mk[e] * daj[e]
+            else:
+                for e in range(ne):
+                    r[e] += (k0[e] + P[e] * kg[e]) * dj[e] + (ray_b * k0[e] + ray_a * mk[e]) * ddj[e]
+
+
+@njit(cache=True)
+def element_pass(qf, vf, af, dyn, scale, geo, Pfix, Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, ray_a, ray_b,
+                 f, fm, P):
     """Element forces into full vectors, vectorized over elements (arrays (·, ne)).
 
-    f += Σ Tᵀ[(K₀ + P K_G) d + dyn·(C₀ ḋ + Ω G ḋ)], fm += Σ Tᵀ M T a (if af is given),
+    f += Σ Tᵀ[(K₀ + P K_G) d + dyn·((αM + βK₀) ḋ + Ω G ḋ)], fm += Σ Tᵀ M T a (dyn, if af is given),
     d = T q + scale·dmis, ḋ = T v, Ω the element's mean spin. P (ne,) receives the axial force:
     geo 1 from the state (EA/L of the chord stretch of T q), 2 from Pfix, 0 none (K_G left out).
     """
@@ -98,48 +127,57 @@ def element_pass(qf, vf, af, dyn, scale, geo, Pfix, Tb, dmis, EAL, rp, col, ev, 
         mi = dmis[i]
         for e in range(ne):
             di[e] += scale * mi[e]
-    _rows(rp, col, ev[0], d, fc, False)
-    if geo != 0:
-        _rows(rp, col, ev[1], d, w, False)
-        for i in range(12):
-            fi = fc[i]
-            wi = w[i]
-            for e in range(ne):
-                fi[e] += P[e] * wi[e]
     if dyn:
+        dd = np.empty((12, ne))
         _gather(vf, xe)
-        _rotate(Tb, xe, d, False)            # d now holds ḋ
-        _rows(rp, col, ev[3], d, fc, True)
-        _rows(grp, gcol, gv, d, w, False)
+        _rotate(Tb, xe, dd, False)
         spin = 0.5 * (xe[3] + xe[9])
+        inertia = af.shape[0] > 0
+        if inertia:
+            da = np.empty((12, ne))
+            fa = np.empty((12, ne))
+            _gather(af, xe)
+            _rotate(Tb, xe, da, False)
+        else:
+            da = np.empty((0, ne))
+            fa = da
+        _rows_dynamic(rp, col, ev, d, dd, da, P, ray_a, ray_b, fc, fa)
+        _rows(grp, gcol, gv, dd, w, False)
         for i in range(12):
             fi = fc[i]
             wi = w[i]
             for e in range(ne):
                 fi[e] += spin[e] * wi[e]
+        if inertia:
+            _rotate(Tb, fa, w, True)
+            _scatter_add(w, fm)
+    else:
+        _rows(rp, col, ev[0], d, fc, False)
+        if geo != 0:
+            _rows(rp, col, ev[1], d, w, False)
+            for i in range(12):
+                fi = fc[i]
+                wi = w[i]
+                for e in range(ne):
+                    fi[e] += P[e] * wi[e]
     _rotate(Tb, fc, w, True)
     _scatter_add(w, f)
-    if af.shape[0] > 0:
-        _gather(af, xe)
-        _rotate(Tb, xe, d, False)
-        _rows(rp, col, ev[2], d, fc, False)
-        _rotate(Tb, fc, w, True)
-        _scatter_add(w, fm)
 
 
 @njit(cache=True)
-def node_pass(qf, vf, af, dyn, f, fm, cidx, cpar, me, ub, dcoef, sdof, sk, bnode, bM, bG, ray_a, ray_b):
+def node_pass(qf, vf, af, dyn, f, fm, cidx, cpar, me, ub, dcoef, sdof, sk, bnode, bM, bG, ray_a, ray_b,
+              fc, Fn):
     """Node forces into full vectors: f += springs − contact, and with dyn the Rayleigh and
-    gyroscopic forces of point masses, − unbalance, − drag; fm += point-mass inertia."""
-    fq = np.empty(4)
+    gyroscopic forces of point masses, − unbalance, − drag; fm += point-mass inertia.
+    fc (nc,4) and Fn (nc,) receive the contact force and normal force at the contact nodes."""
     jq = np.empty((4, 4))
     jv = np.empty((4, 4))
     for m in range(cidx.shape[0]):
         o = 6 * cidx[m]
-        Fn = contact_node(qf[o], qf[o + 1], qf[o + 2], qf[o + 3], vf[o], vf[o + 1], vf[o + 2], vf[o + 3],
-                          cpar[m, 0], cpar[m, 1], cpar[m, 2], cpar[m, 3], cpar[m, 4], cpar[m, 5], cpar[m, 6],
-                          fq, jq, jv)
-        if Fn > 0.0:
+        fq = fc[m]
+        Fn[m] = contact_node(qf[o + 1], qf[o + 2], vf[o], vf[o + 1], vf[o + 2], vf[o + 3], cpar[m, 0], cpar[m, 1],
+                             cpar[m, 2], cpar[m, 3], cpar[m, 4], cpar[m, 5], cpar[m, 6], fq, jq, jv, False)
+        if Fn[m] > 0.0:
             for k in range(4):
                 f[o + k] -= fq[k]
     for m in range(sdof.shape[0]):
@@ -178,13 +216,29 @@ def node_pass(qf, vf, af, dyn, f, fm, cidx, cpar, me, ub, dcoef, sdof, sk, bnode
 
 
 @njit(cache=True)
+def contact_forces(qf, vf, cidx, cpar):
+    """Wall contact on the string at the nodes cidx, no Jacobians: f (nc,4), F_n (nc,)."""
+    nc = cidx.shape[0]
+    fc = np.zeros((nc, 4))
+    Fn = np.zeros(nc)
+    jq = np.empty((4, 4))
+    jv = np.empty((4, 4))
+    for m in range(nc):
+        o = 6 * cidx[m]
+        Fn[m] = contact_node(qf[o + 1], qf[o + 2], vf[o], vf[o + 1], vf[o + 2], vf[o + 3], cpar[m, 0], cpar[m, 1],
+                             cpar[m, 2], cpar[m, 3], cpar[m, 4], cpar[m, 5], cpar[m, 6], fc[m], jq, jv, False)
+    return fc, Fn
+
+
+@njit(cache=True)
 def residual_kernel(q, v, a, free, pdof, pq, pv, pa, Mfp, grav, loads, Pfix, geo, ray_a, ray_b,
                     Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, cidx, cpar, me, ub, dcoef, sdof, sk, bnode, bM, bG):
     """Reduced residual r (n,) and, if a is given, M a (n,), from the free DOFs q, v, a.
 
     Expands to full vectors (prescribed DOFs ``pdof`` at pq, pv), runs both passes, takes off
     gravity and loads, adds the mass coupling M_fp a_p (``Mfp`` (np,n) dense columns).
-    Returns r, M a (empty without a), the full q and v, and the element axial forces P.
+    Returns r, M a (empty without a), the full q and v, the element axial forces P, and the
+    contact force (nc,4) and normal force (nc,) at the contact nodes.
     """
     nf = grav.shape[0]
     n = free.shape[0]
@@ -207,8 +261,10 @@ def residual_kernel(q, v, a, free, pdof, pq, pv, pa, Mfp, grav, loads, Pfix, geo
         fm = np.zeros(0)
     f = np.zeros(nf)
     P = np.empty(Tb.shape[1])
-    element_pass(qf, vf, af, True, 1.0, geo, Pfix, Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, f, fm, P)
-    node_pass(qf, vf, af, True, f, fm, cidx, cpar, me, ub, dcoef, sdof, sk, bnode, bM, bG, ray_a, ray_b)
+    element_pass(qf, vf, af, True, 1.0, geo, Pfix, Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, ray_a, ray_b, f, fm, P)
+    fc = np.zeros((cidx.shape[0], 4))
+    Fn = np.zeros(cidx.shape[0])
+    node_pass(qf, vf, af, True, f, fm, cidx, cpar, me, ub, dcoef, sdof, sk, bnode, bM, bG, ray_a, ray_b, fc, Fn)
     r = np.empty(n)
     for k in range(n):
         i = free[k]
@@ -220,7 +276,7 @@ def residual_kernel(q, v, a, free, pdof, pq, pv, pa, Mfp, grav, loads, Pfix, geo
     if inertia:
         for k in range(n):
             ma[k] = fm[free[k]]
-    return r, ma, qf, vf, P
+    return r, ma, qf, vf, P, fc, Fn
 
 
 @njit(cache=True)
@@ -275,9 +331,8 @@ def tangent_kernel(qf, vf, dyn, scale, geo, Pfix, Tb, dmis, EAL, rp, col, ev, gr
     for m in range(cidx.shape[0]):
         nd = cidx[m]
         o = 6 * nd
-        Fn = contact_node(qf[o], qf[o + 1], qf[o + 2], qf[o + 3], vf[o], vf[o + 1], vf[o + 2], vf[o + 3],
-                          cpar[m, 0], cpar[m, 1], cpar[m, 2], cpar[m, 3], cpar[m, 4], cpar[m, 5], cpar[m, 6],
-                          fq, jq, jv)
+        Fn = contact_node(qf[o + 1], qf[o + 2], vf[o], vf[o + 1], vf[o + 2], vf[o + 3], cpar[m, 0], cpar[m, 1],
+                          cpar[m, 2], cpar[m, 3], cpar[m, 4], cpar[m, 5], cpar[m, 6], fq, jq, jv, True)
         if Fn > 0.0:
             for i in range(4):
                 for j in range(4):

@@ -8,6 +8,12 @@ The integrator sees only::
     model.tangent(t, q, v)        (K, C) = (∂r/∂q, ∂r/∂v), both n×n CSR
     model.expand(q, t)            full-length (n_nodes*6) vector with prescribed/fixed DOFs
 
+and, for the implicit integrators' hot loop, ``residual_inertia(t, q, v, a)`` → (r, M a) from
+one pass over the elements and ``iteration_matrix(t, q, v, cM, cC, cK)`` → cM M + cC C + cK K
+as node blocks (:class:`~drillstring.integrators.linalg.BlockTridiagonal`). Both run the
+compiled kernels of :mod:`drillstring.fem.kernels` (chord-frame element matrices on their
+nonzero pattern, one pass over elements and one over nodes).
+
 q and v are the free DOFs, six per node in that node's hole frame (see
 :mod:`drillstring.fem.geometry` for the formulation). Prescribed DOFs (an imposed top-drive
 spin) are filled in from their motion at time t, and their acceleration enters r through the
@@ -41,13 +47,13 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..errors import CaseError
+from ..integrators.linalg import BlockTridiagonal
 from . import elements as el
 from .assembly import NDOF, Assembler
 from .boundary import Supports
-from ..integrators.linalg import BandedMatrix
 from .contact import contact_kernel, damping_ratio
 from .geometry import chord_frames, geometric_offsets, transformation_matrix, transformations
-from .kernels import element_pass, residual_kernel, tangent_kernel
+from .kernels import contact_forces, element_pass, residual_kernel, tangent_kernel
 from .loads import G_ACC, added_mass_per_length, gravity_element_loads
 from .section import area, polar_moment, poisson, second_moment, shear_coefficient
 
@@ -240,9 +246,7 @@ class FEModel:
         self._rp, self._col = _sparse_pattern(K0e, KGe, Me)
         r = np.repeat(np.arange(12), np.diff(self._rp))
         c = self._col
-        alpha, beta = rayleigh
-        self._ev = np.ascontiguousarray(np.stack([K0e[:, r, c].T, KGe[:, r, c].T, Me[:, r, c].T,
-                                                  (alpha * Me[:, r, c] + beta * K0e[:, r, c]).T]))
+        self._ev = np.ascontiguousarray(np.stack([K0e[:, r, c].T, KGe[:, r, c].T, Me[:, r, c].T]))
         self._grp, self._gcol = _sparse_pattern(Ge)
         r = np.repeat(np.arange(12), np.diff(self._grp))
         self._gv = np.ascontiguousarray(Ge[:, r, self._gcol].T)
@@ -294,12 +298,13 @@ class FEModel:
         self._bG = np.ascontiguousarray(self.Gnode[bn])
         self._sdof = np.array(list(supports.springs.keys()), dtype=np.int64)
         self._sk = np.array(list(supports.springs.values()), dtype=float)
-        # banded storage of the reduced matrices (MD ordering): slot → place in LAPACK band form
-        rows = np.repeat(np.arange(self.n), np.diff(self.asm.indptr))
-        cols = self.asm.indices.astype(np.int64)
-        self._band = int(np.max(np.abs(rows - cols))) if rows.size else 0
-        self._band_ld = 3 * self._band + 1
-        self._band_pos = cols * self._band_ld + (2 * self._band + rows - cols)
+        # node blocks of the reduced matrices (block tridiagonal): CSR slot of every block entry
+        es = self.asm.elem_slots.reshape(-1, 12, 12)
+        self._bt_D = np.concatenate([es[:, :6, :6], es[-1:, 6:, 6:]])
+        self._bt_L = np.ascontiguousarray(es[:, 6:, :6])
+        self._bt_U = np.ascontiguousarray(es[:, :6, 6:])
+        fixed = np.nonzero(~free)[0]
+        self._bt_pad = (fixed // 6) * 36 + (fixed % 6) * 7      # unit diagonal on non-free DOFs
 
         # lumped lateral mass per node (for contact damping) and unbalance m·e per node
         m_node = np.zeros(nn)
@@ -341,6 +346,7 @@ class FEModel:
             self._cpar = np.zeros((0, 7))
         self._Pfix = np.ascontiguousarray(self.axial_force if geometric == "fixed" else np.zeros(nn - 1), dtype=float)
         self._geo = {"none": 0, "state": 1, "fixed": 2}[geometric]
+        self._last_contact = None
         log.debug("FE model: %d nodes, %d unknowns, %d nonzeros", nn, self.n, self.asm.nnz)
 
     def set_loads(self, loads: dict[int, float]) -> None:
@@ -370,20 +376,14 @@ class FEModel:
         """Element axial force P (N, tension > 0) from the state."""
         return np.einsum("ej,ej->e", self.axial_row, self.asm.gather(q_full))
 
-    def _P(self, qe):
-        if self.geometric == "state":
-            return np.einsum("ej,ej->e", self.axial_row, qe)
-        if self.geometric == "fixed":
-            return self.axial_force
-        return None
-
     # ---- pieces ---------------------------------------------------------------------------
     def internal_force(self, q_full, scale=1.0):
         """f_int (full) = Σ Tᵀ(K₀ + P K_G)(Tq + scale·(d_geom − d_free)) and P (ne,) or None."""
         f = np.zeros(self.n_nodes * NDOF)
         P = np.empty(self.n_elements)
         element_pass(q_full, q_full, np.zeros(0), False, float(scale), self._geo, self._Pfix, self._Tb,
-                     self._dmis, self._EAL, self._rp, self._col, self._ev, self._grp, self._gcol, self._gv, f, f, P)
+                     self._dmis, self._EAL, self._rp, self._col, self._ev, self._grp, self._gcol, self._gv, 0.0, 0.0,
+                     f, f, P)
         P = None if self.geometric == "none" else P
         self._add_bend_forces(f, q_full, P, scale)
         for dof, k in self.supports.springs.items():
@@ -476,11 +476,15 @@ class FEModel:
         return out
 
     def contact_node_forces(self, q_full, v_full):
-        """Wall contact at :attr:`contact_nodes` without Jacobians: f (nc,4) on (u, v, w, θx), F_n (nc,)."""
-        if self.contact is None:
-            return np.zeros((0, 4)), np.zeros(0)
-        f, _, _, Fn = self._contact_raw(q_full, v_full)
-        return f, Fn
+        """Wall contact at :attr:`contact_nodes` without Jacobians: f (nc,4) on (u, v, w, θx), F_n (nc,).
+
+        At the state of the last residual (a converged step's, for the run's observer) the
+        forces that residual computed are returned.
+        """
+        last = self._last_contact
+        if last is not None and np.array_equal(last[0], q_full) and np.array_equal(last[1], v_full):
+            return last[2].copy(), last[3].copy()
+        return contact_forces(q_full, v_full, self._cidx, self._cpar)
 
     # ---- the integrator interface ---------------------------------------------------------
     def _evaluate(self, t, q, v, a):
@@ -489,12 +493,13 @@ class FEModel:
         pq, pv, pa = np.empty(n_p), np.empty(n_p), np.empty(n_p)
         for i, p in enumerate(self.prescribed):
             pq[i], pv[i], pa[i] = p.motion(t)
-        r, ma, qf, vf, P = residual_kernel(
+        r, ma, qf, vf, P, fc, Fn = residual_kernel(
             q, v, a, self._free_idx, self._pdof, pq, pv, pa, self._Mfp, self.gravity_full, self.loads_full,
             self._Pfix, self._geo, self._rayleigh[0], self._rayleigh[1], self._Tb, self._dmis, self._EAL,
             self._rp, self._col, self._ev, self._grp, self._gcol, self._gv, self._cidx, self._cpar,
             self.me if self._has_unbalance else np.zeros(0), self.beta,
             self.drag if self._has_drag else np.zeros(0), self._sdof, self._sk, self._bnode, self._bM, self._bG)
+        self._last_contact = (qf, vf, fc, Fn)
         if self.bends:
             fb = np.zeros(qf.size)
             self._add_bend_forces(fb, qf, None if self.geometric == "none" else P, 1.0)
@@ -550,37 +555,32 @@ class FEModel:
         return K, C
 
     def iteration_matrix(self, t, q, v, cM, cC, cK):
-        """cM M + cC C + cK K, in LAPACK band storage (the MD ordering is banded).
+        """cM M + cC C + cK K as node blocks (:class:`BlockTridiagonal`, a chain of elements).
 
-        Falls back to a sparse matrix when an extra term couples DOFs outside the band.
+        Falls back to a sparse matrix when an extra term couples nodes that are not neighbours.
         """
         qf, vf, _ = self.expand(q, t, v)
         nnz = self.asm.nnz
         kd, cd = self._tangent_data(qf, vf, True, 1.0)
-        S = cM * self._M_data + cC * cd[:nnz] + cK * kd[:nnz]
-        red = self.asm.reduced_index
-        w = self._band
-        rows, cols, vals = [], [], []
+        S = np.empty(nnz + 1)
+        S[:nnz] = cM * self._M_data + cC * cd[:nnz] + cK * kd[:nnz]
+        S[nnz] = 0.0
+        D, L, U = S[self._bt_D], S[self._bt_L], S[self._bt_U]
+        D.reshape(-1)[self._bt_pad] = 1.0
         for Kx, Cx in self._extra_jacobians(t, qf, vf):
             for c, X in ((cK, Kx), (cC, Cx)):
                 if X is None or c == 0.0:
                     continue
                 X = X.tocsr().tocoo()
-                i, j = red[X.row], red[X.col]
-                ok = (i >= 0) & (j >= 0)
-                rows.append(i[ok])
-                cols.append(j[ok])
-                vals.append(-c * X.data[ok])
-        if rows:
-            rows, cols, vals = np.concatenate(rows), np.concatenate(cols), np.concatenate(vals)
-            if rows.size and np.max(np.abs(rows - cols)) > w:
-                return self.asm.csr(S) + sp.csr_matrix((vals, (rows, cols)), shape=(self.n, self.n))
-        ab = np.zeros((self.n, self._band_ld))     # C order (n, ld) = Fortran order (ld, n)
-        flat = ab.reshape(-1)
-        flat[self._band_pos] = S
-        if len(rows):
-            np.add.at(flat, cols * self._band_ld + (2 * w + rows - cols), vals)
-        return BandedMatrix(ab.T, w, w)
+                ok = self.free[X.row] & self.free[X.col]
+                i, j, val = X.row[ok], X.col[ok], -c * X.data[ok]
+                ni, nj = i // 6, j // 6
+                if np.any(np.abs(ni - nj) > 1):
+                    return self.asm.csr(S[:nnz]) + sp.csr_matrix(
+                        (val, (self.asm.reduced_index[i], self.asm.reduced_index[j])), shape=(self.n, self.n))
+                for B, sel, nb in ((D, ni == nj, ni), (U, nj == ni + 1, ni), (L, ni == nj + 1, nj)):
+                    np.add.at(B, (nb[sel], i[sel] % 6, j[sel] % 6), val[sel])
+        return BlockTridiagonal(D, L, U, self._free_idx)
 
     # ---- statics ---------------------------------------------------------------------------
     def static_residual(self, q, v_kin, lam=1.0):
@@ -613,25 +613,34 @@ class FEModel:
     # ---- post-processing -----------------------------------------------------------------
     def element_deformation(self, q_full, scale=1.0):
         """Chord-frame element displacements d = Tq + scale·(d_geom − d_free) (ne,12)."""
-        qe = self.asm.gather(q_full)
-        d = np.einsum("eij,ej->ei", self.T, qe) + scale * (self.d_geom - self.d_free)
-        for b in self.bends:
-            d[b.element] -= scale * self._bend_dfree(b, q_full)[0]
-        return d
+        return self._deformation(q_full, scale, None)[0]
 
-    def element_end_forces(self, q_full, scale=1.0, geometric=False):
+    def _deformation(self, q_full, scale, elements):
+        """d and the node-frame DOFs qe of all elements (None) or of the listed ones."""
+        e = slice(None) if elements is None else elements
+        qe = self.asm.gather(q_full) if elements is None else q_full[self.asm.elem_dofs[e]]
+        d = np.einsum("eij,ej->ei", self.T[e], qe) + scale * (self.d_geom[e] - self.d_free[e])
+        ids = np.arange(self.n_elements) if elements is None else elements
+        for b in self.bends:
+            d[ids == b.element] -= scale * self._bend_dfree(b, q_full)[0]
+        return d, qe
+
+    def element_end_forces(self, q_full, scale=1.0, geometric=False, elements=None):
         """Chord-frame element nodal forces s = K₀ d (ne,12), d = Tq + scale·(d_geom − d_free).
 
         K₀ d − f_eq is the constitutive part: its ends give the section's axial force, torque and
         bending moments (M = EI × bending of the element), once the fixed-end forces f_eq of the
         element's own weight (scaled like the loads) are taken off. ``geometric`` adds P K_G d,
         the transverse force that the axial load exerts through the element's rotation, which
-        belongs to the nodal force balance, not to the section moment.
+        belongs to the nodal force balance, not to the section moment. ``elements`` (an index
+        array) gives the rows of those elements only (monitors: a few of many elements).
         """
-        qe = self.asm.gather(q_full)
-        d = self.element_deformation(q_full, scale)
-        s = np.einsum("eij,ej->ei", self._K0e, d) - scale * self.gravity_chord
-        P = self._P(qe)
-        if geometric and P is not None:
-            s += P[:, None] * np.einsum("eij,ej->ei", self._KGe, d)
+        elements = None if elements is None else np.asarray(elements, dtype=np.int64)
+        e = slice(None) if elements is None else elements
+        d, qe = self._deformation(q_full, scale, elements)
+        s = np.einsum("eij,ej->ei", self._K0e[e], d) - scale * self.gravity_chord[e]
+        if geometric and self.geometric != "none":
+            P = (np.einsum("ej,ej->e", self.axial_row[e], qe) if self.geometric == "state"
+                 else self.axial_force[e])
+            s += P[:, None] * np.einsum("eij,ej->ei", self._KGe[e], d)
         return s

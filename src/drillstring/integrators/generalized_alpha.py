@@ -17,6 +17,10 @@ Chung-Hulbert parameters from the high-frequency spectral radius rho_inf in [0, 
 am = (2 rho - 1)/(rho + 1), af = rho/(rho + 1), gamma = 1/2 - am + af, beta = (1 - am + af)^2 / 4.
 Special cases: Newmark (am = af = 0; average acceleration beta = 1/4, gamma = 1/2) and HHT-alpha
 (am = 0, af = alpha in [0, 1/3], gamma = 1/2 + alpha, beta = (1 + alpha)^2/4; Hilber's alpha is -af).
+
+Optional problem hooks for speed: ``iteration_matrix(t, q, v, cM, cC, cK)`` assembles S itself,
+``force_inertia(t, q, v, a)`` returns (g, M a) from one pass; the M a_{n+1} of a converged step is
+kept with the factorization for the next step's am M a_n.
 """
 from __future__ import annotations
 
@@ -24,6 +28,7 @@ import logging
 from dataclasses import dataclass, field, replace
 
 import numpy as np
+from numba import njit
 
 from drillstring.errors import CaseError, ConvergenceError
 from drillstring.integrators.base import (IntegratorState, NewtonOptions, StepControl, StepStatus,
@@ -34,10 +39,79 @@ log = logging.getLogger(__name__)
 
 
 @dataclass(frozen=True)
+class _StepCache:
+    """What a converged substep of size h leaves for the next, valid while the state's ``a`` is
+    the array ``a``: its factorization (or None), M a (for the next step's α_m M a_n) and the
+    acceleration before it (for the extrapolated predictor)."""
+
+    fact: object
+    a: np.ndarray
+    Ma: np.ndarray
+    a_prev: np.ndarray
+    h: float
+
+
+@njit(cache=True)
+def _predict(v_n, a_n, h, beta, gamma):
+    """c0 = h v + h²(½ − β) a, ṽ = v + h(1 − γ) a and the constant-acceleration predictor
+    x = h v + ½ h² a of the step increment, in one sweep."""
+    n = v_n.shape[0]
+    c0 = np.empty(n)
+    vt = np.empty(n)
+    x = np.empty(n)
+    cb = h * h * (0.5 - beta)
+    cg = h * (1.0 - gamma)
+    ch = 0.5 * h * h
+    for i in range(n):
+        c0[i] = h * v_n[i] + cb * a_n[i]
+        vt[i] = v_n[i] + cg * a_n[i]
+        x[i] = h * v_n[i] + ch * a_n[i]
+    return c0, vt, x
+
+
+@njit(cache=True)
+def _kinematics(x, c0, q_n, v_tilde, bh2, gh):
+    """a = (x − c0)/(β h²), v = ṽ + γ h a, q = q_n + x in one sweep (the Newton loop's vectors)."""
+    n = x.shape[0]
+    a = np.empty(n)
+    v = np.empty(n)
+    q = np.empty(n)
+    for i in range(n):
+        ai = (x[i] - c0[i]) / bh2
+        a[i] = ai
+        v[i] = v_tilde[i] + gh * ai
+        q[i] = q_n[i] + x[i]
+    return a, v, q
+
+
+@njit(cache=True)
+def _balance(Ma, Ma_n, g, f_n, cm, cf):
+    """R = cm M a + Ma_n + cf g + f_n, ‖R‖ (inf if not finite) and the reference max(‖inertia‖, ‖forces‖)."""
+    n = g.shape[0]
+    R = np.empty(n)
+    si = 0.0
+    sf = 0.0
+    sr = 0.0
+    for k in range(n):
+        inertia = cm * Ma[k] + Ma_n[k]
+        forces = cf * g[k] + f_n[k]
+        r = inertia + forces
+        R[k] = r
+        si += inertia * inertia
+        sf += forces * forces
+        sr += r * r
+    nR = np.sqrt(sr) if np.isfinite(sr) and np.all(np.isfinite(R)) else np.inf
+    return R, nR, np.sqrt(max(si, sf))
+
+
+@dataclass(frozen=True)
 class GeneralizedAlpha:
     """Generalized-alpha parameters (dimensionless) and the Newton / step-control options.
 
     Build with ``chung_hulbert(rho_inf)``, ``newmark()`` or ``hht(alpha)`` rather than by hand.
+    ``predictor``: the Newton start, "constant" acceleration or "extrapolated" (a_{n+1} ≈
+    2 a_n − a_{n−1} after two substeps of the same size: on smooth motion more steps converge
+    at the first correction; the tolerances, hence the accuracy, are the same).
     """
 
     alpha_m: float
@@ -46,6 +120,7 @@ class GeneralizedAlpha:
     gamma: float
     newton: NewtonOptions = field(default_factory=NewtonOptions)
     control: StepControl = field(default_factory=StepControl)
+    predictor: str = "constant"
 
     def __post_init__(self):
         for name in ("alpha_m", "alpha_f", "beta", "gamma"):
@@ -56,6 +131,8 @@ class GeneralizedAlpha:
                             "both < 1 (the n+1 terms must carry weight)")
         if not self.beta > 0.0:
             raise CaseError("integrator.beta", self.beta, "a number > 0 (implicit scheme)")
+        if self.predictor not in ("constant", "extrapolated"):
+            raise CaseError("integrator.predictor", self.predictor, "'constant' or 'extrapolated'")
 
     # -- constructors -----------------------------------------------------------------------
     @classmethod
@@ -154,35 +231,30 @@ class GeneralizedAlpha:
         opt = self.newton
         M = problem.mass()
         t1 = s.t + h
-        c0 = h * s.v + h * h * (0.5 - beta) * s.a       # a_{n+1} = (x - c0) / (beta h^2)
-        v_tilde = s.v + h * (1.0 - gamma) * s.a
+        # a_{n+1} = (x - c0) / (beta h^2), v_{n+1} = v_tilde + gamma h a_{n+1}; x: predictor
+        c0, v_tilde, x = _predict(s.v, s.a, h, beta, gamma)
         cM = (1.0 - am) / (beta * h * h)
         cC = (1.0 - af) * gamma / (beta * h)
         cK = 1.0 - af
-        Ma_n = am * (M @ s.a)
+        cached = s.cache if isinstance(s.cache, _StepCache) else None
+        Ma_n = am * (cached.Ma if cached is not None and cached.a is s.a else np.asarray(M @ s.a, dtype=float))
+        if self.predictor == "extrapolated" and cached is not None and cached.a is s.a and cached.h == h:
+            x = x + beta * h * h * (s.a - cached.a_prev)    # beta h^2 (a_pred - a_n)
         assemble = getattr(problem, "iteration_matrix", None)   # optional fast assembly hook
         fused = getattr(problem, "force_inertia", None)          # optional (g, M a) in one pass
         f_n = af * s.force
 
         def evaluate(x):
-            a = (x - c0) / (beta * h * h)
-            v = v_tilde + gamma * h * a
-            q = s.q + x
+            a, v, q = _kinematics(x, c0, s.q, v_tilde, beta * h * h, gamma * h)
             if fused is not None:
                 g, Ma = fused(t1, q, v, a)
             else:
-                g, Ma = np.asarray(problem.force(t1, q, v), dtype=float), M @ a
-            inertia = (1.0 - am) * Ma + Ma_n
-            forces = (1.0 - af) * g + f_n
-            R = inertia + forces
-            ref = max(np.linalg.norm(inertia), np.linalg.norm(forces))
-            nR = float(np.linalg.norm(R)) if np.all(np.isfinite(R)) else np.inf
-            return R, nR, ref, g, a, v, q
+                g, Ma = np.asarray(problem.force(t1, q, v), dtype=float), np.asarray(M @ a, dtype=float)
+            R, nR, ref = _balance(Ma, Ma_n, g, f_n, 1.0 - am, 1.0 - af)
+            return R, nR, ref, g, a, v, q, Ma
 
         def factorize(x):
-            a = (x - c0) / (beta * h * h)
-            v = v_tilde + gamma * h * a
-            q = s.q + x
+            _, v, q = _kinematics(x, c0, s.q, v_tilde, beta * h * h, gamma * h)
             if assemble is not None:
                 S = assemble(t1, q, v, cM, cC, cK)
             else:
@@ -190,13 +262,12 @@ class GeneralizedAlpha:
                              (cK, problem.tangent_stiffness(t1, q, v))])
             return Factorization(S, tag=h)
 
-        x = h * s.v + 0.5 * h * h * s.a          # constant-acceleration predictor
-        R, nR, ref, g, a, v, q = evaluate(x)
+        R, nR, ref, g, a, v, q, Ma = evaluate(x)
         if not np.isfinite(nR):
             return None, 0, 0
         n_fac = 0
-        fact = s.cache if (opt.reuse_factorization and s.cache is not None
-                           and abs(s.cache.tag - h) <= 1e-12 * h) else None
+        fact = cached.fact if (opt.reuse_factorization and cached is not None and cached.fact is not None
+                               and abs(cached.fact.tag - h) <= 1e-12 * h) else None
         fresh = fact is None
         if fact is None:
             fact = factorize(x)
@@ -231,10 +302,10 @@ class GeneralizedAlpha:
                 if not np.isfinite(trial[1]) or n_stuck > 3:
                     return None, it, n_fac
             x = x + lam * d
-            R, nR, ref, g, a, v, q = trial
+            R, nR, ref, g, a, v, q, Ma = trial
             if (lam * nd <= opt.rtol_q * np.linalg.norm(q) + opt.atol_q
                     and nR <= opt.rtol_r * ref + opt.atol_r):
-                cache = fact if opt.reuse_factorization else None
+                cache = _StepCache(fact if opt.reuse_factorization else None, a, Ma, s.a, h)
                 return IntegratorState(t1, q, v, a, g, s.h, s.n_ok, cache), it, n_fac
             ratio = nd / prev if np.isfinite(prev) and prev > 0.0 else 0.0
             prev = nd

@@ -6,7 +6,6 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from numba import njit
-from scipy.linalg import lapack
 
 
 def combine(terms) -> "np.ndarray | sp.csc_matrix":
@@ -27,40 +26,149 @@ def combine(terms) -> "np.ndarray | sp.csc_matrix":
     return out
 
 
-class BandedMatrix:
-    """A square band matrix in LAPACK ``gbtrf`` storage: ``ab`` (2 kl + ku + 1, n), A[i, j] at
-    ab[kl + ku + i − j, j], the first kl rows workspace for the pivoting."""
+class BlockTridiagonal:
+    """A square block-tridiagonal matrix (chains of 2-node elements, blocks = nodes).
 
-    def __init__(self, ab, kl: int, ku: int):
-        self.ab, self.kl, self.ku = ab, int(kl), int(ku)
-        self.shape = (ab.shape[1], ab.shape[1])
+    D (nb,k,k) diagonal blocks, L (nb−1,k,k) the blocks below them (block row i+1, column i),
+    U (nb−1,k,k) those above (row i, column i+1). ``index`` (n,) places the matrix's unknowns in
+    the flat block vector (nb·k,); the other entries are padding, with a unit diagonal there.
+    """
+
+    def __init__(self, D, L, U, index):
+        self.D, self.L, self.U = D, L, U
+        self.index = np.asarray(index, dtype=np.int64)
+        self.shape = (self.index.size, self.index.size)
+
+    def tocsc(self) -> sp.csc_matrix:
+        nb, k = self.D.shape[0], self.D.shape[1]
+        r = np.arange(k)
+        blocks, rows, cols = [], [], []
+        for B, r0, c0 in ((self.D, 0, 0), (self.L, 1, 0), (self.U, 0, 1)):
+            i = np.arange(B.shape[0])
+            rows.append(((i + r0)[:, None, None] * k + r[None, :, None]).repeat(k, 2).ravel())
+            cols.append(((i + c0)[:, None, None] * k + r[None, None, :]).repeat(k, 1).ravel())
+            blocks.append(B.ravel())
+        A = sp.csc_matrix((np.concatenate(blocks), (np.concatenate(rows), np.concatenate(cols))),
+                          shape=(nb * k, nb * k))
+        return A[self.index][:, self.index].tocsc()
 
 
 @njit(cache=True)
-def _gb_solve(lu, piv, kl, ku, b):
-    """x = A⁻¹ b from the ``gbtrf`` factors (the column-oriented loops of LAPACK ``gbtrs``)."""
-    n = b.shape[0]
-    x = b.copy()
-    kd = kl + ku
-    for j in range(n - 1):
-        p = piv[j]
-        if p != j:
-            tmp = x[p]
-            x[p] = x[j]
-            x[j] = tmp
-        xj = x[j]
-        for i in range(1, min(kl, n - 1 - j) + 1):
-            x[j + i] -= lu[kd + i, j] * xj
-    for j in range(n - 1, -1, -1):
-        x[j] /= lu[kd, j]
-        xj = x[j]
-        for i in range(max(0, j - kd), j):
-            x[i] -= lu[kd + i - j, j] * xj
-    return x
+def _matmul(A, B, out, sign):
+    """out = A B (sign 0) or out += sign·A B, small square blocks."""
+    k = A.shape[0]
+    for i in range(k):
+        for j in range(k):
+            s = 0.0
+            for m in range(k):
+                s += A[i, m] * B[m, j]
+            out[i, j] = s if sign == 0.0 else out[i, j] + sign * s
+
+
+@njit(cache=True)
+def _inverse(W, out):
+    """out = W⁻¹ by Gauss–Jordan with partial pivoting (small blocks, W overwritten); False if
+    W is singular."""
+    k = W.shape[0]
+    for i in range(k):
+        for j in range(k):
+            out[i, j] = 1.0 if i == j else 0.0
+    for c in range(k):
+        p = c
+        for r in range(c + 1, k):
+            if abs(W[r, c]) > abs(W[p, c]):
+                p = r
+        if W[p, c] == 0.0 or not np.isfinite(W[p, c]):
+            return False
+        if p != c:
+            for j in range(k):
+                W[c, j], W[p, j] = W[p, j], W[c, j]
+                out[c, j], out[p, j] = out[p, j], out[c, j]
+        inv = 1.0 / W[c, c]
+        for j in range(k):
+            W[c, j] *= inv
+            out[c, j] *= inv
+        for r in range(k):
+            if r != c:
+                m = W[r, c]
+                if m != 0.0:
+                    for j in range(k):
+                        W[r, j] -= m * W[c, j]
+                        out[r, j] -= m * out[c, j]
+    return True
+
+
+@njit(cache=True)
+def _max_abs(A):
+    m = 0.0
+    for i in range(A.shape[0]):
+        for j in range(A.shape[1]):
+            m = max(m, abs(A[i, j]))
+    return m
+
+
+@njit(cache=True)
+def _bt_factor(D, L, U):
+    """Block LU without pivoting between blocks (the pivot blocks are inverted with pivoting).
+
+    Returns G_i = L_i P_i⁻¹, H_i = P_i⁻¹ U_i, P_i⁻¹ and the growth max|P_i| / max|D_i| (large:
+    the unpivoted elimination is not safe for this matrix; inf for a singular pivot block).
+    """
+    nb = D.shape[0]
+    G = np.empty_like(L)
+    H = np.empty_like(U)
+    Pinv = np.empty_like(D)
+    Pk = D[0].copy()
+    growth = 1.0
+    for i in range(nb):
+        if i > 0:
+            _matmul(L[i - 1], Pinv[i - 1], G[i - 1], 0.0)
+            Pk[:, :] = D[i]
+            _matmul(G[i - 1], U[i - 1], Pk, -1.0)
+            growth = max(growth, _max_abs(Pk) / max(_max_abs(D[i]), 1e-300))
+        if not _inverse(Pk, Pinv[i]):
+            return G, H, Pinv, np.inf
+        if i > 0:
+            _matmul(Pinv[i - 1], U[i - 1], H[i - 1], 0.0)
+    return G, H, Pinv, growth
+
+
+@njit(cache=True)
+def _bt_solve(G, H, Pinv, index, b):
+    """x = A⁻¹ b: forward y_i = b_i − G_{i−1} y_{i−1}, back x_i = P_i⁻¹ y_i − H_i x_{i+1}."""
+    nb, k = Pinv.shape[0], Pinv.shape[1]
+    y = np.zeros(nb * k)
+    for m in range(index.shape[0]):
+        y[index[m]] = b[m]
+    for i in range(1, nb):
+        o = i * k
+        for r in range(k):
+            s = 0.0
+            for c in range(k):
+                s += G[i - 1, r, c] * y[o - k + c]
+            y[o + r] -= s
+    x = np.empty(nb * k)
+    for i in range(nb - 1, -1, -1):
+        o = i * k
+        for r in range(k):
+            s = 0.0
+            for c in range(k):
+                s += Pinv[i, r, c] * y[o + c]
+            if i < nb - 1:
+                for c in range(k):
+                    s -= H[i, r, c] * x[o + k + c]
+            x[o + r] = s
+    out = np.empty(index.shape[0])
+    for m in range(index.shape[0]):
+        out[m] = x[index[m]]
+    return out
+
+
+_MAX_GROWTH = 1e8   # block pivots that grow beyond this go to SuperLU instead
 
 
 class Factorization:
-    """LU factorization of a square matrix: dense or banded (LAPACK) or sparse (SuperLU).
+    """LU factorization of a square matrix: dense (LAPACK), block-tridiagonal or sparse (SuperLU).
 
     ``tag`` lets the caller remember what the matrix was built for (e.g. the step size), so a
     factorization is only reused where it applies.
@@ -68,15 +176,16 @@ class Factorization:
 
     def __init__(self, A, tag=None):
         self.tag = tag
-        if isinstance(A, BandedMatrix):
-            if not np.all(np.isfinite(A.ab)):
+        if isinstance(A, BlockTridiagonal):
+            if not (np.all(np.isfinite(A.D)) and np.all(np.isfinite(A.L)) and np.all(np.isfinite(A.U))):
                 raise ValueError("array must not contain infs or NaNs")
-            lu, piv, info = lapack.dgbtrf(A.ab, A.kl, A.ku, overwrite_ab=True)
-            if info > 0:
-                raise np.linalg.LinAlgError(f"singular matrix: U[{info - 1}, {info - 1}] is zero")
-            self._lu = (np.asfortranarray(lu), piv.astype(np.int64), A.kl, A.ku)
-            self._kind = "banded"
-        elif sp.issparse(A):
+            G, H, Pinv, growth = _bt_factor(A.D, A.L, A.U)
+            if growth <= _MAX_GROWTH:
+                self._lu = (G, H, Pinv, A.index)
+                self._kind = "block"
+                return
+            A = A.tocsc()
+        if sp.issparse(A):
             self._lu = spla.splu(sp.csc_matrix(A))
             self._kind = "sparse"
         else:
@@ -84,9 +193,9 @@ class Factorization:
             self._kind = "dense"
 
     def solve(self, b: np.ndarray) -> np.ndarray:
-        if self._kind == "banded":
-            lu, piv, kl, ku = self._lu
-            return _gb_solve(lu, piv, kl, ku, np.asarray(b, dtype=float))
+        if self._kind == "block":
+            G, H, Pinv, index = self._lu
+            return _bt_solve(G, H, Pinv, index, np.asarray(b, dtype=float))
         if self._kind == "dense":
             return sla.lu_solve(self._lu, b, check_finite=False)
         return self._lu.solve(b)

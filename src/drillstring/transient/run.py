@@ -76,12 +76,14 @@ class Prepared:
 def _solver(spec: SimulationSpec):
     newton = NewtonOptions(max_iter=spec.newton_max_iter, rtol_q=spec.newton_tol * 1e-2, atol_q=1e-10,
                            rtol_r=spec.newton_tol, atol_r=1e-6)
+    # the string's motion is smooth at the run's steps: an extrapolated Newton start saves iterations
+    opts = dict(newton=newton, predictor="extrapolated")
     if spec.integrator == "generalized_alpha":
-        return GeneralizedAlpha.chung_hulbert(spec.rho_inf, newton=newton)
+        return GeneralizedAlpha.chung_hulbert(spec.rho_inf, **opts)
     if spec.integrator == "newmark":
-        return GeneralizedAlpha.newmark(newton=newton)
+        return GeneralizedAlpha.newmark(**opts)
     if spec.integrator == "hht":
-        return GeneralizedAlpha.hht(rho_inf=spec.rho_inf, newton=newton)
+        return GeneralizedAlpha.hht(rho_inf=spec.rho_inf, **opts)
     return CentralDifference(safety=0.9, check_stability=True)
 
 
@@ -191,8 +193,9 @@ def prepare(case, spec: SimulationSpec | None = None, duration: float | None = N
 class Observer:
     """Derived quantities from a full state: monitors, snapshots, profiles (vectorized).
 
-    Uses the FE model's public API only (``contact_force``, ``element_end_forces``,
-    ``axial_forces``, ``contact``) and the mesh's section properties.
+    Uses the FE model's public API only (``contact_node_forces``, ``element_end_forces``,
+    ``axial_row``, ``contact``) and the mesh's section properties. A sample is taken every step
+    by default, so it evaluates the monitored elements only.
     """
 
     def __init__(self, prep: Prepared):
@@ -202,18 +205,17 @@ class Observer:
         self.mon = prep.monitors
         nn = m.n_nodes
         self.nn = nn
+        self.idx = m.contact_nodes
         if m.contact is not None:
-            act = np.ones(nn, bool) if m.contact.active is None else np.asarray(m.contact.active, bool)
-            self.idx = np.nonzero(act)[0]
-            self.radius = np.asarray(m.contact.radius, float) * np.ones(nn)
-        else:
-            self.idx = np.zeros(0, int)
-            self.radius = np.zeros(nn)
+            R = (np.asarray(m.contact.radius, float) * np.ones(nn))[self.idx]
+            self.has_radius, self.radius = R > 0, np.where(R > 0, R, 1.0)
         # element above each node (element 0 for the top node)
         self.elem_above = np.maximum(np.arange(nn) - 1, 0)
         e = self.elem_above[self.mon]
         el = prep.mesh.elem
-        self.mon_elem = e
+        # elements a sample needs: the monitors' and the top one (surface torque), once each
+        self.sample_elems, inv = np.unique(np.concatenate([[0], e]), return_inverse=True)
+        self.sample_top, self.sample_mon = inv[0], inv[1:]
         self.mon_c = el.od[e] / 2
         self.mon_A, self.mon_I, self.mon_J = el.area[e], el.inertia[e], el.polar[e]
         self.prof_start = prep.spec.output.profile_start
@@ -236,14 +238,10 @@ class Observer:
         Fn, Ff, Tf = np.zeros(nn), np.zeros(nn), np.zeros(nn)
         if self.idx.size == 0:
             return Fn, Ff, Tf
-        f, _, _, fn = self.m.contact_force(qf, vf)
-        fn = np.asarray(fn)
-        Fn[self.idx if fn.size == self.idx.size else slice(None)] = fn
-        fr = f.reshape(-1, 6)
-        R = self.radius
-        fp = np.where(R > 0, fr[:, 3] / np.where(R > 0, R, 1.0), 0.0)
-        Ff[:] = np.hypot(fr[:, 0], fp)
-        Tf[:] = -fr[:, 3]
+        fc, fn = self.m.contact_node_forces(qf, vf)
+        Fn[self.idx] = fn
+        Ff[self.idx] = np.hypot(fc[:, 0], np.where(self.has_radius, fc[:, 3] / self.radius, 0.0))
+        Tf[self.idx] = -fc[:, 3]
         return Fn, Ff, Tf
 
     def update_profiles(self, t, contact):
@@ -276,9 +274,7 @@ class Observer:
         Torque positive when the upper end leads (the string carries drive torque down-hole):
         the element's end force at its lower node is −T about the chord axis.
         """
-        s = self.m.element_end_forces(qf)
-        if elems is not None:
-            s = s[elems]
+        s = self.m.element_end_forces(qf, elements=elems)
         return s[:, 6], -s[:, 9], np.hypot(s[:, 10], s[:, 11])
 
     def sample(self, t, qf, vf, af, contact, extra):
@@ -297,8 +293,8 @@ class Observer:
         a_rad = c * an[:, 1] + s_ * an[:, 2]
         a_tan = -s_ * an[:, 1] + c * an[:, 2]
         Fn, Ff, Tf = contact
-        Pall, Tall, Mall = self.element_forces(qf)
-        P, T, Mb = Pall[self.mon_elem], Tall[self.mon_elem], Mall[self.mon_elem]
+        Pall, Tall, Mall = self.element_forces(qf, self.sample_elems)
+        P, T, Mb = Pall[self.sample_mon], Tall[self.sample_mon], Mall[self.sample_mon]
         sig = np.abs(P) / self.mon_A + Mb * self.mon_c / self.mon_I
         tau = np.abs(T) * self.mon_c / self.mon_J
         out = {"time": t, "u": qn[:, 0], "v": v, "w": w, "radial": r, "whirl_angle": ang, "whirl_speed": wspeed,
@@ -306,7 +302,7 @@ class Observer:
                "acc_tangential_g": a_tan / G_ACC, "acc_axial_g": an[:, 0] / G_ACC,
                "contact_force": Fn[self.mon], "friction_force": Ff[self.mon], "friction_torque": Tf[self.mon],
                "axial_force": P, "torque": T, "stress_eq": np.sqrt(sig**2 + 3 * tau**2)}
-        out.update(hook_load=float(self.m.axial_forces(qf)[0]), surface_torque=float(Tall[0]))
+        out.update(hook_load=float(self.m.axial_row[0] @ qf[:12]), surface_torque=float(Tall[self.sample_top]))
         bitu = 6 * (self.nn - 1)
         out.update(bit_spin=float(vf[bitu + 3]), top_spin=float(vf[3]), bit_axial_velocity=float(vf[bitu]),
                    hook_position=float(qf[0]))

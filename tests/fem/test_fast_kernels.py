@@ -1,0 +1,226 @@
+"""The compiled residual / tangent / band paths of FEModel against the plain numpy formulation.
+
+The reference below is the model's equations written out with dense node-frame element blocks
+(Tᵀ K T, einsum over elements) and full sparse matrices, as the model computed them before the
+fused kernels; the fast paths must agree with it to round-off.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from drillstring.fem import elements as el
+from drillstring.fem.boundary import EndConditions, drilling_supports
+from drillstring.fem.geometry import plane_arc_well
+from drillstring.fem.model import Bend, FEModel, PointMass, Sections, WallContact
+from drillstring.integrators.linalg import BlockTridiagonal, Factorization
+
+from fem_helpers import E_STEEL, G_STEEL, ID, OD, RHO_STEEL
+
+RAYLEIGH = (0.1, 1e-4)
+DISK = PointMass(5, 40.0, Id=2.0, Ip=3.0)
+
+
+def build(geometric="state", lumped=False, bends=True, extra=()):
+    md = np.linspace(0.0, 120.0, 13)
+    xyz, F = plane_arc_well(md, 20.0, np.radians(10) / 30)
+    nn = md.size
+    sec = Sections.from_pipe(OD, ID, E_STEEL, G_STEEL, RHO_STEEL, mud_density=1200.0,
+                             added_mass_coefficient=1.7, eccentricity=0.005, n=nn - 1)
+    con = WallContact(np.full(nn, 0.02), np.full(nn, OD / 2), np.full(nn, 1e6), np.full(nn, 0.5),
+                      np.full(nn, 0.3), v_reg=0.05, delta_s=1e-3)
+    sup = drilling_supports(nn, EndConditions(top_torsion="speed", top_speed=6.0, speed_ramp=1.0,
+                                              bit_axial="spring", rock_stiffness=5e7, torque_on_bit=800.0))
+    P = np.linspace(-2e4, 8e4, nn - 1) if geometric == "fixed" else None
+    return FEModel(xyz, F, sec, sup, contact=con, fluid_density=1200.0, drag_coefficient=1.0,
+                   rayleigh=RAYLEIGH, node_md=md, point_masses=[DISK], lumped=lumped, geometric=geometric,
+                   axial_force=P, bends=[Bend(9, np.radians(1.5), 0.3)] if bends else (), extra_terms=extra)
+
+
+def node_blocks(m):
+    Mn = np.zeros((m.n_nodes, 6, 6))
+    Gn = np.zeros((m.n_nodes, 6, 6))
+    Kn = np.zeros((m.n_nodes, 6, 6))
+    Mn[DISK.node, [0, 1, 2], [0, 1, 2]] = DISK.mass
+    Mn[DISK.node, 3, 3] = DISK.Ip
+    Mn[DISK.node, [4, 5], [4, 5]] = DISK.Id
+    Gn[DISK.node, 4, 5], Gn[DISK.node, 5, 4] = DISK.Ip, -DISK.Ip
+    for dof, k in m.supports.springs.items():
+        Kn[dof // 6, dof % 6, dof % 6] += k
+    return Mn, Gn, Kn
+
+
+def reference_internal(m, qf, scale=1.0):
+    qe = m.asm.gather(qf)
+    KGe = el.geometric_stiffness(m.L)
+    dmis = m.d_geom - m.d_free
+    fe = np.einsum("eij,ej->ei", m.K0n, qe) + scale * m.f0
+    P = {"state": np.einsum("ej,ej->e", m.axial_row, qe), "fixed": m.axial_force, "none": None}[m.geometric]
+    if P is not None:
+        fG = np.einsum("eji,ej->ei", m.T, np.einsum("eij,ej->ei", KGe, dmis))
+        fe += P[:, None] * (np.einsum("eij,ej->ei", m.KGn, qe) + scale * fG)
+    for b, (fb, _) in zip(m.bends, m._bend_terms(qf, P, scale)):
+        fe[b.element] += fb
+    f = m.asm.elem_vector(fe)
+    for dof, k in m.supports.springs.items():
+        f[dof] += k * qf[dof]
+    return f
+
+
+def reference_residual(m, t, q, v):
+    qf, vf, af = m.expand(q, t, v)
+    Mn, Gn, Kn = node_blocks(m)
+    a, b = RAYLEIGH
+    C0 = m.asm.full_matrix(a * m.Mn + b * m.K0n, a * Mn + b * Kn)
+    r = reference_internal(m, qf) + C0 @ vf - m.gravity_full - m.loads_full
+    ve = m.asm.gather(vf)
+    spin = 0.5 * (ve[:, 3] + ve[:, 9])
+    r += m.asm.elem_vector(spin[:, None] * np.einsum("eij,ej->ei", m.Gn, ve))
+    vn = vf.reshape(-1, 6)
+    r += (vn[:, 3:4] * np.einsum("nij,nj->ni", Gn, vn)).ravel()
+    r -= m.contact_force(qf, vf)[0]
+    qn = qf.reshape(-1, 6)
+    c, s = np.cos(qn[:, 3] + m.beta), np.sin(qn[:, 3] + m.beta)
+    fu = np.zeros_like(qn)
+    fu[:, 1], fu[:, 2] = m.me * vn[:, 3] ** 2 * c, m.me * vn[:, 3] ** 2 * s
+    V = vn[:, 1:3]
+    sV = np.sqrt((V ** 2).sum(1) + 1e-8)
+    fu[:, 1:3] -= m.drag[:, None] * sV[:, None] * V
+    r -= fu.ravel()
+    r += m.asm.full_matrix(m.Mn, Mn) @ af
+    for term in m.extra_terms:
+        r -= term.evaluate(t, qf, vf)[0]
+    return r[m.free]
+
+
+def state(m, seed=3):
+    rng = np.random.default_rng(seed)
+    q = rng.normal(scale=0.01, size=m.n)
+    q[m.asm.reduced_index[np.arange(m.n_nodes) * 6 + 3][1:]] += 7.0   # spun well past small angles
+    v = rng.normal(scale=0.5, size=m.n)
+    return q, v
+
+
+def _scale(x):
+    return np.abs(x).max()
+
+
+@pytest.mark.parametrize("geometric,lumped", [("state", False), ("fixed", True), ("none", False)])
+def test_residual_matches_reference(geometric, lumped):
+    m = build(geometric, lumped)
+    q, v = state(m)
+    for t in (0.3, 2.0):      # inside and after the spin ramp (prescribed acceleration on and off)
+        r = m.residual(t, q, v)
+        ref = reference_residual(m, t, q, v)
+        assert np.abs(r - ref).max() < 1e-12 * _scale(ref)
+    a = np.random.default_rng(4).normal(size=m.n)
+    r2, ma = m.residual_inertia(0.3, q, v, a)
+    assert np.array_equal(r2, m.residual(0.3, q, v))
+    Ma = m.mass() @ a
+    assert np.abs(ma - Ma).max() < 1e-12 * _scale(Ma)
+    qf, _, _ = m.expand(q, 0.3, v)
+    f, _, _ = m.internal_force(qf, scale=0.6)
+    fref = reference_internal(m, qf, 0.6)
+    assert np.abs(f - fref).max() < 1e-12 * _scale(fref)
+
+
+@pytest.mark.parametrize("geometric", ["state", "fixed", "none"])
+def test_tangent_matches_finite_differences_of_reference(geometric):
+    m = build(geometric)
+    q, v = state(m, 5)
+    K, C = (X.toarray() for X in m.tangent(0.3, q, v))
+    h = 1e-7
+    for j in range(m.n):
+        e = np.zeros(m.n)
+        e[j] = h
+        kj = (reference_residual(m, 0.3, q + e, v) - reference_residual(m, 0.3, q - e, v)) / (2 * h)
+        cj = (reference_residual(m, 0.3, q, v + e) - reference_residual(m, 0.3, q, v - e)) / (2 * h)
+        assert np.abs(K[:, j] - kj).max() < 1e-6 * _scale(K)
+        assert np.abs(C[:, j] - cj).max() < 1e-6 * _scale(C)
+
+
+def test_iteration_matrix_is_the_block_sum_and_solves():
+    from drillstring.transient.bitrock import RateIndependentBit
+    nn = 13
+    bit = RateIndependentBit(nn, 1e8, 1e4, 0.005, -1e-4, 0.8, 0.08, 0.5, 2.0, 0.1, 1e-4)
+    m = build(extra=[bit])
+    q, v = state(m, 7)
+    cM, cC, cK = 1.7e6, 1.1e3, 0.55
+    S = m.iteration_matrix(0.3, q, v, cM, cC, cK)
+    assert isinstance(S, BlockTridiagonal)
+    K, C = m.tangent(0.3, q, v)
+    ref = (cM * m.mass() + cC * C + cK * K).toarray()
+    assert np.abs(S.tocsc().toarray() - ref).max() < 1e-12 * _scale(ref)
+    b = np.random.default_rng(1).normal(size=m.n)
+    x = Factorization(S).solve(b)
+    assert np.abs(x - np.linalg.solve(ref, b)).max() < 1e-10 * _scale(np.linalg.solve(ref, b))
+    # an unsafe elimination (a zero pivot block's neighbour) is handed to SuperLU
+    S.D[3] *= 1e-12
+    bad = S.tocsc().toarray()
+    x = Factorization(S).solve(b)
+    assert np.abs(bad @ x - b).max() < 1e-6 * _scale(b)
+
+
+def test_contact_node_forces_match_contact_force_cached_or_not():
+    m = build()
+    q, v = state(m, 9)
+    qf, vf, _ = m.expand(q, 0.3, v)
+    f_full, _, _, Fn_ref = m.contact_force(qf, vf)
+    ref = f_full.reshape(-1, 6)[m.contact_nodes, :4]
+    assert np.any(Fn_ref > 0)
+    fc, Fn = m.contact_node_forces(qf, vf)          # computed
+    assert np.array_equal(fc, ref) and np.array_equal(Fn, Fn_ref)
+    m.residual(0.3, q, v)
+    fc, Fn = m.contact_node_forces(qf, vf)          # from the residual at the same state
+    assert np.array_equal(fc, ref) and np.array_equal(Fn, Fn_ref)
+    fc, Fn = m.contact_node_forces(qf * 1.01, vf)   # another state: computed afresh
+    f2 = m.contact_force(qf * 1.01, vf)[0].reshape(-1, 6)[m.contact_nodes, :4]
+    assert np.array_equal(fc, f2)
+
+
+class _FarCoupling:
+    """An extra term tying the top node's axial DOF to the bit's: outside the node blocks."""
+
+    def __init__(self, n_nodes, k=3e6):
+        self.nf, self.i, self.j, self.k = 6 * n_nodes, 6, 6 * (n_nodes - 1), k
+
+    def evaluate(self, t, q_full, v_full):
+        import scipy.sparse as sp
+        f = np.zeros(self.nf)
+        f[self.i] = -self.k * q_full[self.j]
+        K = sp.csr_matrix(([-self.k], ([self.i], [self.j])), shape=(self.nf, self.nf))
+        return f, K, None
+
+
+def test_iteration_matrix_falls_back_to_sparse_for_far_couplings():
+    m = build(extra=[_FarCoupling(13)])
+    q, v = state(m, 11)
+    cM, cC, cK = 1.7e6, 1.1e3, 0.55
+    S = m.iteration_matrix(0.3, q, v, cM, cC, cK)
+    K, C = m.tangent(0.3, q, v)
+    ref = (cM * m.mass() + cC * C + cK * K).toarray()
+    assert not isinstance(S, BlockTridiagonal)
+    assert np.abs(S.toarray() - ref).max() < 1e-12 * _scale(ref)
+
+
+def test_extrapolated_predictor_same_solution_fewer_iterations():
+    from drillstring.errors import CaseError
+    from drillstring.integrators import GeneralizedAlpha, NewtonOptions
+    from drillstring.transient.problem import FEProblem
+    with pytest.raises(CaseError, match="predictor"):
+        GeneralizedAlpha.chung_hulbert(0.8, predictor="quadratic")
+    m = build(bends=False)
+    prob = FEProblem(m)
+    newton = NewtonOptions(rtol_q=1e-10, atol_q=1e-12, rtol_r=1e-8, atol_r=1e-6)
+    out = {}
+    for pred in ("constant", "extrapolated"):
+        solver = GeneralizedAlpha.chung_hulbert(0.8, newton=newton, predictor=pred)
+        s = solver.init(prob, 0.0, np.zeros(m.n), np.zeros(m.n))
+        n_it = 0
+        for _ in range(60):
+            s, st = solver.step(prob, s, 2e-3)
+            n_it += st.n_iter
+        out[pred] = (s.q, n_it)
+    (q0, n0), (q1, n1) = out["constant"], out["extrapolated"]
+    assert n1 <= n0
+    assert np.abs(q1 - q0).max() < 1e-6 * np.abs(q0).max()
