@@ -9,15 +9,14 @@ import numpy as np
 
 from drillstring.fem.boundary import Supports
 from drillstring.fem.geometry import plane_arc_well
-from drillstring.fem.model import Sections
-from drillstring.transient.build import fe_model
+from drillstring.fem.model import FEModel, Sections
 
 
 def test_uniform_spin_in_a_build_leaves_internal_forces_unchanged():
     md = np.linspace(0, 600, 101)
     xyz, F = plane_arc_well(md, 100.0, np.radians(4 / 30))
     sec = Sections.from_pipe(0.1016, 0.085, 207e9, 79.3e9, 7850.0, n=100)
-    m = fe_model(xyz, F, sec, Supports(), geometric="none")
+    m = FEModel(xyz, F, sec, Supports(), geometric="none")
     q = np.zeros(101 * 6)
     f0, _, _ = m.internal_force(q)
     q[3::6] = 500.0          # 80 turns

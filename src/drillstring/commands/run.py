@@ -3,12 +3,11 @@
 Dispatches on ``case.model``: ``"fem"`` → :func:`drillstring.transient.run_transient` (whole
 string, with a progress bar: simulated time, real-time factor, Newton iterations per step;
 ``--resume`` continues from the checkpoint next to ``--out``); ``"lumped"`` → the lumped 8-DOF
-model of seed 001 (``[lumped]`` table); ``"torsion"`` → the torsion model's case entry point
-(``drillstring.torsion.run_case``) if it offers one.
+model of seed 001 (``[lumped]`` table); ``"torsion"`` → the torsional stick-slip model
+(``[torsion]`` table, :func:`drillstring.torsion.run_case`).
 """
 from __future__ import annotations
 
-import importlib
 from pathlib import Path
 
 import typer
@@ -50,12 +49,9 @@ def _run_lumped(case, out: Path, duration: float | None) -> Path:
 
 
 def _run_torsion(case, out: Path, duration: float | None) -> Path:
-    mod = importlib.import_module("drillstring.torsion")
-    entry = getattr(mod, "run_case", None)
-    if entry is None:
-        raise CaseError("model", "torsion", "the torsion model has no case entry point "
-                        "(drillstring.torsion.run_case) yet; use model = 'fem' or 'lumped'")
-    return entry(case, out, duration=duration)
+    from ..torsion import run_case
+    with console.status("torsional model"):
+        return run_case(case, out, duration=duration)
 
 
 def run(case_file: Path = typer.Argument(..., help="Case file (TOML)."),

@@ -1,9 +1,9 @@
 """From a case to the FE models of a transient run (an adapter over :mod:`drillstring.fem`).
 
-The FE engineer's :class:`~drillstring.fem.model.FEModel` is built from the mesh here with the
-run's own end conditions (top drive inertia, prescribed hook and spin motions, bit terms),
-which ``fem.build.fe_model`` does not offer: sections from the string's properties along MD, wall
-contact per node from the hole and the string's contact diameter, end conditions from the run.
+Sections and wall contact come from :mod:`drillstring.fem.build` (one construction for the
+static, modal and transient models); here are the run's own end conditions, which
+``fem.build.fe_model`` does not offer (top drive inertia, prescribed hook and spin motions, bit
+terms), the mesh and the monitor nodes.
 
 Spin in curved hole: the FE model carries the spin θx as a scalar along the string
 (``fem.geometry.spin_decoupled``), so a string spun through thousands of radians in a bend does
@@ -17,29 +17,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import CaseError
-from ..fem import build as fem_build
 from ..fem.boundary import Prescribed, Supports
-from ..fem.model import FEModel, PointMass, Sections, WallContact
+from ..fem.model import PointMass
 from ..mesh import build_mesh
 
 log = logging.getLogger(__name__)
 
 U, V, W, TX, TY, TZ = range(6)
-
-
-def fe_model(node_xyz, node_frames, sections, supports, **kw) -> FEModel:
-    """An :class:`FEModel` of the given nodes, sections and supports (keywords passed on)."""
-    return FEModel(node_xyz, node_frames, sections, supports, **kw)
-
-
-def sections_of(mesh, case, eccentricity=None) -> Sections:
-    """The FE sections of the case (:func:`drillstring.fem.build.sections_of`)."""
-    return fem_build.sections_of(case, mesh, eccentricity)
-
-
-def wall_contact(mesh, v_reg=1e-2) -> WallContact:
-    """Wall contact with a sharp onset (:func:`drillstring.fem.build.wall_contact_of`)."""
-    return fem_build.wall_contact_of(mesh, v_reg=v_reg, delta_s=None)
 
 
 @dataclass(frozen=True)
@@ -114,5 +98,5 @@ def point_masses_top(inertia: float) -> list[PointMass]:
     return [PointMass(0, 0.0, 0.0, inertia)] if inertia > 0 else []
 
 
-__all__ = ["fe_model", "sections_of", "wall_contact", "TopBottom", "supports_of", "mesh_of",
+__all__ = ["TopBottom", "supports_of", "mesh_of",
            "monitor_nodes", "point_masses_top", "build_mesh"]

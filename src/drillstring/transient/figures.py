@@ -22,7 +22,8 @@ import xarray as xr  # noqa: E402
 
 from ..case import case_from_dict  # noqa: E402
 from ..errors import DrillstringError  # noqa: E402
-from .build import mesh_of, wall_contact  # noqa: E402
+from ..fem.build import wall_contact_of  # noqa: E402
+from .build import mesh_of  # noqa: E402
 from .postprocess import monitor_labels  # noqa: E402
 
 
@@ -31,7 +32,7 @@ def _clearances(ds):
     try:
         c = case_from_dict(case)
         mesh = mesh_of(c)
-        return wall_contact(mesh).clearance[ds["monitor_node"].values]
+        return wall_contact_of(mesh, delta_s=None).clearance[ds["monitor_node"].values]
     except (DrillstringError, OSError):   # the case may not rebuild (a survey file moved): no circle
         return None
 

@@ -37,8 +37,9 @@ from ..fem import static as fem_static
 from ..integrators import CentralDifference, GeneralizedAlpha, NewtonOptions
 from ..integrators.base import IntegratorState
 from .bitrock import RateIndependentBit, RGDBit, weakening
-from .build import (TopBottom, fe_model, mesh_of, monitor_nodes, point_masses_top, sections_of,
-                    supports_of, wall_contact)
+from ..fem.build import sections_of, wall_contact_of
+from ..fem.model import FEModel
+from .build import TopBottom, mesh_of, monitor_nodes, point_masses_top, supports_of
 from .output import ResultWriter, checkpoint_path, load_checkpoint, save_checkpoint
 from .problem import FEProblem
 from .spec import SimulationSpec, simulation_spec
@@ -106,8 +107,8 @@ def prepare(case, spec: SimulationSpec | None = None, duration: float | None = N
     bitc = case.drillstring().bit
     radius = 0.5 * (bitc.od if bitc is not None else case.hole().sections[-1].diameter)
 
-    sec = sections_of(mesh, case, spec.unbalance)
-    contact = wall_contact(mesh, spec.friction_v_reg)
+    sec = sections_of(case, mesh, spec.unbalance)
+    contact = wall_contact_of(mesh, v_reg=spec.friction_v_reg, delta_s=None)  # sharp onset
     b = spec.bit
     bit = None
     tob0 = 0.0
@@ -121,7 +122,7 @@ def prepare(case, spec: SimulationSpec | None = None, duration: float | None = N
     lumped = spec.integrator == "central_difference"
 
     # ---- static equilibrium: top held, bit loaded, friction from the run's motion -------------
-    st = fe_model(mesh.node_xyz, mesh.node_frames, sec,
+    st = FEModel(mesh.node_xyz, mesh.node_frames, sec,
                   supports_of(nn, TopBottom("fixed", "fixed", wob=wob, tob=tob0)),
                   contact=contact, node_md=mesh.node_md, lumped=lumped)
     v_kin = np.zeros(6 * nn)
@@ -161,7 +162,7 @@ def prepare(case, spec: SimulationSpec | None = None, duration: float | None = N
     elif bit is not None:
         bit.seed_history(0.0, qf_s[6 * (nn - 1)], qf_s[6 * (nn - 1) + 3], omega0, depth0)
     terms = [t for t in (bit, topdrive) if t is not None]
-    model = fe_model(mesh.node_xyz, mesh.node_frames, sec, supports_of(nn, TopBottom(**tb_ax, **tb_to)),
+    model = FEModel(mesh.node_xyz, mesh.node_frames, sec, supports_of(nn, TopBottom(**tb_ax, **tb_to)),
                      contact=contact, node_md=mesh.node_md, point_masses=pms,
                      rayleigh=(spec.damping.alpha, spec.damping.beta), extra_terms=terms, lumped=lumped)
     q0 = qf_s[model.free]
@@ -433,8 +434,15 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
                           "wall": now - wall0, "steps_this_call": done})
         complete = k >= n_steps
     except ConvergenceError as exc:
-        log.error("run stopped at t = %.4f s: %s (results up to the last flush are kept)", state.t, exc)
         writer.close(complete=False)
+        raise ConvergenceError(
+            f"run stopped at t = {state.t:.4f} s: {exc}. The results so far are kept in {out}; "
+            f"to continue from its last checkpoint (e.g. after reducing simulation.dt), run "
+            f"`drillstring run CASE --out {out} --resume`") from exc
+    except KeyboardInterrupt:
+        writer.close(complete=False)  # keep what was computed; the checkpoint makes it resumable
+        log.warning("run interrupted at t = %.4f s; continue with `drillstring run CASE --out %s --resume`",
+                    state.t, out)
         raise
     wall = time.perf_counter() - wall0
     summary = {"wall_time_s": wall, "steps": k, "newton_iterations": float(stats[0]),
