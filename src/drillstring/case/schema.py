@@ -11,10 +11,10 @@ from __future__ import annotations
 import functools
 import math
 from pathlib import Path
-from typing import Literal, Optional, Union
+from typing import Annotated, Literal, Optional, Union
 
 import numpy as np
-from pydantic import ConfigDict, Field, PrivateAttr, ValidationInfo, field_validator, model_validator
+from pydantic import AfterValidator, ConfigDict, Field, PrivateAttr, ValidationInfo, field_validator, model_validator
 
 from ..errors import CaseError
 from ..string.components import ComponentSpec
@@ -28,6 +28,16 @@ from ..quantities import (Angle, AngularVelocity, Curvature, Density, Force, Fro
 
 __all__ = ["Case", "WellSpec", "SurveyStation", "PlanSpec", "SegmentSpec", "TieIn", "HoleSpec",
            "MudSpec", "StringSpec", "OperationSpec", "MeshSpec", "MeshZone"]
+
+
+def _check_friction(v: float) -> float:
+    if not 0 <= v <= 2:
+        raise ValueError(f"friction = {v!r}: friction coefficient must be within 0–2")
+    return v
+
+
+#: A friction coefficient (holes and operation share the range check).
+Friction = Annotated[Number, AfterValidator(_check_friction)]
 
 
 class SurveyStation(FrozenModel):
@@ -89,7 +99,7 @@ class HoleSpec(FrozenModel):
     md_top: Length = 0.0
     md_bottom: Optional[Length] = None  # default: TD
     diameter: Length
-    friction: Optional[Number] = None  # default: operation.friction
+    friction: Optional[Friction] = None  # default: operation.friction
     contact_stiffness: Stiffness = 1.0e7
     restitution: Number = 0.5
 
@@ -98,13 +108,6 @@ class HoleSpec(FrozenModel):
     def _positive(cls, v):
         if v <= 0:
             raise ValueError(f"diameter = {v!r} m: must be > 0")
-        return v
-
-    @field_validator("friction")
-    @classmethod
-    def _friction(cls, v):
-        if v is not None and not 0 <= v <= 2:
-            raise ValueError(f"friction = {v!r}: friction coefficient must be within 0–2")
         return v
 
     @field_validator("contact_stiffness")
@@ -157,7 +160,7 @@ class OperationSpec(FrozenModel):
     hook_speed: Velocity = 0.0  # + pulling out (up), − running in
     torque_on_bit: Torque = 0.0
     bit_depth: Optional[Length] = None  # default: TD
-    friction: Number = 0.25
+    friction: Friction = 0.25
     mode: Literal["drilling", "off_bottom", "tripping_out", "tripping_in", "sliding", "back_reaming"] = "drilling"
 
     @field_validator("wob", "torque_on_bit")
@@ -165,13 +168,6 @@ class OperationSpec(FrozenModel):
     def _nonneg(cls, v, info):
         if v < 0:
             raise ValueError(f"{info.field_name} = {v!r}: must be ≥ 0")
-        return v
-
-    @field_validator("friction")
-    @classmethod
-    def _friction(cls, v):
-        if not 0 <= v <= 2:
-            raise ValueError(f"friction = {v!r}: friction coefficient must be within 0–2")
         return v
 
 

@@ -8,6 +8,8 @@ from typing import Iterable, Sequence
 from rich.console import Console
 from rich.table import Table
 
+from ..errors import CaseError
+
 console = Console(width=None if Console().is_terminal else 160)
 
 
@@ -36,3 +38,11 @@ def write_csv(path: Path, rows: Sequence[dict]) -> Path:
 def default_out(case_path: Path, sub: str) -> Path:
     """Default output folder: ``out/<case folder name>/<sub>`` in the working directory."""
     return Path("out") / Path(case_path).resolve().parent.name / sub
+
+
+def parse_floats(text: str, option: str) -> list[float]:
+    """A comma-separated list of numbers given to a CLI ``option`` (e.g. ``"0.1,0.2,0.3"``)."""
+    try:
+        return [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise CaseError(option, text, "a comma-separated list of numbers, e.g. 0.1,0.2,0.3") from None

@@ -12,17 +12,9 @@ from pathlib import Path
 import typer
 
 from ..case import load_case
-from ..errors import CaseError
 from ..fem.analysis import modal_analysis
 from ..fem.figures import modal_figures
-from ._common import console, print_table, write_csv
-
-
-def _floats(text: str, field: str) -> list[float]:
-    try:
-        return [float(v) for v in text.split(",") if v.strip()]
-    except ValueError:
-        raise CaseError(field, text, "a comma-separated list of numbers, e.g. 1,3,5") from None
+from ._common import console, parse_floats, print_table, write_csv
 
 
 def modal(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
@@ -35,8 +27,8 @@ def modal(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
           ) -> None:
     """Modes, Campbell diagram and critical speeds of CASE."""
     case = load_case(case_file)
-    speeds = _floats(rpm, "--rpm") if rpm else None
-    res = modal_analysis(case, n_modes=modes, rpm=speeds, orders=_floats(orders, "--orders"), about=about)
+    speeds = parse_floats(rpm, "--rpm") if rpm else None
+    res = modal_analysis(case, n_modes=modes, rpm=speeds, orders=parse_floats(orders, "--orders"), about=about)
     rows = [{"mode": j + 1, "frequency Hz": float(res.frequency[0, j]), "kind": str(res.kind[0, j]),
              f"Hz at {res.rpm[-1]:g} rpm": float(res.frequency[-1, j]), "whirl": str(res.whirl[-1, j])}
             for j in range(res.frequency.shape[1])]

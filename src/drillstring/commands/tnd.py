@@ -13,17 +13,9 @@ import typer
 from rich.table import Table
 
 from ..case import load_case
-from ..errors import CaseError
 from ..tnd import HelicalModel, broomstick_case, evaluate_case, save_all
-from ._common import console
+from ._common import console, parse_floats
 
-
-
-def _floats(text: str, field: str) -> list[float]:
-    try:
-        return [float(v) for v in text.split(",") if v.strip()]
-    except ValueError:
-        raise CaseError(field, text, "a comma-separated list of numbers, e.g. 0.1,0.2,0.3") from None
 
 
 def tnd(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
@@ -57,7 +49,7 @@ def tnd(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
         console.print("the string does not reach surface (BHA-only case): 'hook load' is the force at its top; "
                       "no broomstick chart")
     elif depths > 0:
-        broom = broomstick_case(case, frictions=_floats(frictions, "--frictions"), n_depths=depths,
+        broom = broomstick_case(case, frictions=parse_floats(frictions, "--frictions"), n_depths=depths,
                                 helical_model=helical, helical_contact=helical_contact)
         written.append(broom.to_csv(out / "broomstick.csv"))
     written += save_all(res, out, broom, title=case.name)
