@@ -18,10 +18,7 @@ NAMES = ["jinqian_511_7_h1", "pz5_2d", "wellbore_stability_dacite", "deepwater_r
 
 
 def case_of(name):
-    path = EXAMPLES / name / "case.toml"
-    if not path.exists():
-        pytest.skip(f"example {name} not in this checkout")
-    return load_case(path)
+    return load_case(EXAMPLES / name / "case.toml")
 
 
 @pytest.fixture(scope="module")

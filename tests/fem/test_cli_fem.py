@@ -3,7 +3,6 @@ import subprocess
 import sys
 from pathlib import Path
 
-import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 BHA = ROOT / "examples" / "bent_motor_well_b" / "case.toml"
@@ -13,7 +12,6 @@ def _run(*args):
     return subprocess.run([sys.executable, "-m", "drillstring.cli", *map(str, args)], capture_output=True, text=True)
 
 
-@pytest.mark.skipif(not BHA.exists(), reason="example not in this checkout")
 def test_static_command_writes_result_and_figures(tmp_path):
     r = _run("static", BHA, "--out", tmp_path)
     assert r.returncode == 0, r.stderr
@@ -22,7 +20,6 @@ def test_static_command_writes_result_and_figures(tmp_path):
         assert (tmp_path / name).stat().st_size > 0, name
 
 
-@pytest.mark.skipif(not BHA.exists(), reason="example not in this checkout")
 def test_modal_command_and_bad_order(tmp_path):
     r = _run("modal", BHA, "--out", tmp_path, "--modes", "6", "--rpm", "0,60,120")
     assert r.returncode == 0, r.stderr

@@ -76,8 +76,6 @@ def test_lumped_table_file_validates():
 
 def test_from_case_example():
     case_file = EXAMPLE / "case.toml"
-    if not case_file.exists():
-        pytest.skip("example case not written yet")
     from drillstring.case import load_case
     case = load_case(case_file)
     p = lumped_from_case(case)

@@ -13,8 +13,6 @@ CASE = Path(__file__).parents[2] / "examples" / "jinqian_511_7_h1" / "case.toml"
 
 @pytest.fixture(scope="module")
 def case():
-    if not CASE.exists():
-        pytest.skip("example case not present")
     return load_case(CASE)
 
 
