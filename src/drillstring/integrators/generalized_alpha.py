@@ -25,6 +25,7 @@ kept with the factorization for the next step's am M a_n.
 from __future__ import annotations
 
 import logging
+import math
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -100,8 +101,13 @@ def _balance(Ma, Ma_n, g, f_n, cm, cf):
         si += inertia * inertia
         sf += forces * forces
         sr += r * r
-    nR = np.sqrt(sr) if np.isfinite(sr) and np.all(np.isfinite(R)) else np.inf
+    nR = np.sqrt(sr) if np.isfinite(sr) else np.inf    # a non-finite R[k] makes sr non-finite
     return R, nR, np.sqrt(max(si, sf))
+
+
+def _norm(x):
+    """‖x‖₂ computed as np.linalg.norm does for a real vector (√(x·x)), without its dispatch."""
+    return math.sqrt(x.dot(x))
 
 
 @dataclass(frozen=True)
@@ -278,11 +284,12 @@ class GeneralizedAlpha:
         while it < opt.max_iter:
             it += 1
             d = -fact.solve(R)
-            nd = float(np.linalg.norm(d))
+            nd = _norm(d)
             if not np.isfinite(nd):
                 return None, it, n_fac
             lam = 1.0
-            trial = evaluate(x + d)
+            x_new = x + d
+            trial = evaluate(x_new)
             if trial[1] > nR:
                 if not fresh:
                     # a stale tangent made things worse: rebuild it here and redo the iteration
@@ -294,16 +301,17 @@ class GeneralizedAlpha:
                 if opt.line_search:
                     for _ in range(opt.max_backtracks):
                         lam *= 0.5
-                        trial = evaluate(x + lam * d)
+                        x_new = x + lam * d
+                        trial = evaluate(x_new)
                         if trial[1] < nR:
                             break
                     else:
                         n_stuck += 1
                 if not np.isfinite(trial[1]) or n_stuck > 3:
                     return None, it, n_fac
-            x = x + lam * d
+            x = x_new
             R, nR, ref, g, a, v, q, Ma = trial
-            if (lam * nd <= opt.rtol_q * np.linalg.norm(q) + opt.atol_q
+            if (lam * nd <= opt.rtol_q * _norm(q) + opt.atol_q
                     and nR <= opt.rtol_r * ref + opt.atol_r):
                 cache = _StepCache(fact if opt.reuse_factorization else None, a, Ma, s.a, h)
                 return IntegratorState(t1, q, v, a, g, s.h, s.n_ok, cache), it, n_fac

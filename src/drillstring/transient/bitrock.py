@@ -29,6 +29,7 @@ that bounced leaves a wavy bottom which the next blade meets.
 from __future__ import annotations
 
 import logging
+import math
 
 import numpy as np
 import scipy.sparse as sp
@@ -64,10 +65,11 @@ def _smooth_pos(x, ds):
 
 def weakening(omega, r, omega_c, omega_reg):
     """g(ω) and g'(ω) of the rate-independent law."""
-    e = np.exp(-abs(omega) / omega_c)
+    e = math.exp(-abs(omega) / omega_c)
     lev = r + (1.0 - r) * e
-    dlev = -(1.0 - r) * e * np.sign(omega) / omega_c
-    th = np.tanh(omega / omega_reg)
+    sign = 1.0 if omega > 0 else (-1.0 if omega < 0 else 0.0)
+    dlev = -(1.0 - r) * e * sign / omega_c
+    th = math.tanh(omega / omega_reg)
     return lev * th, dlev * th + lev * (1.0 - th * th) / omega_reg
 
 
@@ -81,21 +83,19 @@ class _BitTerm:
         self.last = (0.0, 0.0)
 
     def _pack(self, W, T, Kvals, Cvals):
+        """f and the lazy K, C of ``(i, j, value)`` entries, i, j: 0 = u, 1 = θx; zeros dropped."""
         f = np.zeros(self.nf)
         f[self.iu] = -W
         f[self.ith] = -T
-        idx = [self.iu, self.ith]
-        rows, cols, kv, cv = [], [], [], []
-        for (i, j), val in Kvals.items():
-            if val != 0.0:
-                rows.append(idx[i]); cols.append(idx[j]); kv.append(val)
-        K = LazySparse(rows, cols, kv, self.nf) if kv else None
-        rows, cols = [], []
-        for (i, j), val in Cvals.items():
-            if val != 0.0:
-                rows.append(idx[i]); cols.append(idx[j]); cv.append(val)
-        C = LazySparse(rows, cols, cv, self.nf) if cv else None
-        return f, K, C
+        return f, self._lazy(Kvals), self._lazy(Cvals)
+
+    def _lazy(self, entries):
+        idx = (self.iu, self.ith)
+        nz = [(idx[i], idx[j], val) for i, j, val in entries if val != 0.0]
+        if not nz:
+            return None
+        rows, cols, vals = zip(*nz)
+        return LazySparse(rows, cols, vals, self.nf)
 
     # default: no state
     def commit(self, t, q_full, v_full):
@@ -145,11 +145,11 @@ class RateIndependentBit(_BitTerm):
         return W, T, dW_du, dW_dud, a * g * dW_du, a * g * dW_dud, a * W * dg
 
     def evaluate(self, t, q_full, v_full):
-        u, ud, om = q_full[self.iu], v_full[self.iu], v_full[self.ith]
+        u, ud, om = float(q_full[self.iu]), float(v_full[self.iu]), float(v_full[self.ith])
         W, T, dWu, dWud, dTu, dTud, dTom = self.wob_tob(t, u, ud, om)
         self.last = (W, T)
-        return self._pack(W, T, {(0, 0): -dWu, (1, 0): -dTu},
-                          {(0, 0): -dWud, (1, 0): -dTud, (1, 1): -dTom})
+        return self._pack(W, T, ((0, 0, -dWu), (1, 0, -dTu)),
+                          ((0, 0, -dWud), (1, 0, -dTud), (1, 1, -dTom)))
 
 
 class RGDBit(_BitTerm):
@@ -241,22 +241,22 @@ class RGDBit(_BitTerm):
         wf = self.sigma * a * self.lf
         W = self.zeta * self.eps * a * h + wf * s
         dW = self.zeta * self.eps * a * dh + wf * dsd
-        th = np.tanh(om / self.wreg)
+        th = math.tanh(om / self.wreg)
         Tq = 0.5 * self.eps * a * a * h + 0.5 * self.mug * a * wf * s
         dTq = 0.5 * self.eps * a * a * dh + 0.5 * self.mug * a * wf * dsd
         return W, Tq * th, dW, dTq * th, Tq * (1.0 - th * th) / self.wreg
 
     def evaluate(self, t, q_full, v_full):
-        u, phi, om = q_full[self.iu], q_full[self.ith], v_full[self.ith]
+        u, phi, om = float(q_full[self.iu]), float(q_full[self.ith]), float(v_full[self.ith])
         xs, slope = self.delayed(phi)
         d = self.N * (u - xs)
         W, T, dW, dT, dTom = self.wob_tob(d, om)
         self.last = (W, T)
         self.last_depth = d
         dd_du, dd_dphi = self.N, -self.N * slope
-        return self._pack(W, T, {(0, 0): -dW * dd_du, (0, 1): -dW * dd_dphi,
-                                 (1, 0): -dT * dd_du, (1, 1): -dT * dd_dphi},
-                          {(1, 1): -dTom})
+        return self._pack(W, T, ((0, 0, -dW * dd_du), (0, 1, -dW * dd_dphi),
+                                 (1, 0, -dT * dd_du), (1, 1, -dT * dd_dphi)),
+                          ((1, 1, -dTom),))
 
 
 __all__ = ["RateIndependentBit", "RGDBit", "weakening", "LazySparse"]

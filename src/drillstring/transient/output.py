@@ -86,8 +86,12 @@ class ResultWriter:
                  monitor_labels=None, flush_every=200, resume_counts=None):
         self.path = Path(path)
         self.flush_every = int(flush_every)
-        self._buf_t: dict[str, list] = {}
-        self._buf_s: dict[str, list] = {}
+        # per-quantity sample buffers (rows filled in place, written in chunks): name -> array
+        self._buf_t: dict[str, np.ndarray] = {}
+        self._buf_s: dict[str, np.ndarray] = {}
+        self._cap_t = self.flush_every
+        self._cap_s = max(1, self.flush_every // 20)
+        self._k_t = self._k_s = 0
         if resume_counts is None:
             self.path.parent.mkdir(parents=True, exist_ok=True)
             f = h5netcdf.File(self.path, "w")
@@ -126,7 +130,8 @@ class ResultWriter:
                 f.resize_dimension("snapshot", self.n_snap)
             f.attrs["complete"] = 0
         self.f = f
-        self._vars = {}
+        self._vars = {}     # name -> the h5py dataset behind the variable
+        self._along = {}    # unlimited dimension -> the h5py datasets that grow with it
         f.flush()
 
     @staticmethod
@@ -139,34 +144,46 @@ class ResultWriter:
         return v
 
     def add_sample(self, sample: dict):
-        for k, val in sample.items():
-            self._buf_t.setdefault(k, []).append(val)
-        if len(self._buf_t["time"]) >= self.flush_every:
+        self._k_t = self._put(self._buf_t, self._k_t, self._cap_t, sample)
+        if self._k_t >= self._cap_t:
             self.flush()
 
     def add_snapshot(self, snap: dict):
-        for k, val in snap.items():
-            self._buf_s.setdefault(k, []).append(val)
-        if len(self._buf_s["snapshot_time"]) >= max(1, self.flush_every // 20):
+        self._k_s = self._put(self._buf_s, self._k_s, self._cap_s, snap)
+        if self._k_s >= self._cap_s:
             self.flush()
 
-    def _write(self, buf, dim, count_attr):
+    @staticmethod
+    def _put(buf, k, cap, sample):
+        """Copy ``sample`` into row k of the buffers (allocated at the first sample); k + 1."""
         if not buf:
+            for name, val in sample.items():
+                buf[name] = np.empty((cap,) + np.shape(val))
+        for name, val in sample.items():
+            buf[name][k] = val
+        return k + 1
+
+    def _write(self, buf, k, dim, count_attr):
+        if k == 0:
             return
         n0 = getattr(self, count_attr)
-        k = len(next(iter(buf.values())))
-        self.f.resize_dimension(dim, n0 + k)
+        along = self._along.get(dim)
+        if along is None:   # what h5netcdf's resize_dimension resizes (its scale, then each variable), found once
+            along = self._along[dim] = [self.f.dimensions[dim]._h5ds] + [
+                v._h5ds for name, v in self.f.variables.items() if name != dim and v.dimensions[:1] == (dim,)]
+        for ds in along:
+            ds.resize(n0 + k, axis=0)
         for name, vals in buf.items():
-            var = self._vars.get(name)
-            if var is None:
-                var = self._vars[name] = self.f.variables[name]
-            var[n0:n0 + k, ...] = np.asarray(vals)
+            ds = self._vars.get(name)
+            if ds is None:
+                ds = self._vars[name] = self.f.variables[name]._h5ds
+            ds[n0:n0 + k, ...] = vals[:k]
         setattr(self, count_attr, n0 + k)
-        buf.clear()
 
     def flush(self):
-        self._write(self._buf_t, "time", "n_time")
-        self._write(self._buf_s, "snapshot", "n_snap")
+        self._write(self._buf_t, self._k_t, "time", "n_time")
+        self._write(self._buf_s, self._k_s, "snapshot", "n_snap")
+        self._k_t = self._k_s = 0
         self.f.flush()
 
     def write_profiles(self, profiles: dict, attrs: dict | None = None):

@@ -30,6 +30,7 @@ from pathlib import Path
 from typing import Callable
 
 import numpy as np
+from numba import njit
 
 from .. import __version__
 from ..errors import CaseError, ConvergenceError
@@ -191,8 +192,81 @@ def prepare(case, spec: SimulationSpec | None = None, duration: float | None = N
     return Prepared(case, spec, mesh, model, st, problem, solver, bit, topdrive, mon, labels, q0, v0, info)
 
 
+# rows of :func:`_monitor_rows`, in order
+MONITOR_ROWS = ("u", "v", "w", "radial", "whirl_angle", "whirl_speed", "whirl_direction", "spin", "acc_lateral_g",
+                "acc_tangential_g", "acc_axial_g", "contact_force", "friction_force", "friction_torque",
+                "axial_force", "torque", "stress_eq")
+
+
+@njit(cache=True)
+def _monitor_rows(qf, vf, af, mon, Fn, Ff, Tf, P, T, Mb, A, c, I, J):
+    """The monitor quantities (rows in MONITOR_ROWS order, one column per monitor node) in one pass.
+
+    Whirl from the lateral displacement (v, w); its direction relative to the spin's sense
+    (+1 forward, −1 backward, 0 below 0.1 rad/s); radial and tangential accelerations in the
+    whirl frame; von Mises stress at the outer fibre from tension, bending and torque.
+    """
+    out = np.empty((len(MONITOR_ROWS), mon.size))
+    for i in range(mon.size):
+        n = mon[i]
+        b = 6 * n
+        v, w = qf[b + 1], qf[b + 2]
+        r = np.hypot(v, w)
+        ang = np.arctan2(w, v)
+        wspeed = (v * vf[b + 2] - w * vf[b + 1]) / (r * r + 1e-12)
+        spin = vf[b + 3]
+        wsig = -wspeed if spin < 0.0 else wspeed
+        co, si = np.cos(ang), np.sin(ang)
+        sig = abs(P[i]) / A[i] + Mb[i] * c[i] / I[i]
+        tau = abs(T[i]) * c[i] / J[i]
+        out[0, i] = qf[b]
+        out[1, i] = v
+        out[2, i] = w
+        out[3, i] = r
+        out[4, i] = ang
+        out[5, i] = wspeed
+        out[6, i] = 0.0 if abs(wsig) < 0.1 else np.sign(wsig)
+        out[7, i] = spin
+        out[8, i] = (co * af[b + 1] + si * af[b + 2]) / G_ACC
+        out[9, i] = (-si * af[b + 1] + co * af[b + 2]) / G_ACC
+        out[10, i] = af[b] / G_ACC
+        out[11, i] = Fn[n]
+        out[12, i] = Ff[n]
+        out[13, i] = Tf[n]
+        out[14, i] = P[i]
+        out[15, i] = T[i]
+        out[16, i] = np.sqrt(sig * sig + 3.0 * tau * tau)
+    return out
+
+
+@njit(cache=True)
+def _scatter_contact(fc, fn, idx, has_radius, radius, Fn, Ff, Tf):
+    """F_n, |friction force| (axial and tangential parts) and friction torque at the contact nodes."""
+    for k in range(idx.size):
+        i = idx[k]
+        Fn[i] = fn[k]
+        Ff[i] = np.hypot(fc[k, 0], fc[k, 3] / radius[k] if has_radius[k] else 0.0)
+        Tf[i] = -fc[k, 3]
+
+
+@njit(cache=True)
+def _accumulate(Fn, Ff, Tf, sum_fn, max_fn, sum_ff, max_ff, sum_tf, max_tf, impacts, in_contact):
+    """Add one step to the profiles in place; a contact onset counts as an impact."""
+    for i in range(Fn.size):
+        on = Fn[i] > 0.0
+        if on and in_contact[i] == 0.0:
+            impacts[i] += 1.0
+        in_contact[i] = 1.0 if on else 0.0
+        sum_fn[i] += Fn[i]
+        sum_ff[i] += Ff[i]
+        sum_tf[i] += abs(Tf[i])
+        max_fn[i] = max(max_fn[i], Fn[i])
+        max_ff[i] = max(max_ff[i], Ff[i])
+        max_tf[i] = max(max_tf[i], abs(Tf[i]))
+
+
 class Observer:
-    """Derived quantities from a full state: monitors, snapshots, profiles (vectorized).
+    """Derived quantities from a full state: monitors, snapshots, profiles (compiled per-node loops).
 
     Uses the FE model's public API only (``contact_node_forces``, ``element_end_forces``,
     ``axial_row``, ``contact``) and the mesh's section properties. A sample is taken every step
@@ -240,25 +314,15 @@ class Observer:
         if self.idx.size == 0:
             return Fn, Ff, Tf
         fc, fn = self.m.contact_node_forces(qf, vf)
-        Fn[self.idx] = fn
-        Ff[self.idx] = np.hypot(fc[:, 0], np.where(self.has_radius, fc[:, 3] / self.radius, 0.0))
-        Tf[self.idx] = -fc[:, 3]
+        _scatter_contact(fc, fn, self.idx, self.has_radius, self.radius, Fn, Ff, Tf)
         return Fn, Ff, Tf
 
     def update_profiles(self, t, contact):
         if t < self.prof_start - 1e-12:
             return
-        Fn, Ff, Tf = contact
         p = self.p
-        on = Fn > 0
-        p["impacts"] += on & (p["in_contact"] == 0)
-        p["in_contact"] = on.astype(float)
-        p["sum_fn"] += Fn
-        p["sum_ff"] += Ff
-        p["sum_tf"] += np.abs(Tf)
-        np.maximum(p["max_fn"], Fn, out=p["max_fn"])
-        np.maximum(p["max_ff"], Ff, out=p["max_ff"])
-        np.maximum(p["max_tf"], np.abs(Tf), out=p["max_tf"])
+        _accumulate(*contact, p["sum_fn"], p["max_fn"], p["sum_ff"], p["max_ff"], p["sum_tf"], p["max_tf"],
+                    p["impacts"], p["in_contact"])
         p["n"] += 1
 
     def profiles(self):
@@ -279,30 +343,12 @@ class Observer:
         return s[:, 6], -s[:, 9], np.hypot(s[:, 10], s[:, 11])
 
     def sample(self, t, qf, vf, af, contact, extra):
-        qn, vn, an = qf.reshape(-1, 6)[self.mon], vf.reshape(-1, 6)[self.mon], af.reshape(-1, 6)[self.mon]
-        v, w = qn[:, 1], qn[:, 2]
-        r = np.hypot(v, w)
-        ang = np.arctan2(w, v)
-        r2 = r * r + 1e-12
-        wspeed = (v * vn[:, 2] - w * vn[:, 1]) / r2
-        spin = vn[:, 3]
-        sense = np.sign(spin)
-        sense[sense == 0] = 1.0
-        wsig = wspeed * sense
-        direction = np.where(np.abs(wsig) < 0.1, 0.0, np.sign(wsig))
-        c, s_ = np.cos(ang), np.sin(ang)
-        a_rad = c * an[:, 1] + s_ * an[:, 2]
-        a_tan = -s_ * an[:, 1] + c * an[:, 2]
         Fn, Ff, Tf = contact
         Pall, Tall, Mall = self.element_forces(qf, self.sample_elems)
-        P, T, Mb = Pall[self.sample_mon], Tall[self.sample_mon], Mall[self.sample_mon]
-        sig = np.abs(P) / self.mon_A + Mb * self.mon_c / self.mon_I
-        tau = np.abs(T) * self.mon_c / self.mon_J
-        out = {"time": t, "u": qn[:, 0], "v": v, "w": w, "radial": r, "whirl_angle": ang, "whirl_speed": wspeed,
-               "whirl_direction": direction, "spin": spin, "acc_lateral_g": a_rad / G_ACC,
-               "acc_tangential_g": a_tan / G_ACC, "acc_axial_g": an[:, 0] / G_ACC,
-               "contact_force": Fn[self.mon], "friction_force": Ff[self.mon], "friction_torque": Tf[self.mon],
-               "axial_force": P, "torque": T, "stress_eq": np.sqrt(sig**2 + 3 * tau**2)}
+        m = _monitor_rows(qf, vf, af, self.mon, Fn, Ff, Tf, Pall[self.sample_mon], Tall[self.sample_mon],
+                          Mall[self.sample_mon], self.mon_A, self.mon_c, self.mon_I, self.mon_J)
+        out = dict(zip(MONITOR_ROWS, m))
+        out["time"] = t
         out.update(hook_load=float(self.m.axial_row[0] @ qf[:12]), surface_torque=float(Tall[self.sample_top]))
         bitu = 6 * (self.nn - 1)
         out.update(bit_spin=float(vf[bitu + 3]), top_spin=float(vf[3]), bit_axial_velocity=float(vf[bitu]),
