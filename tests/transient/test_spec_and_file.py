@@ -84,3 +84,27 @@ def test_example_tables_validate_and_the_example_runs(tmp_path):
         assert ds.sizes["time"] == 11 and ds.sizes["node"] == 420
         # the run starts in balance: hook load within 0.5 % of the static one over 10 steps
         assert np.ptp(ds["hook_load"].values) < 5e-3 * ds["hook_load"].values[0]
+
+
+def test_writer_without_h5netcdf_internals_writes_the_same_file(tmp_path, monkeypatch):
+    """The writer resizes h5py datasets directly when h5netcdf exposes them; its public-API
+    fallback (for a version without the private handles) must give the same file."""
+    from drillstring.transient import output
+
+    sim = {"run": "off_bottom", "duration": "0.03 s", "monitor": {"md": [100, 300]},
+           "output": {"flush_every": 7}}
+    fast = run_transient(short_well(sim), tmp_path / "fast.nc")
+    monkeypatch.setattr(output.ResultWriter, "_h5_datasets", lambda self, dim: [])
+    real_getattr = getattr
+
+    def no_private(obj, name, *default):  # hide the variables' private h5py handle
+        if name == "_h5ds":
+            return default[0] if default else real_getattr(obj, "__no_such_attribute__")
+        return real_getattr(obj, name, *default)
+
+    monkeypatch.setattr(output, "getattr", no_private, raising=False)
+    slow = run_transient(short_well(sim), tmp_path / "slow.nc")
+    with xr.open_dataset(fast) as a, xr.open_dataset(slow) as b:
+        assert a.sizes == b.sizes
+        for name in a.data_vars:
+            np.testing.assert_array_equal(a[name].values, b[name].values, err_msg=name)

@@ -163,20 +163,36 @@ class ResultWriter:
             buf[name][k] = val
         return k + 1
 
+    def _h5_datasets(self, dim):
+        """The h5py datasets that grow with ``dim`` (its scale, then each variable along it).
+
+        Resizing them directly is ~4× faster than h5netcdf's ``resize_dimension`` (which walks
+        every variable in Python on each call), but ``_h5ds`` is h5netcdf's private handle:
+        when a version lacks it, [] makes the writer use the public API instead.
+        """
+        try:
+            return [self.f.dimensions[dim]._h5ds] + [
+                v._h5ds for name, v in self.f.variables.items() if name != dim and v.dimensions[:1] == (dim,)]
+        except AttributeError:
+            return []
+
     def _write(self, buf, k, dim, count_attr):
         if k == 0:
             return
         n0 = getattr(self, count_attr)
         along = self._along.get(dim)
         if along is None:   # what h5netcdf's resize_dimension resizes (its scale, then each variable), found once
-            along = self._along[dim] = [self.f.dimensions[dim]._h5ds] + [
-                v._h5ds for name, v in self.f.variables.items() if name != dim and v.dimensions[:1] == (dim,)]
-        for ds in along:
-            ds.resize(n0 + k, axis=0)
+            along = self._along[dim] = self._h5_datasets(dim)
+        if along:
+            for ds in along:
+                ds.resize(n0 + k, axis=0)
+        else:
+            self.f.resize_dimension(dim, n0 + k)
         for name, vals in buf.items():
             ds = self._vars.get(name)
             if ds is None:
-                ds = self._vars[name] = self.f.variables[name]._h5ds
+                v = self.f.variables[name]
+                ds = self._vars[name] = getattr(v, "_h5ds", v)
             ds[n0:n0 + k, ...] = vals[:k]
         setattr(self, count_attr, n0 + k)
 
