@@ -8,7 +8,8 @@ import pytest
 import xarray as xr
 
 from drillstring.transient import run_transient
-from drillstring.transient.topdrive import ramp_motion, saturate
+from drillstring.controls import saturate
+from drillstring.transient.topdrive import ramp_motion
 
 from transient_cases import short_well
 

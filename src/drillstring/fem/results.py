@@ -21,8 +21,17 @@ _ELEM_VARS = {"axial_force": "N", "torque": "N m", "bending_moment": "N m", "ben
               "von_mises": "Pa"}
 
 
+class _SavesAsNetCDF:
+    """``save(path)``: the result's ``to_dataset()`` written as netCDF (h5netcdf)."""
+
+    def save(self, path) -> Path:
+        path = Path(path)
+        self.to_dataset().to_netcdf(path, engine="h5netcdf")
+        return path
+
+
 @dataclass(frozen=True)
-class StaticResult:
+class StaticResult(_SavesAsNetCDF):
     """Static equilibrium of several load cases: per-node (case, node) and per-element (case, element) arrays.
 
     Scalars per load case: hook_load (N), surface_torque (N·m), iterations.
@@ -56,10 +65,6 @@ class StaticResult:
         ds.attrs.update(_attrs(self.attrs, "static"))
         return ds
 
-    def save(self, path) -> Path:
-        path = Path(path)
-        self.to_dataset().to_netcdf(path, engine="h5netcdf")
-        return path
 
     @classmethod
     def load(cls, path) -> "StaticResult":
@@ -73,7 +78,7 @@ class StaticResult:
 
 
 @dataclass(frozen=True)
-class ModalResult:
+class ModalResult(_SavesAsNetCDF):
     """Modes about a state and a Campbell diagram.
 
     ``rpm`` (n_speeds,) and ``frequency`` (n_speeds, n_modes) Hz, ``kind`` / ``whirl`` labels of the same shape; mode
@@ -102,10 +107,6 @@ class ModalResult:
         ds.attrs["critical_speeds"] = json.dumps(self.critical)
         return ds
 
-    def save(self, path) -> Path:
-        path = Path(path)
-        self.to_dataset().to_netcdf(path, engine="h5netcdf")
-        return path
 
     @classmethod
     def load(cls, path) -> "ModalResult":

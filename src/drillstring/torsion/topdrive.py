@@ -3,9 +3,8 @@ PI speed controller (with an optional motor torque limit).
 
 The speed set point ramps from 0 to the target either as a first-order lag (time constant T, the
 filter used by Aarsnes & Shor) or linearly over T. The PI integral of the speed error is the angle
-lag Phi_sp(t) - phi_0, known in closed form, so the controller needs no extra state. The torque
-limit is a smooth saturation tau = x / (1 + |x / tau_max|^8)^(1/8) of the PI output x (0.02 % off
-x at half the limit); there is no anti-windup.
+lag Phi_sp(t) - phi_0, known in closed form, so the controller needs no extra state; the law and
+its smooth torque limit are :func:`drillstring.controls.pi_torque`, shared with the FE transient.
 """
 from __future__ import annotations
 
@@ -14,9 +13,9 @@ from typing import Literal
 
 import numpy as np
 
+from drillstring.controls import pi_torque
 from drillstring.errors import CaseError
 
-_P = 8.0
 
 
 @dataclass(frozen=True)
@@ -92,11 +91,5 @@ class PITopDrive:
 
     def motor_torque(self, t: float, phi: float, omega: float):
         """Motor torque (N*m) and its derivatives with respect to phi and omega."""
-        x = self.kp * (self.ramp.omega(t) - omega) + self.ki * (self.ramp.angle(t) - phi)
-        if not np.isfinite(self.torque_limit):
-            return x, -self.ki, -self.kp
-        u = abs(x) / self.torque_limit
-        base = 1.0 + u ** _P
-        tau = x * base ** (-1.0 / _P)
-        dsat = base ** (-1.0 / _P - 1.0)
-        return tau, -self.ki * dsat, -self.kp * dsat
+        return pi_torque(self.ramp.omega(t), self.ramp.angle(t), omega, phi, self.kp, self.ki,
+                         self.torque_limit)

@@ -9,16 +9,15 @@
     τ = sat(τ₀ + k_p (Ω_sp(t) − θ̇₀) + k_i (Φ_sp(t) − θ₀)),   Φ_sp = ∫ Ω_sp dt,
 
 the integral of the speed error written in closed form as the angle lag, so the controller
-adds no state. sat(x) = x / (1 + |x/τ_max|⁸)^(1/8), a smooth torque limit. τ₀ is the static
-surface torque, so a run that starts in steady rotation starts in balance.
+adds no state (the law and its smooth torque limit: :mod:`drillstring.controls`). τ₀ is the
+static surface torque, so a run that starts in steady rotation starts in balance.
 """
 from __future__ import annotations
 
 import numpy as np
 
+from ..controls import pi_torque
 from .bitrock import LazySparse
-
-_P = 8.0
 
 
 def ramp_motion(v0: float, v1: float, T: float, x0: float = 0.0):
@@ -35,12 +34,6 @@ def ramp_motion(v0: float, v1: float, T: float, x0: float = 0.0):
     return motion
 
 
-def saturate(x, limit):
-    """sat(x) and sat'(x) (module docstring)."""
-    y = abs(x / limit) ** _P
-    return x / (1.0 + y) ** (1.0 / _P), (1.0 + y) ** (-(1.0 + 1.0 / _P))
-
-
 class PITopDrive:
     """PI speed-controlled top drive acting on the spin of node 0 (module docstring)."""
 
@@ -53,9 +46,7 @@ class PITopDrive:
 
     def torque(self, t, theta, omega):
         phi_sp, om_sp, _ = self.setpoint(t)
-        x = self.tau0 + self.kp * (om_sp - omega) + self.ki * (phi_sp - theta)
-        tau, ds = saturate(x, self.limit)
-        return tau, -self.ki * ds, -self.kp * ds
+        return pi_torque(om_sp, phi_sp, omega, theta, self.kp, self.ki, self.limit, self.tau0)
 
     def evaluate(self, t, q_full, v_full):
         tau, dth, dom = self.torque(t, q_full[self.i], v_full[self.i])
@@ -76,4 +67,4 @@ class PITopDrive:
         pass
 
 
-__all__ = ["ramp_motion", "saturate", "PITopDrive"]
+__all__ = ["ramp_motion", "PITopDrive"]
