@@ -119,7 +119,8 @@ def _symmetric(K, M, k, sigma):
         w, v = sla.eigh(K.toarray(), M.toarray())
         return w[:k], v[:, :k]
     try:
-        w, v = spla.eigsh(K.tocsc(), k=k, M=M.tocsc(), sigma=sigma, which="LM")
+        v0 = np.random.default_rng(0).standard_normal(K.shape[0])  # reproducible runs
+        w, v = spla.eigsh(K.tocsc(), k=k, M=M.tocsc(), sigma=sigma, which="LM", v0=v0)
     except (RuntimeError, spla.ArpackNoConvergence) as exc:   # singular shift or no convergence
         raise ConvergenceError(f"modal: symmetric eigen-solve failed ({exc})") from exc
     o = np.argsort(w)
@@ -157,7 +158,11 @@ def _quadratic(K, M, D, k, sigma):
 
     L = spla.LinearOperator((2 * n, 2 * n), matvec=op, dtype=complex if np.iscomplexobj(Ks.data) else float)
     try:
-        mu, X = spla.eigs(L, k=min(2 * k + 2, 2 * n - 2), which="LM", tol=1e-10)
+        # a fixed start vector makes runs reproducible (ARPACK's default is random); tol 1e-13:
+        # the highest requested mode has the smallest shifted-inverse eigenvalue, so its
+        # frequency is the least accurate — at 1e-10 it drifted ~1e-9 from run to run
+        v0 = np.random.default_rng(0).standard_normal(2 * n)
+        mu, X = spla.eigs(L, k=min(2 * k + 2, 2 * n - 2), which="LM", tol=1e-13, v0=v0)
     except spla.ArpackNoConvergence as exc:
         raise ConvergenceError(f"modal: gyroscopic eigen-solve did not converge ({exc})") from exc
     lam = sigma + 1.0 / mu
