@@ -7,10 +7,9 @@ import pytest
 from drillstring.errors import CaseError
 from drillstring.fem.boundary import EndConditions, drilling_supports
 from drillstring.fem.contact import contact_kernel, damping_ratio
-from drillstring.fem.geometry import plane_arc_well
-from drillstring.fem.model import Bend, FEModel, Sections, WallContact
+from drillstring.fem.model import Bend, FEModel, WallContact
 
-from fem_helpers import E_STEEL, G_STEEL, ID, OD, RHO_STEEL
+from fem_helpers import bent_test_string
 
 
 def kernel_args(n, mu=0.3, cd=50.0):
@@ -71,13 +70,8 @@ def test_contact_jacobians_match_finite_differences():
 
 
 def small_model(**kw):
-    md = np.linspace(0.0, 120.0, 13)
-    xyz, F = plane_arc_well(md, 20.0, np.radians(10) / 30)
+    md, xyz, F, sec, con = bent_test_string()
     nn = md.size
-    sec = Sections.from_pipe(OD, ID, E_STEEL, G_STEEL, RHO_STEEL, mud_density=1200.0,
-                             added_mass_coefficient=1.7, eccentricity=0.005, n=nn - 1)
-    con = WallContact(np.full(nn, 0.02), np.full(nn, OD / 2), np.full(nn, 1e6), np.full(nn, 0.5),
-                      np.full(nn, 0.3), v_reg=0.05, delta_s=1e-3)
     sup = drilling_supports(nn, EndConditions(bit_axial="force", wob=20e3))
     return FEModel(xyz, F, sec, sup, contact=con, fluid_density=1200.0, drag_coefficient=1.0,
                    rayleigh=(0.1, 1e-4), node_md=md, bends=[Bend(9, np.radians(1.5), 0.3)], **kw)

@@ -11,24 +11,18 @@ import pytest
 
 from drillstring.fem import elements as el
 from drillstring.fem.boundary import EndConditions, drilling_supports
-from drillstring.fem.geometry import plane_arc_well
-from drillstring.fem.model import Bend, FEModel, PointMass, Sections, WallContact
+from drillstring.fem.model import Bend, FEModel, PointMass
 from drillstring.integrators.linalg import BlockTridiagonal, Factorization
 
-from fem_helpers import E_STEEL, G_STEEL, ID, OD, RHO_STEEL
+from fem_helpers import bent_test_string
 
 RAYLEIGH = (0.1, 1e-4)
 DISK = PointMass(5, 40.0, Id=2.0, Ip=3.0)
 
 
 def build(geometric="state", lumped=False, bends=True, extra=()):
-    md = np.linspace(0.0, 120.0, 13)
-    xyz, F = plane_arc_well(md, 20.0, np.radians(10) / 30)
+    md, xyz, F, sec, con = bent_test_string()
     nn = md.size
-    sec = Sections.from_pipe(OD, ID, E_STEEL, G_STEEL, RHO_STEEL, mud_density=1200.0,
-                             added_mass_coefficient=1.7, eccentricity=0.005, n=nn - 1)
-    con = WallContact(np.full(nn, 0.02), np.full(nn, OD / 2), np.full(nn, 1e6), np.full(nn, 0.5),
-                      np.full(nn, 0.3), v_reg=0.05, delta_s=1e-3)
     sup = drilling_supports(nn, EndConditions(top_torsion="speed", top_speed=6.0, speed_ramp=1.0,
                                               bit_axial="spring", rock_stiffness=5e7, torque_on_bit=800.0))
     P = np.linspace(-2e4, 8e4, nn - 1) if geometric == "fixed" else None
