@@ -78,7 +78,7 @@ def test_example_tables_validate_and_the_example_runs(tmp_path):
     table = tomllib.loads((ex / "simulation_table.toml").read_text())["simulation"]
     spec = SimulationSpec.model_validate(table)
     assert spec.dt == pytest.approx(1.5e-3) and spec.monitor.md[0] == pytest.approx(1360.0)
-    case = load_case(ex / "transient_short.toml")
+    case = load_case(ex / "case.toml")  # the example carries its [simulation] table
     path = run_transient(case, tmp_path / "j.nc", duration=0.015)    # 10 steps of the full string
     with xr.open_dataset(path) as ds:
         assert ds.sizes["time"] == 11 and ds.sizes["node"] == 420

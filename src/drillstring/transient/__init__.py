@@ -4,7 +4,7 @@ Quick use::
 
     from drillstring.case import load_case
     from drillstring.transient import run_transient
-    path = run_transient(load_case("examples/jinqian_511_7_h1/transient_short.toml"), "out/run.nc")
+    path = run_transient(load_case("examples/jinqian_511_7_h1/case.toml"), "out/run.nc", duration=2.0)
     import xarray as xr; ds = xr.open_dataset(path)
 
 Modules: :mod:`.spec` (the ``[simulation]`` table), :mod:`.build` (case → FE models),
