@@ -12,11 +12,14 @@ from __future__ import annotations
 
 import math
 
+from numba import njit
+
 __all__ = ["saturate", "pi_torque"]
 
 _P = 8.0
 
 
+@njit(cache=True)
 def saturate(x: float, limit: float) -> tuple[float, float]:
     """sat(x) and its derivative for a torque limit ``limit`` (N·m; inf: no limit)."""
     if not math.isfinite(limit):
@@ -25,6 +28,7 @@ def saturate(x: float, limit: float) -> tuple[float, float]:
     return x / (1.0 + y) ** (1.0 / _P), (1.0 + y) ** (-(1.0 + 1.0 / _P))
 
 
+@njit(cache=True)
 def pi_torque(omega_sp: float, phi_sp: float, omega: float, phi: float, kp: float, ki: float,
               limit: float = math.inf, bias: float = 0.0) -> tuple[float, float, float]:
     """Motor torque (N·m) and its derivatives with respect to φ and ω (see the module docstring)."""

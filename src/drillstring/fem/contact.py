@@ -62,7 +62,7 @@ def contact_kernel(x, xd, clearance, radius, k, cd, mu, v_reg, delta_s):
     return f, Jq, Jv, Fn_out
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def contact_node(x1, x2, xd0, xd1, xd2, xd3, clearance, radius, k, cd, mu, v_reg, delta_s, f, Jq, Jv, jac):
     """One node of :func:`contact_kernel`: F_n (0 when not in contact: f, Jq, Jv untouched).
 
@@ -71,7 +71,10 @@ def contact_node(x1, x2, xd0, xd1, xd2, xd3, clearance, radius, k, cd, mu, v_reg
     """
     p1 = x1
     p2 = x2
-    rho = np.sqrt(p1 * p1 + p2 * p2)
+    rho2 = p1 * p1 + p2 * p2
+    if rho2 <= clearance * clearance:      # off the wall (most nodes): no square root
+        return 0.0
+    rho = np.sqrt(rho2)
     delta = rho - clearance
     if delta <= 0.0:
         return 0.0

@@ -270,8 +270,9 @@ def residual_kernel(q, v, a, free, pdof, pq, pv, pa, Mfp, grav, loads, Pfix, geo
         i = free[k]
         r[k] = f[i] - grav[i] - loads[i]
     for p in range(pdof.shape[0]):
-        for k in range(n):
-            r[k] += Mfp[p, k] * pa[p]
+        if pa[p] != 0.0:           # a prescribed DOF at constant speed couples nothing
+            for k in range(n):
+                r[k] += Mfp[p, k] * pa[p]
     ma = np.empty(n if inertia else 0)
     if inertia:
         for k in range(n):
@@ -280,9 +281,58 @@ def residual_kernel(q, v, a, free, pdof, pq, pv, pa, Mfp, grav, loads, Pfix, geo
 
 
 @njit(cache=True)
+def _flush_elem(blocks, kd, cd, es, e, Xk, Xc, fr, D, L, U, cK, cC):
+    """Add element e's 12×12 parts Xk (to K) and Xc (to C): to the CSR data kd, cd through the
+    slots es, or, with ``blocks``, cK Xk + cC Xc to the node blocks D, L, U (fixed DOFs, fr 0,
+    left out)."""
+    base = e * 144
+    if not blocks:
+        for i in range(12):
+            for j in range(12):
+                kd[es[base + i * 12 + j]] += Xk[i, j]
+                cd[es[base + i * 12 + j]] += Xc[i, j]
+        return
+    o = 6 * e
+    for i in range(12):
+        if fr[o + i] == 0:
+            continue
+        for j in range(12):
+            if fr[o + j] == 0:
+                continue
+            val = cK * Xk[i, j] + cC * Xc[i, j]
+            if i < 6:
+                if j < 6:
+                    D[e, i, j] += val
+                else:
+                    U[e, i, j - 6] += val
+            elif j < 6:
+                L[e, i - 6, j] += val
+            else:
+                D[e + 1, i - 6, j - 6] += val
+
+
+@njit(cache=True)
+def _flush_node(blocks, kd, cd, ns, n, Xk, Xc, fr, D, cK, cC):
+    """Add node n's 6×6 parts Xk, Xc, as :func:`_flush_elem`."""
+    base = n * 36
+    o = 6 * n
+    for i in range(6):
+        for j in range(6):
+            if Xk[i, j] == 0.0 and Xc[i, j] == 0.0:
+                continue
+            if not blocks:
+                kd[ns[base + i * 6 + j]] += Xk[i, j]
+                cd[ns[base + i * 6 + j]] += Xc[i, j]
+            elif fr[o + i] != 0 and fr[o + j] != 0:
+                D[n, i, j] += cK * Xk[i, j] + cC * Xc[i, j]
+
+
+@njit(cache=True)
 def tangent_kernel(qf, vf, dyn, scale, geo, Pfix, Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, KGn, Gn, axial_row,
-                   es, ns, kd, cd, cidx, cpar, me, ub, dcoef, bnode, bG):
-    """Add the state-dependent parts of K = ∂r/∂q and (with dyn) C = ∂r/∂v to CSR data kd, cd.
+                   es, ns, kd, cd, cidx, cpar, me, ub, dcoef, bnode, bG, blocks, fr, D, L, U, cK, cC):
+    """Add the state-dependent parts of K = ∂r/∂q and (with dyn) C = ∂r/∂v to CSR data kd, cd,
+    or, with ``blocks``, cK K + cC C to the node blocks D, L, U of a block-tridiagonal matrix
+    (fixed DOFs, fr = 0, left out; kd, cd unused).
 
     Elements: P K_G and, for geo 1, (K_G d) ⊗ ∂P/∂q; Ω G and (G v) ⊗ ∂Ω/∂v. Nodes: − the
     contact and friction Jacobians (Jv only with dyn), − unbalance, − drag, point-mass gyroscopics.
@@ -304,30 +354,40 @@ def tangent_kernel(qf, vf, dyn, scale, geo, Pfix, Tb, dmis, EAL, rp, col, ev, gr
                 d[i, e] += scale * dmis[i, e]
         _rows(rp, col, ev[1], d, gc, False)
         _rotate(Tb, gc, g, True)           # g = K_G d in node frames
-        for e in range(ne):
-            base = e * 144
-            for i in range(12):
-                for j in range(12):
-                    val = P[e] * KGn[e, i, j]
-                    if geo == 1:
-                        val += g[i, e] * axial_row[e, j]
-                    kd[es[base + i * 12 + j]] += val
+    Xk = np.empty((12, 12))
+    Xc = np.empty((12, 12))
     if dyn:
+        vd = np.empty((12, ne))      # G v in node frames
+        sp = np.empty(ne)            # element mean spin
         _gather(vf, xe)
-        _rotate(Tb, xe, d, False)
-        _rows(grp, gcol, gv, d, gc, False)
-        _rotate(Tb, gc, g, True)           # g = G v in node frames
         for e in range(ne):
-            base = e * 144
-            spin = 0.5 * (xe[3, e] + xe[9, e])
+            sp[e] = 0.5 * (xe[3, e] + xe[9, e])
+        _rotate(Tb, xe, gc, False)
+        _rows(grp, gcol, gv, gc, vd, False)
+        _rotate(Tb, vd, gc, True)
+        vd[:, :] = gc
+    if geo != 0 or dyn:
+        for e in range(ne):
             for i in range(12):
                 for j in range(12):
-                    cd[es[base + i * 12 + j]] += spin * Gn[e, i, j]
-                cd[es[base + i * 12 + 3]] += 0.5 * g[i, e]
-                cd[es[base + i * 12 + 9]] += 0.5 * g[i, e]
+                    vk = 0.0
+                    if geo != 0:
+                        vk = P[e] * KGn[e, i, j]
+                        if geo == 1:
+                            vk += g[i, e] * axial_row[e, j]
+                    vc = 0.0
+                    if dyn:
+                        vc = sp[e] * Gn[e, i, j]
+                        if j == 3 or j == 9:
+                            vc += 0.5 * vd[i, e]
+                    Xk[i, j] = vk
+                    Xc[i, j] = vc
+            _flush_elem(blocks, kd, cd, es, e, Xk, Xc, fr, D, L, U, cK, cC)
     fq = np.empty(4)
     jq = np.empty((4, 4))
     jv = np.empty((4, 4))
+    Nk = np.zeros((6, 6))
+    Nc = np.zeros((6, 6))
     for m in range(cidx.shape[0]):
         nd = cidx[m]
         o = 6 * nd
@@ -336,27 +396,27 @@ def tangent_kernel(qf, vf, dyn, scale, geo, Pfix, Tb, dmis, EAL, rp, col, ev, gr
         if Fn > 0.0:
             for i in range(4):
                 for j in range(4):
-                    kd[ns[nd * 36 + i * 6 + j]] -= jq[i, j]
-                    if dyn:
-                        cd[ns[nd * 36 + i * 6 + j]] -= jv[i, j]
+                    Nk[i, j] = -jq[i, j]
+                    Nc[i, j] = -jv[i, j] if dyn else 0.0
+            _flush_node(blocks, kd, cd, ns, nd, Nk, Nc, fr, D, cK, cC)
+    Nk[:, :] = 0.0
+    Nc[:, :] = 0.0
     if not dyn:
         return P
     for n in range(me.shape[0]):
         if me[n] != 0.0:
             o = 6 * n
             _, _, tv, tw, wv, ww = unbalance_node(qf[o + 3], vf[o + 3], me[n], ub[n])
-            kd[ns[n * 36 + 1 * 6 + 3]] -= tv
-            kd[ns[n * 36 + 2 * 6 + 3]] -= tw
-            cd[ns[n * 36 + 1 * 6 + 3]] -= wv
-            cd[ns[n * 36 + 2 * 6 + 3]] -= ww
+            Nk[1, 3], Nk[2, 3], Nc[1, 3], Nc[2, 3] = -tv, -tw, -wv, -ww
+            _flush_node(blocks, kd, cd, ns, n, Nk, Nc, fr, D, cK, cC)
+    Nk[:, :] = 0.0
+    Nc[:, :] = 0.0
     for n in range(dcoef.shape[0]):
         if dcoef[n] != 0.0:
             o = 6 * n
             _, _, j11, j12, j22 = drag_node(vf[o + 1], vf[o + 2], dcoef[n], _DRAG_V_REG)
-            cd[ns[n * 36 + 1 * 6 + 1]] -= j11
-            cd[ns[n * 36 + 1 * 6 + 2]] -= j12
-            cd[ns[n * 36 + 2 * 6 + 1]] -= j12
-            cd[ns[n * 36 + 2 * 6 + 2]] -= j22
+            Nc[1, 1], Nc[1, 2], Nc[2, 1], Nc[2, 2] = -j11, -j12, -j12, -j22
+            _flush_node(blocks, kd, cd, ns, n, Nk, Nc, fr, D, cK, cC)
     for m in range(bnode.shape[0]):
         nd = bnode[m]
         o = 6 * nd
@@ -364,7 +424,8 @@ def tangent_kernel(qf, vf, dyn, scale, geo, Pfix, Tb, dmis, EAL, rp, col, ev, gr
         for i in range(6):
             s = 0.0
             for j in range(6):
-                cd[ns[nd * 36 + i * 6 + j]] += w * bG[m, i, j]
+                Nc[i, j] = w * bG[m, i, j]
                 s += bG[m, i, j] * vf[o + j]
-            cd[ns[nd * 36 + i * 6 + 3]] += s
+            Nc[i, 3] += s
+        _flush_node(blocks, kd, cd, ns, nd, Nk, Nc, fr, D, cK, cC)
     return P

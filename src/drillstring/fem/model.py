@@ -36,7 +36,9 @@ drag forces; friction direction from an imposed velocity); modal analyses use
 
 Extra terms (bit–rock laws, top drives, riser contact) plug in without touching this class:
 any object with ``evaluate(t, q_full, v_full) -> (f_full, K_full, C_full)`` (force *on* the
-string and its sparse full-size Jacobians, or None) passed in ``extra_terms``.
+string and its sparse full-size Jacobians, or None) passed in ``extra_terms``. A term that acts on
+a few DOFs may also give ``force_entries(t, q_full, v_full) -> (dofs, values)``, the same force
+without Jacobians, which residual evaluations use instead (no full-size vectors per call).
 """
 from __future__ import annotations
 
@@ -305,6 +307,8 @@ class FEModel:
         self._bt_U = np.ascontiguousarray(es[:, :6, 6:])
         fixed = np.nonzero(~free)[0]
         self._bt_pad = (fixed // 6) * 36 + (fixed % 6) * 7      # unit diagonal on non-free DOFs
+        self._fr = free.astype(np.int8)     # free-DOF flags for the block tangent kernel
+        self._S0 = None                     # (coefficients, D, L, U) of the constant iteration-matrix part
 
         # lumped lateral mass per node (for contact damping) and unbalance m·e per node
         m_node = np.zeros(nn)
@@ -346,6 +350,7 @@ class FEModel:
             self._cpar = np.zeros((0, 7))
         self._Pfix = np.ascontiguousarray(self.axial_force if geometric == "fixed" else np.zeros(nn - 1), dtype=float)
         self._geo = {"none": 0, "state": 1, "fixed": 2}[geometric]
+        self._kernel_args = None
         self._last_contact = None
         log.debug("FE model: %d nodes, %d unknowns, %d nonzeros", nn, self.n, self.asm.nnz)
 
@@ -475,38 +480,67 @@ class FEModel:
         out[self._cidx] = Fn
         return out
 
-    def contact_node_forces(self, q_full, v_full):
+    def contact_node_forces(self, q_full, v_full, copy=True):
         """Wall contact at :attr:`contact_nodes` without Jacobians: f (nc,4) on (u, v, w, θx), F_n (nc,).
 
         At the state of the last residual (a converged step's, for the run's observer) the
-        forces that residual computed are returned.
+        forces that residual computed are returned (``copy=False``: the model's own arrays, to
+        be read before the next residual).
         """
         last = self._last_contact
         if last is not None and np.array_equal(last[0], q_full) and np.array_equal(last[1], v_full):
-            return last[2].copy(), last[3].copy()
+            return (last[2].copy(), last[3].copy()) if copy else (last[2], last[3])
         return contact_forces(q_full, v_full, self._cidx, self._cpar)
 
     # ---- the integrator interface ---------------------------------------------------------
-    def _evaluate(self, t, q, v, a):
-        """One compiled pass: reduced r and M a (a may be empty), full q and v."""
+    def prescribed_at(self, t):
+        """(pq, pv, pa) (n_p,): value, rate and acceleration of the prescribed DOFs at time t."""
         n_p = len(self.prescribed)
         pq, pv, pa = np.empty(n_p), np.empty(n_p), np.empty(n_p)
         for i, p in enumerate(self.prescribed):
             pq[i], pv[i], pa[i] = p.motion(t)
-        r, ma, qf, vf, P, fc, Fn = residual_kernel(
-            q, v, a, self._free_idx, self._pdof, pq, pv, pa, self._Mfp, self.gravity_full, self.loads_full,
-            self._Pfix, self._geo, self._rayleigh[0], self._rayleigh[1], self._Tb, self._dmis, self._EAL,
-            self._rp, self._col, self._ev, self._grp, self._gcol, self._gv, self._cidx, self._cpar,
-            self.me if self._has_unbalance else np.zeros(0), self.beta,
-            self.drag if self._has_drag else np.zeros(0), self._sdof, self._sk, self._bnode, self._bM, self._bG)
+        return pq, pv, pa
+
+    @property
+    def kernel_args(self) -> tuple:
+        """The model's arrays in the order :func:`~.kernels.residual_kernel` takes them after
+        (q, v, a, free, pdof, pq, pv, pa): for compiled callers that fuse the residual with
+        their own work (``drillstring.transient.fused``). Bends and extra terms are not in it."""
+        args = self._kernel_args
+        if args is None:
+            args = self._kernel_args = (
+                self._Mfp, self.gravity_full, self.loads_full, self._Pfix, self._geo, float(self._rayleigh[0]),
+                float(self._rayleigh[1]), self._Tb, self._dmis, self._EAL, self._rp, self._col, self._ev,
+                self._grp, self._gcol, self._gv, self._cidx, self._cpar,
+                self.me if self._has_unbalance else np.zeros(0), self.beta,
+                self.drag if self._has_drag else np.zeros(0), self._sdof, self._sk, self._bnode, self._bM, self._bG)
+        return args
+
+    def note_contact(self, qf, vf, fc, Fn):
+        """Remember the contact forces a residual computed at (qf, vf) (see contact_node_forces)."""
+        self._last_contact = (qf, vf, fc, Fn)
+
+    def _evaluate(self, t, q, v, a):
+        """One compiled pass: reduced r and M a (a may be empty), full q and v."""
+        pq, pv, pa = self.prescribed_at(t)
+        r, ma, qf, vf, P, fc, Fn = residual_kernel(q, v, a, self._free_idx, self._pdof, pq, pv, pa,
+                                                   *self.kernel_args)
         self._last_contact = (qf, vf, fc, Fn)
         if self.bends:
             fb = np.zeros(qf.size)
             self._add_bend_forces(fb, qf, None if self.geometric == "none" else P, 1.0)
             r += fb[self._free_idx]
+        red = self.asm.reduced_index
         for term in self.extra_terms:
-            fx, _, _ = term.evaluate(t, qf, vf)
-            r -= fx[self._free_idx]
+            entries = getattr(term, "force_entries", None)
+            if entries is not None:      # a few DOFs: no full-size vector per residual
+                for dof, val in zip(*entries(t, qf, vf)):
+                    k = red[dof]
+                    if k >= 0:
+                        r[k] -= val
+            else:
+                fx, _, _ = term.evaluate(t, qf, vf)
+                r -= fx[self._free_idx]
         return r, ma
 
     def residual(self, t, q, v):
@@ -517,6 +551,15 @@ class FEModel:
         """(r(t, q, v), M a), both (n,), from one pass over the elements."""
         return self._evaluate(t, np.asarray(q, float), np.asarray(v, float), np.asarray(a, float))
 
+    def _tangent_args(self, qf, vf, dyn, scale):
+        return (qf, vf, dyn, float(scale), self._geo, self._Pfix, self._Tb, self._dmis, self._EAL,
+                self._rp, self._col, self._ev, self._grp, self._gcol, self._gv, self.KGn, self.Gn,
+                self.axial_row, self.asm.elem_slots, self.asm.node_slots)
+
+    def _tangent_node_args(self, dyn):
+        return (self._cidx, self._cpar, self.me if (dyn and self._has_unbalance) else np.zeros(0), self.beta,
+                self.drag if (dyn and self._has_drag) else np.zeros(0), self._bnode, self._bG)
+
     def _tangent_data(self, qf, vf, dyn, scale):
         """CSR data (nnz+1, last = trash) of K (and C with dyn) at full qf, vf, bends included."""
         nnz = self.asm.nnz
@@ -525,15 +568,25 @@ class FEModel:
         cd = np.zeros(nnz + 1)
         if dyn:
             cd[:nnz] = self._C0_data
-        P = tangent_kernel(qf, vf, dyn, float(scale), self._geo, self._Pfix, self._Tb, self._dmis, self._EAL,
-                           self._rp, self._col, self._ev, self._grp, self._gcol, self._gv, self.KGn, self.Gn,
-                           self.axial_row,
-                           self.asm.elem_slots, self.asm.node_slots, kd, cd, self._cidx, self._cpar,
-                           self.me if (dyn and self._has_unbalance) else np.zeros(0), self.beta,
-                           self.drag if (dyn and self._has_drag) else np.zeros(0), self._bnode, self._bG)
+        none = np.zeros((0, 6, 6))
+        P = tangent_kernel(*self._tangent_args(qf, vf, dyn, scale), kd, cd, *self._tangent_node_args(dyn),
+                           False, self._fr, none, none, none, 0.0, 0.0)
         if self.bends:
             self._add_bend_tangent(kd, qf, None if self.geometric == "none" else P, scale)
         return kd, cd
+
+    def _constant_blocks(self, cM, cC, cK):
+        """Node blocks (D, L, U) of cM M + cC C₀ + cK K₀ with a unit diagonal on fixed DOFs,
+        kept for the last coefficients (they change only with the step size)."""
+        key = (cM, cC, cK)
+        if self._S0 is None or self._S0[0] != key:
+            nnz = self.asm.nnz
+            S = np.zeros(nnz + 1)
+            S[:nnz] = cM * self._M_data + cC * self._C0_data + cK * self._K0_data
+            D, L, U = S[self._bt_D], S[self._bt_L], S[self._bt_U]
+            D.reshape(-1)[self._bt_pad] = 1.0
+            self._S0 = (key, D, L, U)
+        return self._S0[1:]
 
     def _extra_jacobians(self, t, qf, vf):
         """(K_x, C_x) of each extra term, sparse full-size or None."""
@@ -561,25 +614,42 @@ class FEModel:
         """
         qf, vf, _ = self.expand(q, t, v)
         nnz = self.asm.nnz
-        kd, cd = self._tangent_data(qf, vf, True, 1.0)
-        S = np.empty(nnz + 1)
-        S[:nnz] = cM * self._M_data + cC * cd[:nnz] + cK * kd[:nnz]
-        S[nnz] = 0.0
-        D, L, U = S[self._bt_D], S[self._bt_L], S[self._bt_U]
-        D.reshape(-1)[self._bt_pad] = 1.0
+        if self.bends:    # the bend's tangent is written as CSR data
+            kd, cd = self._tangent_data(qf, vf, True, 1.0)
+            S = np.empty(nnz + 1)
+            S[:nnz] = cM * self._M_data + cC * cd[:nnz] + cK * kd[:nnz]
+            S[nnz] = 0.0
+            D, L, U = S[self._bt_D], S[self._bt_L], S[self._bt_U]
+            D.reshape(-1)[self._bt_pad] = 1.0
+        else:             # straight into the node blocks: no CSR data, no gathers
+            D, L, U = (B.copy() for B in self._constant_blocks(cM, cC, cK))
+            none = np.zeros(0)
+            tangent_kernel(*self._tangent_args(qf, vf, True, 1.0), none, none, *self._tangent_node_args(True),
+                           True, self._fr, D, L, U, float(cK), float(cC))
+        rows, cols, vals = [], [], []     # the extra terms' entries on free DOFs (full numbering)
         for Kx, Cx in self._extra_jacobians(t, qf, vf):
             for c, X in ((cK, Kx), (cC, Cx)):
                 if X is None or c == 0.0:
                     continue
-                X = X.tocsr().tocoo()
-                ok = self.free[X.row] & self.free[X.col]
-                i, j, val = X.row[ok], X.col[ok], -c * X.data[ok]
-                ni, nj = i // 6, j // 6
-                if np.any(np.abs(ni - nj) > 1):
-                    return self.asm.csr(S[:nnz]) + sp.csr_matrix(
-                        (val, (self.asm.reduced_index[i], self.asm.reduced_index[j])), shape=(self.n, self.n))
-                for B, sel, nb in ((D, ni == nj, ni), (U, nj == ni + 1, ni), (L, ni == nj + 1, nj)):
-                    np.add.at(B, (nb[sel], i[sel] % 6, j[sel] % 6), val[sel])
+                if hasattr(X, "rows"):      # a few entries (bitrock.LazySparse): no scipy round trip
+                    r_, c_, v_ = (np.asarray(X.rows, np.int64), np.asarray(X.cols, np.int64),
+                                  np.asarray(X.vals, float))
+                else:
+                    X = X.tocsr().tocoo()
+                    r_, c_, v_ = X.row, X.col, X.data
+                ok = self.free[r_] & self.free[c_]
+                rows.append(r_[ok])
+                cols.append(c_[ok])
+                vals.append(-c * v_[ok])
+        if rows:
+            i, j, val = np.concatenate(rows), np.concatenate(cols), np.concatenate(vals)
+            ni, nj = i // 6, j // 6
+            if np.any(np.abs(ni - nj) > 1):    # couples nodes that are not neighbours: sparse
+                red = self.asm.reduced_index
+                return BlockTridiagonal(D, L, U, self._free_idx).tocsc() + sp.csr_matrix(
+                    (val, (red[i], red[j])), shape=(self.n, self.n))
+            for B, sel, nb in ((D, ni == nj, ni), (U, nj == ni + 1, ni), (L, ni == nj + 1, nj)):
+                np.add.at(B, (nb[sel], i[sel] % 6, j[sel] % 6), val[sel])
         return BlockTridiagonal(D, L, U, self._free_idx)
 
     # ---- statics ---------------------------------------------------------------------------
@@ -624,6 +694,18 @@ class FEModel:
         for b in self.bends:
             d[ids == b.element] -= scale * self._bend_dfree(b, q_full)[0]
         return d, qe
+
+    def end_force_operator(self, elements):
+        """(dofs (k,12), T (k,12,12), K₀ (k,12,12), offset (k,12), f_eq (k,12)) of the listed elements,
+        so that their :meth:`element_end_forces` are K₀ (T q[dofs] + offset) − f_eq at scale 1,
+        without geometric terms: the data a compiled per-step sampler needs. None when one of
+        them holds a bent housing (its offset turns with the spin; use element_end_forces)."""
+        elements = np.asarray(elements, dtype=np.int64)
+        if any(b.element in set(elements.tolist()) for b in self.bends):
+            return None
+        c = np.ascontiguousarray
+        return (c(self.asm.elem_dofs[elements]).astype(np.int64), c(self.T[elements]), c(self._K0e[elements]),
+                c(self.d_geom[elements] - self.d_free[elements]), c(self.gravity_chord[elements]))
 
     def element_end_forces(self, q_full, scale=1.0, geometric=False, elements=None):
         """Chord-frame element nodal forces s = K₀ d (ne,12), d = Tq + scale·(d_geom − d_free).

@@ -20,7 +20,10 @@ Special cases: Newmark (am = af = 0; average acceleration beta = 1/4, gamma = 1/
 
 Optional problem hooks for speed: ``iteration_matrix(t, q, v, cM, cC, cK)`` assembles S itself,
 ``force_inertia(t, q, v, a)`` returns (g, M a) from one pass; the M a_{n+1} of a converged step is
-kept with the factorization for the next step's am M a_n.
+kept with the factorization for the next step's am M a_n. ``balance(t, x, c0, q_n, v_tilde, bh2,
+gh, Ma_n, f_n, cm, cf)`` (when not None) does all of one Newton iterate's evaluation in one call,
+:func:`kinematics`, the forces and :func:`balance` together, and returns what they return:
+(R, ‖R‖, R_ref, g, a, v, q, M a).
 """
 from __future__ import annotations
 
@@ -71,7 +74,7 @@ def _predict(v_n, a_n, h, beta, gamma):
 
 
 @njit(cache=True)
-def _kinematics(x, c0, q_n, v_tilde, bh2, gh):
+def kinematics(x, c0, q_n, v_tilde, bh2, gh):
     """a = (x − c0)/(β h²), v = ṽ + γ h a, q = q_n + x in one sweep (the Newton loop's vectors)."""
     n = x.shape[0]
     a = np.empty(n)
@@ -86,7 +89,7 @@ def _kinematics(x, c0, q_n, v_tilde, bh2, gh):
 
 
 @njit(cache=True)
-def _balance(Ma, Ma_n, g, f_n, cm, cf):
+def balance(Ma, Ma_n, g, f_n, cm, cf):
     """R = cm M a + Ma_n + cf g + f_n, ‖R‖ (inf if not finite) and the reference max(‖inertia‖, ‖forces‖)."""
     n = g.shape[0]
     R = np.empty(n)
@@ -248,19 +251,23 @@ class GeneralizedAlpha:
             x = x + beta * h * h * (s.a - cached.a_prev)    # beta h^2 (a_pred - a_n)
         assemble = getattr(problem, "iteration_matrix", None)   # optional fast assembly hook
         fused = getattr(problem, "force_inertia", None)          # optional (g, M a) in one pass
+        fused_balance = getattr(problem, "balance", None)        # optional: the whole evaluation
         f_n = af * s.force
+        bh2, gh = beta * h * h, gamma * h
 
         def evaluate(x):
-            a, v, q = _kinematics(x, c0, s.q, v_tilde, beta * h * h, gamma * h)
+            if fused_balance is not None:
+                return fused_balance(t1, x, c0, s.q, v_tilde, bh2, gh, Ma_n, f_n, 1.0 - am, 1.0 - af)
+            a, v, q = kinematics(x, c0, s.q, v_tilde, beta * h * h, gamma * h)
             if fused is not None:
                 g, Ma = fused(t1, q, v, a)
             else:
                 g, Ma = np.asarray(problem.force(t1, q, v), dtype=float), np.asarray(M @ a, dtype=float)
-            R, nR, ref = _balance(Ma, Ma_n, g, f_n, 1.0 - am, 1.0 - af)
+            R, nR, ref = balance(Ma, Ma_n, g, f_n, 1.0 - am, 1.0 - af)
             return R, nR, ref, g, a, v, q, Ma
 
         def factorize(x):
-            _, v, q = _kinematics(x, c0, s.q, v_tilde, beta * h * h, gamma * h)
+            _, v, q = kinematics(x, c0, s.q, v_tilde, beta * h * h, gamma * h)
             if assemble is not None:
                 S = assemble(t1, q, v, cM, cC, cK)
             else:

@@ -134,6 +134,45 @@ def _bt_factor(D, L, U):
 
 
 @njit(cache=True)
+def _bt_solve6(G, H, Pinv, index, b):
+    """:func:`_bt_solve` for 6×6 blocks (beam nodes): constant loop bounds that the compiler
+    unrolls, about twice as fast as the general version."""
+    nb = Pinv.shape[0]
+    y = np.zeros(nb * 6)
+    for m in range(index.shape[0]):
+        y[index[m]] = b[m]
+    for i in range(1, nb):
+        o = i * 6
+        g = G[i - 1]
+        for r in range(6):
+            s = 0.0
+            for c in range(6):
+                s += g[r, c] * y[o - 6 + c]
+            y[o + r] -= s
+    x = np.empty(nb * 6)
+    for i in range(nb - 1, -1, -1):
+        o = i * 6
+        p = Pinv[i]
+        if i < nb - 1:
+            h = H[i]
+            for r in range(6):
+                s = 0.0
+                for c in range(6):
+                    s += p[r, c] * y[o + c] - h[r, c] * x[o + 6 + c]
+                x[o + r] = s
+        else:
+            for r in range(6):
+                s = 0.0
+                for c in range(6):
+                    s += p[r, c] * y[o + c]
+                x[o + r] = s
+    out = np.empty(index.shape[0])
+    for m in range(index.shape[0]):
+        out[m] = x[index[m]]
+    return out
+
+
+@njit(cache=True)
 def _bt_solve(G, H, Pinv, index, b):
     """x = A⁻¹ b: forward y_i = b_i − G_{i−1} y_{i−1}, back x_i = P_i⁻¹ y_i − H_i x_{i+1}."""
     nb, k = Pinv.shape[0], Pinv.shape[1]
@@ -195,7 +234,8 @@ class Factorization:
     def solve(self, b: np.ndarray) -> np.ndarray:
         if self._kind == "block":
             G, H, Pinv, index = self._lu
-            return _bt_solve(G, H, Pinv, index, np.asarray(b, dtype=float))
+            solve = _bt_solve6 if Pinv.shape[1] == 6 else _bt_solve
+            return solve(G, H, Pinv, index, np.asarray(b, dtype=float))
         if self._kind == "dense":
             return sla.lu_solve(self._lu, b, check_finite=False)
         return self._lu.solve(b)

@@ -33,6 +33,7 @@ import math
 
 import numpy as np
 import scipy.sparse as sp
+from numba import njit
 
 log = logging.getLogger(__name__)
 
@@ -54,6 +55,7 @@ class LazySparse:
         return self.tocsr().toarray()
 
 
+@njit(cache=True)
 def _smooth_pos(x, ds):
     """h(x), h'(x), s(x), s'(x): smoothed positive part and its ramp (see module docstring)."""
     if x <= 0.0:
@@ -63,6 +65,7 @@ def _smooth_pos(x, ds):
     return x * x / (2.0 * ds), x / ds, x / ds, 1.0 / ds
 
 
+@njit(cache=True)
 def weakening(omega, r, omega_c, omega_reg):
     """g(ω) and g'(ω) of the rate-independent law."""
     e = math.exp(-abs(omega) / omega_c)
@@ -73,6 +76,27 @@ def weakening(omega, r, omega_c, omega_reg):
     return lev * th, dlev * th + lev * (1.0 - th * th) / omega_reg
 
 
+@njit(cache=True)
+def rate_independent_law(k, c, rop, x_r, mu_r, r, omega_c, omega_reg, ds, u, ud, om):
+    """W, T and ∂W/∂u, ∂W/∂u̇, ∂T/∂u, ∂T/∂u̇, ∂T/∂ω of the rate-independent law (module
+    docstring) with the rock surface at x_r (m) and mu_r = μ_b R_b (m); zeros off the rock."""
+    delta = u - x_r
+    ddot = ud - rop
+    h, dh, s, dsd = _smooth_pos(delta, ds)
+    W = k * h + c * s * ddot
+    if W <= 0.0:
+        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    dW_du = k * dh + c * dsd * ddot
+    dW_dud = c * s
+    g, dg = weakening(om, r, omega_c, omega_reg)
+    return W, mu_r * W * g, dW_du, dW_dud, mu_r * g * dW_du, mu_r * g * dW_dud, mu_r * W * dg
+
+
+# kinds of :meth:`compiled_law` (the fused residual of drillstring.transient.fused)
+LAW_RATE_INDEPENDENT_BIT = 1
+LAW_PI_TOP_DRIVE = 2
+
+
 class _BitTerm:
     """Shared plumbing: DOF numbers, sparse Jacobians, last evaluated W and T."""
 
@@ -81,6 +105,13 @@ class _BitTerm:
         self.iu = 6 * (n_nodes - 1)
         self.ith = self.iu + 3
         self.last = (0.0, 0.0)
+
+    def force_entries(self, t, q_full, v_full):
+        """((u, θx) DOF numbers, (−W, −T)): the force of :meth:`evaluate` without its Jacobians
+        (the residual's fast path)."""
+        W, T = self._wob_tob_at(t, q_full, v_full)
+        self.last = (W, T)
+        return (self.iu, self.ith), (-W, -T)
 
     def _pack(self, W, T, Kvals, Cvals):
         """f and the lazy K, C of ``(i, j, value)`` entries, i, j: 0 = u, 1 = θx; zeros dropped."""
@@ -129,20 +160,21 @@ class RateIndependentBit(_BitTerm):
             return wob / k + 0.5 * delta_s
         return np.sqrt(2.0 * wob * delta_s / k)
 
+    def _law_params(self, t):
+        """Parameters of :func:`rate_independent_law` at time t (the rock surface moves at ROP)."""
+        return (self.k, self.c, self.rop, self.x_r0 + self.rop * (t - self.t0), self.mu * self.R, self.r,
+                self.wc, self.wreg, self.ds)
+
     def wob_tob(self, t, u, ud, om):
-        """W, T and their partial derivatives (dict) at bit state (u, u̇, ω)."""
-        delta = u - self.x_r0 - self.rop * (t - self.t0)
-        ddot = ud - self.rop
-        h, dh, s, dsd = _smooth_pos(delta, self.ds)
-        W = self.k * h + self.c * s * ddot
-        dW_du = self.k * dh + self.c * dsd * ddot
-        dW_dud = self.c * s
-        if W <= 0.0:
-            return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
-        g, dg = weakening(om, self.r, self.wc, self.wreg)
-        a = self.mu * self.R
-        T = a * W * g
-        return W, T, dW_du, dW_dud, a * g * dW_du, a * g * dW_dud, a * W * dg
+        """W, T and ∂W/∂u, ∂W/∂u̇, ∂T/∂u, ∂T/∂u̇, ∂T/∂ω at bit state (u, u̇, ω) and time t."""
+        return rate_independent_law(*self._law_params(t), float(u), float(ud), float(om))
+
+    def compiled_law(self, t):
+        """(kind, (u, θx) DOFs, parameters) of this law at time t for the fused residual."""
+        return LAW_RATE_INDEPENDENT_BIT, (self.iu, self.ith), self._law_params(t)
+
+    def _wob_tob_at(self, t, q_full, v_full):
+        return self.wob_tob(t, float(q_full[self.iu]), float(v_full[self.iu]), float(v_full[self.ith]))[:2]
 
     def evaluate(self, t, q_full, v_full):
         u, ud, om = float(q_full[self.iu]), float(v_full[self.iu]), float(v_full[self.ith])
@@ -246,6 +278,12 @@ class RGDBit(_BitTerm):
         dTq = 0.5 * self.eps * a * a * dh + 0.5 * self.mug * a * wf * dsd
         return W, Tq * th, dW, dTq * th, Tq * (1.0 - th * th) / self.wreg
 
+    def _wob_tob_at(self, t, q_full, v_full):
+        u, phi, om = float(q_full[self.iu]), float(q_full[self.ith]), float(v_full[self.ith])
+        d = self.N * (u - self.delayed(phi)[0])
+        self.last_depth = d
+        return self.wob_tob(d, om)[:2]
+
     def evaluate(self, t, q_full, v_full):
         u, phi, om = float(q_full[self.iu]), float(q_full[self.ith]), float(v_full[self.ith])
         xs, slope = self.delayed(phi)
@@ -259,4 +297,5 @@ class RGDBit(_BitTerm):
                           ((1, 1, -dTom),))
 
 
-__all__ = ["RateIndependentBit", "RGDBit", "weakening", "LazySparse"]
+__all__ = ["RateIndependentBit", "RGDBit", "weakening", "rate_independent_law", "LazySparse",
+           "LAW_RATE_INDEPENDENT_BIT", "LAW_PI_TOP_DRIVE"]

@@ -67,6 +67,9 @@ SNAPSHOT = {
     "snap_axial_force": ("N", "axial force (element above, tension +)"),
     "snap_torque": ("N m", "torque (element above)"),
 }
+# a sample row (ResultWriter.add_row): these scalars, then each MONITOR quantity over the monitors
+TIME_VARS = ("time",) + tuple(SERIES)
+
 PROFILE = {
     "contact_force_mean": ("N", "mean wall contact force"),
     "contact_force_max": ("N", "maximum wall contact force"),
@@ -83,11 +86,12 @@ class ResultWriter:
     """Streams samples into the results file (see the module docstring)."""
 
     def __init__(self, path, *, attrs=None, node_md=None, monitor_nodes=None, monitor_md=None,
-                 monitor_labels=None, flush_every=200, resume_counts=None):
+                 monitor_labels=None, flush_every=1000, resume_counts=None):
         self.path = Path(path)
         self.flush_every = int(flush_every)
-        # per-quantity sample buffers (rows filled in place, written in chunks): name -> array
-        self._buf_t: dict[str, np.ndarray] = {}
+        # sample rows (TIME_VARS, then the MONITOR blocks) and per-quantity snapshot buffers,
+        # filled in place and written in chunks
+        self._rows: np.ndarray | None = None
         self._buf_s: dict[str, np.ndarray] = {}
         self._cap_t = self.flush_every
         self._cap_s = max(1, self.flush_every // 20)
@@ -143,10 +147,27 @@ class ResultWriter:
         v.attrs.update(units=units, long_name=long_name)
         return v
 
-    def add_sample(self, sample: dict):
-        self._k_t = self._put(self._buf_t, self._k_t, self._cap_t, sample)
+    def add_row(self, row: np.ndarray):
+        """Buffer one sample row: the TIME_VARS scalars, then each MONITOR quantity over the
+        monitor nodes (the layout of ``Observer.sample_row``)."""
+        if self._rows is None:
+            self._rows = np.empty((self._cap_t, row.size))
+        self._rows[self._k_t] = row
+        self._k_t += 1
         if self._k_t >= self._cap_t:
             self.flush()
+
+    def _time_buffers(self):
+        """The buffered rows as name -> (rows, ...) views, in the layout of :meth:`add_row`."""
+        if self._rows is None:
+            return {}
+        rows = self._rows
+        nv = len(TIME_VARS)
+        nm = (rows.shape[1] - nv) // len(MONITOR)
+        out = {name: rows[:, i] for i, name in enumerate(TIME_VARS)}
+        for j, name in enumerate(MONITOR):
+            out[name] = rows[:, nv + j * nm:nv + (j + 1) * nm]
+        return out
 
     def add_snapshot(self, snap: dict):
         self._k_s = self._put(self._buf_s, self._k_s, self._cap_s, snap)
@@ -197,7 +218,7 @@ class ResultWriter:
         setattr(self, count_attr, n0 + k)
 
     def flush(self):
-        self._write(self._buf_t, self._k_t, "time", "n_time")
+        self._write(self._time_buffers(), self._k_t, "time", "n_time")
         self._write(self._buf_s, self._k_s, "snapshot", "n_snap")
         self._k_t = self._k_s = 0
         self.f.flush()
@@ -253,4 +274,4 @@ def load_checkpoint(results: Path) -> dict:
 
 
 __all__ = ["ResultWriter", "save_checkpoint", "load_checkpoint", "checkpoint_path",
-           "SERIES", "MONITOR", "SNAPSHOT", "PROFILE"]
+           "TIME_VARS", "SERIES", "MONITOR", "SNAPSHOT", "PROFILE"]

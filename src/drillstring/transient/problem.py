@@ -3,9 +3,10 @@
 FEModel gives ``residual(t, q, v)`` (M a + r = 0) and ``tangent(t, q, v) -> (K, C)``; the
 integrators want ``force`` = r, ``tangent_stiffness`` and ``tangent_damping`` separately, and
 ask for both at the same (t, q, v) one after the other: the pair is computed once and cached.
-The implicit integrators use the fused hooks instead: ``force_inertia`` (g and M a in one pass
-over the elements) and ``iteration_matrix`` (the Newton matrix in band storage). Call counts
-and time spent are kept for the benchmark.
+The implicit integrators use the fused hooks instead: ``balance`` (one compiled call per Newton
+iterate, :mod:`.fused`; None where the model has terms it does not cover), ``force_inertia``
+(g and M a in one pass over the elements) and ``iteration_matrix`` (the Newton matrix in block
+storage). Call counts and time spent are kept for the benchmark.
 """
 from __future__ import annotations
 
@@ -13,12 +14,17 @@ import time
 
 import numpy as np
 
+from .fused import fused_balance
+
 
 class FEProblem:
     """``SecondOrderProblem`` view of an :class:`~drillstring.fem.model.FEModel`."""
 
-    def __init__(self, model):
+    def __init__(self, model, fused=True):
         self.model = model
+        self._balance = fused_balance(model) if fused else None
+        if self._balance is None:
+            self.balance = None      # the integrator's general path
         self.n_dof = model.n
         self._key = None
         self._KC = None
@@ -36,6 +42,14 @@ class FEProblem:
         self.t_force += time.perf_counter() - t0
         self.n_force += 1
         return r
+
+    def balance(self, t, x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf):
+        """The Newton iterate's whole evaluation in one compiled call (:mod:`.fused`)."""
+        t0 = time.perf_counter()
+        out = self._balance(t, x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf)
+        self.t_force += time.perf_counter() - t0
+        self.n_force += 1
+        return out
 
     def force_inertia(self, t, q, v, a):
         """(g, M a) from one pass over the model (the integrators' optional fused hook)."""

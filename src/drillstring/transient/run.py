@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import json
 import logging
+import math
 import time
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -41,7 +42,7 @@ from .bitrock import RateIndependentBit, RGDBit, weakening
 from ..fem.build import sections_of, wall_contact_of
 from ..fem.model import FEModel
 from .build import TopBottom, mesh_of, monitor_nodes, point_masses_top, supports_of
-from .output import ResultWriter, checkpoint_path, load_checkpoint, save_checkpoint
+from .output import MONITOR, TIME_VARS, ResultWriter, checkpoint_path, load_checkpoint, save_checkpoint
 from .problem import FEProblem
 from .spec import SimulationSpec, simulation_spec
 from .static import solve_static
@@ -193,9 +194,7 @@ def prepare(case, spec: SimulationSpec | None = None, duration: float | None = N
 
 
 # rows of :func:`_monitor_rows`, in order
-MONITOR_ROWS = ("u", "v", "w", "radial", "whirl_angle", "whirl_speed", "whirl_direction", "spin", "acc_lateral_g",
-                "acc_tangential_g", "acc_axial_g", "contact_force", "friction_force", "friction_torque",
-                "axial_force", "torque", "stress_eq")
+MONITOR_ROWS = tuple(MONITOR)
 
 
 @njit(cache=True)
@@ -240,8 +239,63 @@ def _monitor_rows(qf, vf, af, mon, Fn, Ff, Tf, P, T, Mb, A, c, I, J):
 
 
 @njit(cache=True)
+def _end_forces(qf, dofs, T, K0, off, feq, P, Tq, Mb):
+    """Tension, torque (+ drive torque carried down-hole) and bending moment of a few elements:
+    rows 6, 9, 10, 11 of K₀ (T q_e + offset) − f_eq (see FEModel.end_force_operator)."""
+    d = np.empty(12)
+    for k in range(dofs.shape[0]):
+        for i in range(12):
+            s = off[k, i]
+            for j in range(12):
+                s += T[k, i, j] * qf[dofs[k, j]]
+            d[i] = s
+        r = np.empty(4)
+        for m, i in enumerate((6, 9, 10, 11)):
+            s = -feq[k, i]
+            for j in range(12):
+                s += K0[k, i, j] * d[j]
+            r[m] = s
+        P[k] = r[0]
+        Tq[k] = -r[1]
+        Mb[k] = np.hypot(r[2], r[3])
+
+
+@njit(cache=True)
+def _fill_row(row, t, qf, vf, af, mon, Fn, Ff, Tf, P, T, Mb, top, sel, A, c, I, J, axial_top, extra):
+    """A sample row in place: time, the series of :data:`~.output.SERIES` (their order), then the
+    monitor block (rows of :func:`_monitor_rows`, flattened row by row)."""
+    nn = qf.shape[0] // 6
+    bitu = 6 * (nn - 1)
+    h = 0.0
+    for j in range(12):
+        h += axial_top[j] * qf[j]
+    row[0] = t
+    row[1] = h                    # hook_load
+    row[2] = T[top]               # surface_torque
+    row[3] = extra[0]             # top_drive_torque
+    row[4] = extra[1]             # wob
+    row[5] = extra[2]             # tob
+    row[6] = vf[bitu + 3]         # bit_spin
+    row[7] = vf[3]                # top_spin
+    row[8] = vf[bitu]             # bit_axial_velocity
+    row[9] = qf[0]                # hook_position
+    row[10] = extra[3]            # newton_iterations
+    row[11] = extra[4]            # substeps
+    m = _monitor_rows(qf, vf, af, mon, Fn, Ff, Tf, P[sel], T[sel], Mb[sel], A, c, I, J)
+    o = 12
+    for i in range(m.shape[0]):
+        for k in range(m.shape[1]):
+            row[o] = m[i, k]
+            o += 1
+
+
+@njit(cache=True)
 def _scatter_contact(fc, fn, idx, has_radius, radius, Fn, Ff, Tf):
-    """F_n, |friction force| (axial and tangential parts) and friction torque at the contact nodes."""
+    """F_n, |friction force| (axial and tangential parts) and friction torque at the contact nodes
+    (zero elsewhere)."""
+    Fn[:] = 0.0
+    Ff[:] = 0.0
+    Tf[:] = 0.0
     for k in range(idx.size):
         i = idx[k]
         Fn[i] = fn[k]
@@ -291,8 +345,14 @@ class Observer:
         # elements a sample needs: the monitors' and the top one (surface torque), once each
         self.sample_elems, inv = np.unique(np.concatenate([[0], e]), return_inverse=True)
         self.sample_top, self.sample_mon = inv[0], inv[1:]
+        # compiled end forces of the sampled elements (None with a bent housing among them)
+        self._ef = m.end_force_operator(self.sample_elems)
+        self._P, self._T, self._M = (np.empty(self.sample_elems.size) for _ in range(3))
+        self._axial_top = np.ascontiguousarray(m.axial_row[0], float)
+        self._row = np.empty(len(TIME_VARS) + len(MONITOR_ROWS) * self.mon.size)
         self.mon_c = el.od[e] / 2
         self.mon_A, self.mon_I, self.mon_J = el.area[e], el.inertia[e], el.polar[e]
+        self._contact = (np.zeros(nn), np.zeros(nn), np.zeros(nn))
         self.prof_start = prep.spec.output.profile_start
         self.reset_profiles()
         md = prep.mesh.node_md
@@ -308,12 +368,12 @@ class Observer:
                   "in_contact": np.zeros(nn), "n": np.zeros(1)}
 
     def contact(self, qf, vf):
-        """F_n, |friction force|, resisting friction torque at every node."""
-        nn = self.nn
-        Fn, Ff, Tf = np.zeros(nn), np.zeros(nn), np.zeros(nn)
+        """F_n, |friction force|, resisting friction torque at every node (the observer's
+        buffers: valid until the next call)."""
+        Fn, Ff, Tf = self._contact
         if self.idx.size == 0:
             return Fn, Ff, Tf
-        fc, fn = self.m.contact_node_forces(qf, vf)
+        fc, fn = self.m.contact_node_forces(qf, vf, copy=False)
         _scatter_contact(fc, fn, self.idx, self.has_radius, self.radius, Fn, Ff, Tf)
         return Fn, Ff, Tf
 
@@ -342,19 +402,22 @@ class Observer:
         s = self.m.element_end_forces(qf, elements=elems)
         return s[:, 6], -s[:, 9], np.hypot(s[:, 10], s[:, 11])
 
-    def sample(self, t, qf, vf, af, contact, extra):
+    def sample_row(self, t, qf, vf, af, contact, extra):
+        """One row of the results file's time group (layout :data:`~.output.TIME_VARS`, then the
+        monitor quantities in :data:`MONITOR_ROWS` order, one block of monitor nodes each).
+
+        ``extra``: (top-drive torque, WOB, TOB, Newton iterations, substeps) of the step.
+        """
         Fn, Ff, Tf = contact
-        Pall, Tall, Mall = self.element_forces(qf, self.sample_elems)
-        m = _monitor_rows(qf, vf, af, self.mon, Fn, Ff, Tf, Pall[self.sample_mon], Tall[self.sample_mon],
-                          Mall[self.sample_mon], self.mon_A, self.mon_c, self.mon_I, self.mon_J)
-        out = dict(zip(MONITOR_ROWS, m))
-        out["time"] = t
-        out.update(hook_load=float(self.m.axial_row[0] @ qf[:12]), surface_torque=float(Tall[self.sample_top]))
-        bitu = 6 * (self.nn - 1)
-        out.update(bit_spin=float(vf[bitu + 3]), top_spin=float(vf[3]), bit_axial_velocity=float(vf[bitu]),
-                   hook_position=float(qf[0]))
-        out.update(extra)
-        return out
+        if self._ef is not None:
+            _end_forces(qf, *self._ef, self._P, self._T, self._M)
+            Pall, Tall, Mall = self._P, self._T, self._M
+        else:
+            Pall, Tall, Mall = self.element_forces(qf, self.sample_elems)
+        row = self._row
+        _fill_row(row, t, qf, vf, af, self.mon, Fn, Ff, Tf, Pall, Tall, Mall, self.sample_top, self.sample_mon,
+                  self.mon_A, self.mon_c, self.mon_I, self.mon_J, self._axial_top, np.asarray(extra, float))
+        return row
 
     def snapshot(self, t, qf, vf, contact):
         qn, vn = qf.reshape(-1, 6), vf.reshape(-1, 6)
@@ -429,7 +492,7 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
         qf, vf, af = model.expand(state.q, state.t, state.v)
         af[model.free] = state.a
         con = obs.contact(qf, vf)
-        writer.add_sample(obs.sample(state.t, qf, vf, af, con, _extra(prep, 0, 1)))
+        writer.add_row(obs.sample_row(state.t, qf, vf, af, con, _extra(prep, 0, 1)))
         writer.add_snapshot(obs.snapshot(state.t, qf, vf, con))
 
     def do_checkpoint(k, state):
@@ -452,7 +515,7 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
             if max_steps is not None and k - k0 >= max_steps:
                 break
             state, status = solver.step(problem, state, dt)
-            if not (np.all(np.isfinite(state.q)) and np.all(np.isfinite(state.v))):
+            if not math.isfinite(state.q.dot(state.q) + state.v.dot(state.v)):   # any NaN/inf (or overflow)
                 raise ConvergenceError(f"the state became non-finite at t = {state.t:.6g} s "
                                        f"({spec.integrator}; an explicit run needs a smaller dt)")
             k += 1
@@ -460,11 +523,12 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
             qf, vf, af = model.expand(state.q, state.t, state.v)
             af[model.free] = state.a
             for term in prep.terms:
+                term.force_entries(state.t, qf, vf)   # its ``last`` (W, T; τ) at the accepted state
                 term.commit(state.t, qf, vf)
             con = obs.contact(qf, vf)
             obs.update_profiles(state.t, con)
             if k % k_mon == 0:
-                writer.add_sample(obs.sample(state.t, qf, vf, af, con, _extra(prep, status.n_iter, status.n_substeps)))
+                writer.add_row(obs.sample_row(state.t, qf, vf, af, con, _extra(prep, status.n_iter, status.n_substeps)))
             if k % k_snap == 0:
                 writer.add_snapshot(obs.snapshot(state.t, qf, vf, con))
             if k % k_ck == 0 or k == n_steps:
@@ -503,10 +567,10 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
 
 
 def _extra(prep: Prepared, n_iter, n_sub):
+    """(top-drive torque, WOB, TOB, Newton iterations, substeps) of a step, for a sample row."""
     W, T = prep.bit.last if prep.bit is not None else (0.0, 0.0)
     tau = prep.top_drive.last if prep.top_drive is not None else 0.0
-    return {"wob": W, "tob": T, "top_drive_torque": tau, "newton_iterations": float(n_iter),
-            "substeps": float(n_sub)}
+    return (tau, W, T, float(n_iter), float(n_sub))
 
 
 __all__ = ["prepare", "run_transient", "Prepared", "Observer"]

@@ -170,9 +170,9 @@ class OutputSpec(FrozenModel):
 
     monitor_interval: Time = 0.0
     snapshot_interval: Time = 0.1
-    checkpoint_interval: Time = 1.0
+    checkpoint_interval: Time = 5.0   # ~15 ms each, and the next step refactorizes
     profile_start: Time = 0.0     # profiles (means, maxima, impacts) from this time on
-    flush_every: int = 200        # samples buffered before a write
+    flush_every: int = 1000       # samples buffered before a write (also written at checkpoints)
 
     @model_validator(mode="after")
     def _check(self):

@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..controls import pi_torque
-from .bitrock import LazySparse
+from .bitrock import LAW_PI_TOP_DRIVE, LazySparse
 
 
 def ramp_motion(v0: float, v1: float, T: float, x0: float = 0.0):
@@ -47,6 +47,17 @@ class PITopDrive:
     def torque(self, t, theta, omega):
         phi_sp, om_sp, _ = self.setpoint(t)
         return pi_torque(om_sp, phi_sp, omega, theta, self.kp, self.ki, self.limit, self.tau0)
+
+    def compiled_law(self, t):
+        """(kind, (θx of the top, −1), parameters of :func:`~drillstring.controls.pi_torque` at t)."""
+        phi_sp, om_sp, _ = self.setpoint(t)
+        return LAW_PI_TOP_DRIVE, (self.i, -1), (om_sp, phi_sp, self.kp, self.ki, self.limit, self.tau0)
+
+    def force_entries(self, t, q_full, v_full):
+        """((θx of the top,), (τ,)): the force of :meth:`evaluate` without its Jacobians."""
+        tau = self.torque(t, q_full[self.i], v_full[self.i])[0]
+        self.last = tau
+        return (self.i,), (tau,)
 
     def evaluate(self, t, q_full, v_full):
         tau, dth, dom = self.torque(t, q_full[self.i], v_full[self.i])

@@ -1,0 +1,112 @@
+"""One compiled call per Newton iterate of a transient FE run.
+
+The generalized-α solver evaluates, at each Newton iterate x (the step increment), the Newmark
+kinematics (a, v, q from x), the model's forces g and inertia M a, and the balance
+R = (1 − α_m) M a + α_m M a_n + (1 − α_f) g + α_f g_n with its norms. In Python these are
+five calls and a dozen temporaries per iterate, as much time as the residual kernel itself on
+the Jinqian string; :func:`balance_kernel` does all of it in one compiled call, including the
+bit–rock law and the top drive, which enter as compiled point laws (:func:`_point_laws`) with
+their time-dependent parameters (rock surface at ROP·t, speed set point) fixed per call.
+
+:func:`fused_balance` returns the hook for :class:`~drillstring.transient.problem.FEProblem`
+(``balance``, see :mod:`drillstring.integrators.generalized_alpha`) or None where the model has
+what the kernel does not cover: a bent housing (its prebend turns with the spin) or an extra
+term without ``compiled_law`` (the RGD bit with its history). Those runs take the general path,
+with the same equations; the tests check that both paths give the same steps.
+"""
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from ..controls import pi_torque
+from ..fem.kernels import residual_kernel
+from ..integrators.generalized_alpha import balance, kinematics
+from .bitrock import LAW_PI_TOP_DRIVE, LAW_RATE_INDEPENDENT_BIT, rate_independent_law
+
+_N_PAR = 9   # parameters per point law (the longest: the rate-independent bit)
+
+
+@njit(cache=True)
+def _point_laws(kind, dofs, par, qf, vf, red, r):
+    """r −= the laws' forces on the string at their DOFs (reduced; DOFs < 0 or fixed skipped)."""
+    for m in range(kind.shape[0]):
+        p = par[m]
+        i, j = dofs[m, 0], dofs[m, 1]
+        f0 = 0.0
+        f1 = 0.0
+        if kind[m] == LAW_RATE_INDEPENDENT_BIT:     # −W on u, −T on θx of the bit
+            W, T, _, _, _, _, _ = rate_independent_law(p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8],
+                                                       qf[i], vf[i], vf[j])
+            f0, f1 = -W, -T
+        elif kind[m] == LAW_PI_TOP_DRIVE:           # motor torque on θx of the top
+            f0 = pi_torque(p[0], p[1], vf[i], qf[i], p[2], p[3], p[4], p[5])[0]
+        if i >= 0 and red[i] >= 0:
+            r[red[i]] -= f0
+        if j >= 0 and red[j] >= 0:
+            r[red[j]] -= f1
+
+
+@njit(cache=True)
+def balance_kernel(x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, free, pdof, pq, pv, pa, red,
+                   kind, dofs, par, Mfp, grav, loads, Pfix, geo, ray_a, ray_b, Tb, dmis, EAL, rp, col, ev,
+                   grp, gcol, gv, cidx, cpar, me, ub, dcoef, sdof, sk, bnode, bM, bG):
+    """Kinematics, residual with point laws, and balance at the increment x (module docstring).
+
+    Returns R, ‖R‖, R_ref, g, a, v, q (the integrator's), and the full q, v and the contact
+    forces (nc,4), normal forces (nc,) for the model's observer cache.
+    """
+    a, v, q = kinematics(x, c0, q_n, v_tilde, bh2, gh)
+    g, Ma, qf, vf, _, fc, Fn = residual_kernel(q, v, a, free, pdof, pq, pv, pa, Mfp, grav, loads, Pfix, geo,
+                                               ray_a, ray_b, Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, cidx,
+                                               cpar, me, ub, dcoef, sdof, sk, bnode, bM, bG)
+    _point_laws(kind, dofs, par, qf, vf, red, g)
+    R, nR, ref = balance(Ma, Ma_n, g, f_n, cm, cf)
+    return R, nR, ref, g, a, v, q, Ma, qf, vf, fc, Fn
+
+
+class _FusedBalance:
+    """The ``balance`` hook of one model: prescribed motions and point laws are set up once
+    per time t (all the iterates of a step share it), then each call is one kernel call."""
+
+    def __init__(self, model, terms):
+        self.model = model
+        self.terms = terms
+        self.free = np.nonzero(model.free)[0].astype(np.int64)
+        self.pdof = np.array([p.dof for p in model.prescribed], dtype=np.int64)
+        self.red = np.ascontiguousarray(model.asm.reduced_index, dtype=np.int64)
+        n = len(terms)
+        self.kind = np.zeros(n, dtype=np.int64)
+        self.dofs = -np.ones((n, 2), dtype=np.int64)
+        self.par = np.zeros((n, _N_PAR))
+        self._t = None
+        self._pres = None
+
+    def _at(self, t):
+        if t != self._t:
+            for m, term in enumerate(self.terms):
+                kind, dofs, par = term.compiled_law(t)
+                self.kind[m] = kind
+                self.dofs[m, :len(dofs)] = dofs
+                self.par[m, :len(par)] = par
+            self._pres = self.model.prescribed_at(t)
+            self._t = t
+        return self._pres
+
+    def __call__(self, t, x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf):
+        pq, pv, pa = self._at(t)
+        R, nR, ref, g, a, v, q, Ma, qf, vf, fc, Fn = balance_kernel(
+            x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, self.free, self.pdof, pq, pv, pa, self.red,
+            self.kind, self.dofs, self.par, *self.model.kernel_args)
+        self.model.note_contact(qf, vf, fc, Fn)
+        return R, nR, ref, g, a, v, q, Ma
+
+
+def fused_balance(model):
+    """The compiled ``balance`` hook for ``model`` (an FEModel), or None (module docstring)."""
+    if model.bends or not all(hasattr(term, "compiled_law") for term in model.extra_terms):
+        return None
+    return _FusedBalance(model, list(model.extra_terms))
+
+
+__all__ = ["balance_kernel", "fused_balance"]
