@@ -133,11 +133,12 @@ def test_tangent_matches_finite_differences_of_reference(geometric):
         assert np.abs(C[:, j] - cj).max() < 1e-6 * _scale(C)
 
 
-def test_iteration_matrix_is_the_block_sum_and_solves():
+@pytest.mark.parametrize("bends", [True, False])   # through CSR data / straight into the node blocks
+def test_iteration_matrix_is_the_block_sum_and_solves(bends):
     from drillstring.transient.bitrock import RateIndependentBit
     nn = 13
     bit = RateIndependentBit(nn, 1e8, 1e4, 0.005, -1e-4, 0.8, 0.08, 0.5, 2.0, 0.1, 1e-4)
-    m = build(extra=[bit])
+    m = build(extra=[bit], bends=bends)
     q, v = state(m, 7)
     cM, cC, cK = 1.7e6, 1.1e3, 0.55
     S = m.iteration_matrix(0.3, q, v, cM, cC, cK)
@@ -218,3 +219,95 @@ def test_extrapolated_predictor_same_solution_fewer_iterations():
     (q0, n0), (q1, n1) = out["constant"], out["extrapolated"]
     assert n1 <= n0
     assert np.abs(q1 - q0).max() < 1e-6 * np.abs(q0).max()
+
+
+@pytest.mark.parametrize("lumped", [False, True])
+def test_compact_element_pass_matches_the_pattern_pass(lumped):
+    """The compact kernel of the dynamic residual gives the sparse-pattern kernel's forces (same
+    matrices, other summation order: round-off only)."""
+    from drillstring.fem import kernels as K
+    m = build(bends=False, lumped=lumped)
+    plane, bars, G = m._compact
+    assert plane.shape == (3, 10, m.n_elements)
+    q, v = state(m, 11)
+    a = np.random.default_rng(12).normal(size=m.n)
+    qf, vf, af = m.expand(q, 0.3, v, a)
+    out = []
+    for compact in (False, True):
+        f, fm, P = np.zeros(qf.size), np.zeros(qf.size), np.empty(m.n_elements)
+        args = (m._geo, m._Pfix, m._Tb, m._dmis, m._EAL)
+        if compact:
+            K.element_pass_compact(qf, vf, af, *args, plane, bars, G, 0.3, 2e-4, f, fm, P)
+        else:
+            K.element_pass(qf, vf, af, True, 1.0, *args, m._rp, m._col, m._ev, m._grp, m._gcol, m._gv,
+                           0.3, 2e-4, f, fm, P)
+        out.append((f, fm, P))
+    for x, y in zip(*out):
+        assert np.abs(x - y).max() <= 1e-13 * _scale(x)
+
+
+def test_compact_element_data_only_for_its_structure():
+    from drillstring.fem.kernels import compact_element_data
+    L = np.full(3, 2.0)
+    phi = el.shear_parameter(L, 2.1e11, 8e10, 3e-3, 5e-6, 0.5)
+    K0 = el.stiffness(L, 2.1e11, 8e10, 3e-3, 5e-6, 1e-5, 0.5)
+    KG = el.geometric_stiffness(L)
+    M = el.mass(L, 24.0, 30.0, 0.04, 0.08, phi)
+    G = el.gyroscopic(L, 0.08, phi)
+    assert compact_element_data(K0, KG, M, G) is not None
+    K0c = K0.copy()
+    K0c[:, 0, 1] = K0c[:, 1, 0] = 1e3        # an axial–lateral coupling: not a plane or a bar
+    assert compact_element_data(K0c, KG, M, G) is None
+    Mz = M.copy()
+    Mz[:, 2, 2] *= 1.01                      # unequal bending planes
+    assert compact_element_data(K0, KG, Mz, G) is None
+
+
+def test_fused_newton_evaluation_matches_the_general_path():
+    """The one-call Newton iterate (transient.fused) against kinematics + force_inertia + balance,
+    with a rate-independent bit and a PI top drive on a free top spin."""
+    from drillstring.integrators.generalized_alpha import balance, kinematics
+    from drillstring.transient.bitrock import RateIndependentBit
+    from drillstring.transient.build import TopBottom, supports_of
+    from drillstring.transient.problem import FEProblem
+    from drillstring.transient.topdrive import PITopDrive
+    md, xyz, F, sec, con = bent_test_string()
+    nn = md.size
+    bit = RateIndependentBit(nn, 1e8, 1e4, 0.005, -1e-4, 0.8, 0.08, 0.5, 2.0, 0.1, 1e-4)
+    td = PITopDrive(nn, 0.0, 6.0, 1.0, 2e3, 5e3, 8e3, tau0=500.0)
+    m = FEModel(xyz, F, sec, supports_of(nn, TopBottom("load", "free", hook_load=2e4)), contact=con,
+                point_masses=[PointMass(0, 0.0, 0.0, 50.0)], rayleigh=RAYLEIGH, node_md=md, extra_terms=[bit, td])
+    fused, general = FEProblem(m), FEProblem(m, fused=False)
+    assert fused.balance is not None and general.balance is None
+    rng = np.random.default_rng(5)
+    q, v = state(m, 6)
+    x, c0, vt = rng.normal(scale=1e-4, size=(3, m.n))
+    Ma_n, f_n = rng.normal(scale=10.0, size=(2, m.n))
+    t, bh2, gh, cm, cf = 0.4, 3e-7, 8e-4, 0.6, 0.55
+    a, vv, qq = kinematics(x, c0, q, vt, bh2, gh)
+    bit.x_r0 = m.expand(qq, t, vv)[0][bit.iu] - bit.rop * (t - bit.t0) - 2e-3   # the bit 2 mm into the rock
+    got = fused.balance(t, x, c0, q, vt, bh2, gh, Ma_n, f_n, cm, cf)
+    g, Ma = general.force_inertia(t, qq, vv, a)
+    R, nR, ref = balance(Ma, Ma_n, g, f_n, cm, cf)
+    want = (R, nR, ref, g, a, vv, qq, Ma)
+    for x1, x2 in zip(got, want):
+        assert np.all(np.abs(np.asarray(x1) - x2) <= 1e-12 * max(_scale(np.atleast_1d(x2)), 1e-300))
+    assert bit.last[0] > 1e5 and abs(bit.last[1]) > 0 and abs(td.last) > 0    # both laws act
+    # a bent housing is outside the fused kernel: the general path is taken
+    assert FEProblem(build(bends=True)).balance is None
+
+
+def test_fused_full_state_is_the_expanded_state():
+    """The full q, v, a the run's observer takes from the fused evaluation equal model.expand's."""
+    from drillstring.integrators import GeneralizedAlpha
+    from drillstring.transient.problem import FEProblem
+    m = build(bends=False)
+    prob = FEProblem(m)
+    solver = GeneralizedAlpha.chung_hulbert(0.8)
+    s = solver.init(prob, 0.0, np.zeros(m.n), np.zeros(m.n))
+    for _ in range(3):
+        s, _ = solver.step(prob, s, 2e-3)
+    got = prob.full_state(s.t, s.q, s.v, s.a)
+    assert got[0] is prob._balance.last[2]            # taken, not recomputed
+    for x, y in zip(got, m.expand(s.q, s.t, s.v, s.a)):
+        assert np.abs(x - y).max() <= 1e-14 * max(np.abs(y).max(), 1.0)

@@ -164,6 +164,138 @@ def element_pass(qf, vf, af, dyn, scale, geo, Pfix, Tb, dmis, EAL, rp, col, ev, 
     _scatter_add(w, f)
 
 
+# the compact element data of :func:`compact_element_data`: the x–y bending plane as the upper
+# triangle of a symmetric 4×4 (row-major), the x–z plane the same through S = diag(1, −1, 1, −1)
+PLANE_Y = (1, 5, 7, 11)
+PLANE_Z = (2, 4, 8, 10)
+_SIGN_Z = (1.0, -1.0, 1.0, -1.0)
+_UPPER = ((0, 1, 2, 3), (1, 4, 5, 6), (2, 5, 7, 8), (3, 6, 8, 9))   # (i, j) → slot of the upper triangle
+_BARS = ((0, 6), (3, 9))                                             # axial, torsion
+
+
+def compact_element_data(K0e, KGe, Me, Ge):
+    """The chord-frame element matrices (ne,12,12) in the compact form of
+    :func:`element_pass_compact`, or None where they do not have its structure (checked by
+    rebuilding them exactly): plane (3,10,ne) for K₀, K_G, M of the x–y plane, bars (2,2,3,ne)
+    for K₀ and M of the axial and torsion bars ((0,0), (0,1), (1,1)), G (16,ne) the block
+    G[PLANE_Z, PLANE_Y] (G[PLANE_Y, PLANE_Z] is minus its transpose, the rest zero)."""
+    ne = K0e.shape[0]
+    py, pz, sz = np.array(PLANE_Y), np.array(PLANE_Z), np.array(_SIGN_Z)
+    iu, ju = np.triu_indices(4)
+    plane = np.stack([A[:, py[iu], py[ju]].T for A in (K0e, KGe, Me)])
+    bars = np.stack([np.stack([A[:, [i, i, j], [i, j, j]].T for (i, j) in _BARS]) for A in (K0e, Me)])
+    G = np.ascontiguousarray(Ge[:, pz[:, None], py[None, :]].reshape(ne, 16).T)
+    # rebuild and compare: anything outside the structure (couplings, unequal planes) → None
+    for A, k in ((K0e, 0), (KGe, 1), (Me, 2)):
+        R = np.zeros_like(A)
+        P4 = np.zeros((ne, 4, 4))
+        P4[:, iu, ju] = plane[k].T
+        P4[:, ju, iu] = plane[k].T
+        R[:, py[:, None], py[None, :]] = P4
+        R[:, pz[:, None], pz[None, :]] = P4 * np.outer(sz, sz)
+        if k != 1:
+            b = bars[0 if k == 0 else 1]
+            for m, (i, j) in enumerate(_BARS):
+                R[:, i, i], R[:, i, j], R[:, j, i], R[:, j, j] = b[m, 0], b[m, 1], b[m, 1], b[m, 2]
+        if not np.array_equal(R, A):
+            return None
+    RG = np.zeros_like(Ge)
+    blk = G.T.reshape(ne, 4, 4)
+    RG[:, pz[:, None], py[None, :]] = blk
+    RG[:, py[:, None], pz[None, :]] = -np.transpose(blk, (0, 2, 1))
+    if not np.array_equal(RG, Ge):
+        return None
+    return np.ascontiguousarray(plane), np.ascontiguousarray(bars), G
+
+
+@njit(cache=True)
+def element_pass_compact(qf, vf, af, geo, Pfix, Tb, dmis, EAL, plane, bars, G, ray_a, ray_b, f, fm, P):
+    """:func:`element_pass` with dyn (and inertia if af is not empty), from the compact element data of
+    :func:`compact_element_data`: the same forces from a sixth of the element data and half
+    the arithmetic (each plane's symmetric 4×4 read once, K₀ + P K_G and βK₀ + αM formed per
+    entry). f += Σ Tᵀ[(K₀ + P K_G) d + (αM + βK₀) ḋ + Ω G ḋ], fm += Σ Tᵀ M T a."""
+    ne = Tb.shape[1]
+    xe = np.empty((12, ne))
+    d = np.empty((12, ne))
+    dd = np.empty((12, ne))
+    da = np.empty((12, ne))
+    fc = np.zeros((12, ne))
+    fa = np.zeros((12, ne))
+    spin = np.empty(ne)
+    _gather(qf, xe)
+    _rotate(Tb, xe, d, False)
+    for e in range(ne):
+        P[e] = EAL[e] * (d[6, e] - d[0, e]) if geo == 1 else (Pfix[e] if geo == 2 else 0.0)
+    for i in range(12):
+        for e in range(ne):
+            d[i, e] += dmis[i, e]
+    _gather(vf, xe)
+    _rotate(Tb, xe, dd, False)
+    for e in range(ne):
+        spin[e] = 0.5 * (xe[3, e] + xe[9, e])
+    inertia = af.shape[0] > 0
+    if inertia:
+        _gather(af, xe)
+        _rotate(Tb, xe, da, False)
+    else:
+        da[:, :] = 0.0
+    K, KG, M = plane[0], plane[1], plane[2]
+    for bi in range(2):                        # axial and torsion bars (no K_G)
+        i0, i1 = _BARS[bi]
+        Kb, Mb = bars[0, bi], bars[1, bi]
+        for e in range(ne):
+            k00, k01, k11 = Kb[0, e], Kb[1, e], Kb[2, e]
+            m00, m01, m11 = Mb[0, e], Mb[1, e], Mb[2, e]
+            x0, x1, y0, y1, a0, a1 = d[i0, e], d[i1, e], dd[i0, e], dd[i1, e], da[i0, e], da[i1, e]
+            fc[i0, e] += k00 * x0 + k01 * x1 + (ray_b * k00 + ray_a * m00) * y0 + (ray_b * k01 + ray_a * m01) * y1
+            fc[i1, e] += k01 * x0 + k11 * x1 + (ray_b * k01 + ray_a * m01) * y0 + (ray_b * k11 + ray_a * m11) * y1
+            fa[i0, e] += m00 * a0 + m01 * a1
+            fa[i1, e] += m01 * a0 + m11 * a1
+    for pl in range(2):                        # bending planes x–y, then x–z through S
+        for i in range(4):
+            ri = PLANE_Y[i] if pl == 0 else PLANE_Z[i]
+            si = 1.0 if pl == 0 else _SIGN_Z[i]
+            r = fc[ri]
+            ra = fa[ri]
+            for j in range(4):
+                cj = PLANE_Y[j] if pl == 0 else PLANE_Z[j]
+                sij = si * (1.0 if pl == 0 else _SIGN_Z[j])
+                u = _UPPER[i][j]
+                k0, kg, mk = K[u], KG[u], M[u]
+                dj, ddj, daj = d[cj], dd[cj], da[cj]
+                for e in range(ne):
+                    r[e] += sij * ((k0[e] + P[e] * kg[e]) * dj[e] + (ray_b * k0[e] + ray_a * mk[e]) * ddj[e])
+                    ra[e] += sij * mk[e] * daj[e]
+    for i in range(4):                         # gyroscopic: G[PZ, PY] = blk, G[PY, PZ] = −blkᵀ
+        zi = PLANE_Z[i]
+        for j in range(4):
+            yj = PLANE_Y[j]
+            g = G[4 * i + j]
+            rz, ry = fc[zi], fc[yj]
+            vy, vz = dd[yj], dd[zi]
+            for e in range(ne):
+                c = spin[e] * g[e]
+                rz[e] += c * vy[e]
+                ry[e] -= c * vz[e]
+    _rotate(Tb, fc, xe, True)
+    _scatter_add(xe, f)
+    if inertia:
+        _rotate(Tb, fa, xe, True)
+        _scatter_add(xe, fm)
+
+
+@njit(cache=True)
+def dynamic_element_pass(qf, vf, af, geo, Pfix, Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, cplane, cbars, cG,
+                         ray_a, ray_b, f, fm, P):
+    """The element forces of a dynamic residual: :func:`element_pass_compact` when the model
+    has compact data (cplane with elements), else :func:`element_pass`."""
+    if cplane.shape[2] > 0:
+        element_pass_compact(qf, vf, af, geo, Pfix, Tb, dmis, EAL, cplane, cbars, cG, ray_a, ray_b, f, fm, P)
+    else:
+        element_pass(qf, vf, af, True, 1.0, geo, Pfix, Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, ray_a, ray_b,
+                     f, fm, P)
+
+
 @njit(cache=True)
 def node_pass(qf, vf, af, dyn, f, fm, cidx, cpar, me, ub, dcoef, sdof, sk, bnode, bM, bG, ray_a, ray_b,
               fc, Fn):
@@ -232,7 +364,8 @@ def contact_forces(qf, vf, cidx, cpar):
 
 @njit(cache=True)
 def residual_kernel(q, v, a, free, pdof, pq, pv, pa, Mfp, grav, loads, Pfix, geo, ray_a, ray_b,
-                    Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, cidx, cpar, me, ub, dcoef, sdof, sk, bnode, bM, bG):
+                    Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, cidx, cpar, me, ub, dcoef, sdof, sk, bnode, bM, bG,
+                    cplane, cbars, cG):
     """Reduced residual r (n,) and, if a is given, M a (n,), from the free DOFs q, v, a.
 
     Expands to full vectors (prescribed DOFs ``pdof`` at pq, pv), runs both passes, takes off
@@ -261,7 +394,8 @@ def residual_kernel(q, v, a, free, pdof, pq, pv, pa, Mfp, grav, loads, Pfix, geo
         fm = np.zeros(0)
     f = np.zeros(nf)
     P = np.empty(Tb.shape[1])
-    element_pass(qf, vf, af, True, 1.0, geo, Pfix, Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, ray_a, ray_b, f, fm, P)
+    dynamic_element_pass(qf, vf, af, geo, Pfix, Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, cplane, cbars, cG,
+                         ray_a, ray_b, f, fm, P)
     fc = np.zeros((cidx.shape[0], 4))
     Fn = np.zeros(cidx.shape[0])
     node_pass(qf, vf, af, True, f, fm, cidx, cpar, me, ub, dcoef, sdof, sk, bnode, bM, bG, ray_a, ray_b, fc, Fn)

@@ -55,7 +55,7 @@ from .assembly import NDOF, Assembler
 from .boundary import Supports
 from .contact import contact_kernel, damping_ratio
 from .geometry import chord_frames, geometric_offsets, transformation_matrix, transformations
-from .kernels import contact_forces, element_pass, residual_kernel, tangent_kernel
+from .kernels import compact_element_data, contact_forces, element_pass, residual_kernel, tangent_kernel
 from .loads import G_ACC, added_mass_per_length, gravity_element_loads
 from .section import area, polar_moment, poisson, second_moment, shear_coefficient
 
@@ -252,6 +252,10 @@ class FEModel:
         self._grp, self._gcol = _sparse_pattern(Ge)
         r = np.repeat(np.arange(12), np.diff(self._grp))
         self._gv = np.ascontiguousarray(Ge[:, r, self._gcol].T)
+        # the same matrices in compact form for the dynamic residual (None if not of its structure)
+        compact = compact_element_data(K0e, KGe, Me, Ge)
+        self._compact = compact if compact is not None else (np.zeros((3, 10, 0)), np.zeros((2, 2, 3, 0)),
+                                                             np.zeros((16, 0)))
 
         # node blocks: point masses (mass, rotary, gyroscopic) and grounded springs
         Mnode = np.zeros((nn, 6, 6))
@@ -361,15 +365,18 @@ class FEModel:
             self.loads_full[dof] += f
 
     # ---- state handling -------------------------------------------------------------------
-    def expand(self, q, t=0.0, v=None):
-        """Full q (and v, a of prescribed DOFs) from the free DOFs."""
+    def expand(self, q, t=0.0, v=None, a=None):
+        """Full q, v, a from the free DOFs (v, a: zero where not given) and the prescribed motions at t."""
         nf = self.n_nodes * NDOF
         qf = np.zeros(nf)
-        qf[self.free] = q
+        idx = self._free_idx
+        qf[idx] = q
         vf = np.zeros(nf)
         af = np.zeros(nf)
         if v is not None:
-            vf[self.free] = v
+            vf[idx] = v
+        if a is not None:
+            af[idx] = a
         for p in self.prescribed:
             qf[p.dof], vf[p.dof], af[p.dof] = p.motion(t)
         return qf, vf, af
@@ -488,7 +495,8 @@ class FEModel:
         be read before the next residual).
         """
         last = self._last_contact
-        if last is not None and np.array_equal(last[0], q_full) and np.array_equal(last[1], v_full):
+        if last is not None and ((last[0] is q_full and last[1] is v_full)
+                                 or (np.array_equal(last[0], q_full) and np.array_equal(last[1], v_full))):
             return (last[2].copy(), last[3].copy()) if copy else (last[2], last[3])
         return contact_forces(q_full, v_full, self._cidx, self._cpar)
 
@@ -513,7 +521,8 @@ class FEModel:
                 float(self._rayleigh[1]), self._Tb, self._dmis, self._EAL, self._rp, self._col, self._ev,
                 self._grp, self._gcol, self._gv, self._cidx, self._cpar,
                 self.me if self._has_unbalance else np.zeros(0), self.beta,
-                self.drag if self._has_drag else np.zeros(0), self._sdof, self._sk, self._bnode, self._bM, self._bG)
+                self.drag if self._has_drag else np.zeros(0), self._sdof, self._sk, self._bnode, self._bM, self._bG,
+                *self._compact)
         return args
 
     def note_contact(self, qf, vf, fc, Fn):

@@ -56,9 +56,10 @@ class _StepCache:
 
 
 @njit(cache=True)
-def _predict(v_n, a_n, h, beta, gamma):
+def _predict(v_n, a_n, h, beta, gamma, a_prev):
     """c0 = h v + h²(½ − β) a, ṽ = v + h(1 − γ) a and the constant-acceleration predictor
-    x = h v + ½ h² a of the step increment, in one sweep."""
+    x = h v + ½ h² a of the step increment, in one sweep; with a_prev (not empty) the
+    extrapolated one, x + β h² (a_n − a_prev) (a_{n+1} ≈ 2 a_n − a_{n−1})."""
     n = v_n.shape[0]
     c0 = np.empty(n)
     vt = np.empty(n)
@@ -66,11 +67,27 @@ def _predict(v_n, a_n, h, beta, gamma):
     cb = h * h * (0.5 - beta)
     cg = h * (1.0 - gamma)
     ch = 0.5 * h * h
+    ce = beta * h * h
+    extrapolate = a_prev.shape[0] == n
     for i in range(n):
         c0[i] = h * v_n[i] + cb * a_n[i]
         vt[i] = v_n[i] + cg * a_n[i]
         x[i] = h * v_n[i] + ch * a_n[i]
+        if extrapolate:
+            x[i] += ce * (a_n[i] - a_prev[i])
     return c0, vt, x
+
+
+@njit(cache=True)
+def _update(x, d_neg, lam):
+    """x − λ d_neg and ‖d_neg‖ (d_neg = S⁻¹R, the Newton correction with its sign flipped)."""
+    n = x.shape[0]
+    out = np.empty(n)
+    s = 0.0
+    for i in range(n):
+        out[i] = x[i] - lam * d_neg[i]
+        s += d_neg[i] * d_neg[i]
+    return out, np.sqrt(s)
 
 
 @njit(cache=True)
@@ -106,6 +123,9 @@ def balance(Ma, Ma_n, g, f_n, cm, cf):
         sr += r * r
     nR = np.sqrt(sr) if np.isfinite(sr) else np.inf    # a non-finite R[k] makes sr non-finite
     return R, nR, np.sqrt(max(si, sf))
+
+
+_NONE = np.zeros(0)
 
 
 def _norm(x):
@@ -241,14 +261,14 @@ class GeneralizedAlpha:
         M = problem.mass()
         t1 = s.t + h
         # a_{n+1} = (x - c0) / (beta h^2), v_{n+1} = v_tilde + gamma h a_{n+1}; x: predictor
-        c0, v_tilde, x = _predict(s.v, s.a, h, beta, gamma)
+        cached = s.cache if isinstance(s.cache, _StepCache) else None
+        extrapolate = (self.predictor == "extrapolated" and cached is not None and cached.a is s.a
+                       and cached.h == h)
+        c0, v_tilde, x = _predict(s.v, s.a, h, beta, gamma, cached.a_prev if extrapolate else _NONE)
         cM = (1.0 - am) / (beta * h * h)
         cC = (1.0 - af) * gamma / (beta * h)
         cK = 1.0 - af
-        cached = s.cache if isinstance(s.cache, _StepCache) else None
         Ma_n = am * (cached.Ma if cached is not None and cached.a is s.a else np.asarray(M @ s.a, dtype=float))
-        if self.predictor == "extrapolated" and cached is not None and cached.a is s.a and cached.h == h:
-            x = x + beta * h * h * (s.a - cached.a_prev)    # beta h^2 (a_pred - a_n)
         assemble = getattr(problem, "iteration_matrix", None)   # optional fast assembly hook
         fused = getattr(problem, "force_inertia", None)          # optional (g, M a) in one pass
         fused_balance = getattr(problem, "balance", None)        # optional: the whole evaluation
@@ -290,12 +310,11 @@ class GeneralizedAlpha:
         it = 0
         while it < opt.max_iter:
             it += 1
-            d = -fact.solve(R)
-            nd = _norm(d)
+            d_neg = fact.solve(R)          # the correction is −S⁻¹R
+            x_new, nd = _update(x, d_neg, 1.0)
             if not np.isfinite(nd):
                 return None, it, n_fac
             lam = 1.0
-            x_new = x + d
             trial = evaluate(x_new)
             if trial[1] > nR:
                 if not fresh:
@@ -308,7 +327,7 @@ class GeneralizedAlpha:
                 if opt.line_search:
                     for _ in range(opt.max_backtracks):
                         lam *= 0.5
-                        x_new = x + lam * d
+                        x_new = _update(x, d_neg, lam)[0]
                         trial = evaluate(x_new)
                         if trial[1] < nR:
                             break

@@ -20,16 +20,15 @@ import numpy as np
 from numba import njit
 
 from ..controls import pi_torque
-from ..fem.kernels import residual_kernel
-from ..integrators.generalized_alpha import balance, kinematics
+from ..fem.kernels import dynamic_element_pass, node_pass
 from .bitrock import LAW_PI_TOP_DRIVE, LAW_RATE_INDEPENDENT_BIT, rate_independent_law
 
 _N_PAR = 9   # parameters per point law (the longest: the rate-independent bit)
 
 
 @njit(cache=True)
-def _point_laws(kind, dofs, par, qf, vf, red, r):
-    """r −= the laws' forces on the string at their DOFs (reduced; DOFs < 0 or fixed skipped)."""
+def _point_laws(kind, dofs, par, qf, vf, f):
+    """f −= the laws' forces on the string at their (full) DOFs; a DOF < 0 is unused."""
     for m in range(kind.shape[0]):
         p = par[m]
         i, j = dofs[m, 0], dofs[m, 1]
@@ -41,28 +40,82 @@ def _point_laws(kind, dofs, par, qf, vf, red, r):
             f0, f1 = -W, -T
         elif kind[m] == LAW_PI_TOP_DRIVE:           # motor torque on θx of the top
             f0 = pi_torque(p[0], p[1], vf[i], qf[i], p[2], p[3], p[4], p[5])[0]
-        if i >= 0 and red[i] >= 0:
-            r[red[i]] -= f0
-        if j >= 0 and red[j] >= 0:
-            r[red[j]] -= f1
+        if i >= 0:
+            f[i] -= f0
+        if j >= 0:
+            f[j] -= f1
 
 
 @njit(cache=True)
-def balance_kernel(x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, free, pdof, pq, pv, pa, red,
+def balance_kernel(x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, free, pdof, pq, pv, pa,
                    kind, dofs, par, Mfp, grav, loads, Pfix, geo, ray_a, ray_b, Tb, dmis, EAL, rp, col, ev,
-                   grp, gcol, gv, cidx, cpar, me, ub, dcoef, sdof, sk, bnode, bM, bG):
+                   grp, gcol, gv, cidx, cpar, me, ub, dcoef, sdof, sk, bnode, bM, bG, cplane, cbars, cG):
     """Kinematics, residual with point laws, and balance at the increment x (module docstring).
 
-    Returns R, ‖R‖, R_ref, g, a, v, q (the integrator's), and the full q, v and the contact
-    forces (nc,4), normal forces (nc,) for the model's observer cache.
+    The same equations as :func:`~drillstring.integrators.generalized_alpha.kinematics`,
+    :func:`~drillstring.fem.kernels.residual_kernel` and
+    :func:`~drillstring.integrators.generalized_alpha.balance` in sequence, with the Newmark
+    update fused into the expansion to full vectors and the reduction fused into the balance
+    (two sweeps over the unknowns instead of eight). Returns R, ‖R‖, R_ref, g, a, v, q (the
+    integrator's), and the full q, v, a and the contact forces (nc,4), normal forces (nc,).
     """
-    a, v, q = kinematics(x, c0, q_n, v_tilde, bh2, gh)
-    g, Ma, qf, vf, _, fc, Fn = residual_kernel(q, v, a, free, pdof, pq, pv, pa, Mfp, grav, loads, Pfix, geo,
-                                               ray_a, ray_b, Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, cidx,
-                                               cpar, me, ub, dcoef, sdof, sk, bnode, bM, bG)
-    _point_laws(kind, dofs, par, qf, vf, red, g)
-    R, nR, ref = balance(Ma, Ma_n, g, f_n, cm, cf)
-    return R, nR, ref, g, a, v, q, Ma, qf, vf, fc, Fn
+    nf = grav.shape[0]
+    n = free.shape[0]
+    qf = np.zeros(nf)
+    vf = np.zeros(nf)
+    af = np.zeros(nf)
+    a = np.empty(n)
+    v = np.empty(n)
+    q = np.empty(n)
+    for k in range(n):      # a = (x − c0)/(β h²), v = ṽ + γ h a, q = q_n + x
+        ak = (x[k] - c0[k]) / bh2
+        vk = v_tilde[k] + gh * ak
+        qk = q_n[k] + x[k]
+        a[k] = ak
+        v[k] = vk
+        q[k] = qk
+        i = free[k]
+        qf[i] = qk
+        vf[i] = vk
+        af[i] = ak
+    for p in range(pdof.shape[0]):
+        qf[pdof[p]] = pq[p]
+        vf[pdof[p]] = pv[p]
+    f = np.zeros(nf)
+    fm = np.zeros(nf)
+    P = np.empty(Tb.shape[1])
+    dynamic_element_pass(qf, vf, af, geo, Pfix, Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, cplane, cbars, cG,
+                         ray_a, ray_b, f, fm, P)
+    fc = np.zeros((cidx.shape[0], 4))
+    Fn = np.zeros(cidx.shape[0])
+    node_pass(qf, vf, af, True, f, fm, cidx, cpar, me, ub, dcoef, sdof, sk, bnode, bM, bG, ray_a, ray_b, fc, Fn)
+    _point_laws(kind, dofs, par, qf, vf, f)
+    for p in range(pdof.shape[0]):      # after the passes: their inertia comes through M_fp a_p
+        af[pdof[p]] = pa[p]
+    g = np.empty(n)
+    Ma = np.empty(n)
+    R = np.empty(n)
+    si = 0.0
+    sf = 0.0
+    sr = 0.0
+    for k in range(n):      # g, M a and R = cm M a + α_m M a_n + cf g + α_f g_n with its norms
+        i = free[k]
+        gk = f[i] - grav[i] - loads[i]
+        for p in range(pdof.shape[0]):
+            if pa[p] != 0.0:    # the mass coupling of an accelerating prescribed DOF
+                gk += Mfp[p, k] * pa[p]
+        mk = fm[i]
+        g[k] = gk
+        Ma[k] = mk
+        inertia = cm * mk + Ma_n[k]
+        forces = cf * gk + f_n[k]
+        rk = inertia + forces
+        R[k] = rk
+        si += inertia * inertia
+        sf += forces * forces
+        sr += rk * rk
+    nR = np.sqrt(sr) if np.isfinite(sr) else np.inf
+    return R, nR, np.sqrt(max(si, sf)), g, a, v, q, Ma, qf, vf, af, fc, Fn
 
 
 class _FusedBalance:
@@ -74,13 +127,13 @@ class _FusedBalance:
         self.terms = terms
         self.free = np.nonzero(model.free)[0].astype(np.int64)
         self.pdof = np.array([p.dof for p in model.prescribed], dtype=np.int64)
-        self.red = np.ascontiguousarray(model.asm.reduced_index, dtype=np.int64)
         n = len(terms)
         self.kind = np.zeros(n, dtype=np.int64)
         self.dofs = -np.ones((n, 2), dtype=np.int64)
         self.par = np.zeros((n, _N_PAR))
         self._t = None
         self._pres = None
+        self.last = None        # (q, v, full q, full v, full a) of the last call
 
     def _at(self, t):
         if t != self._t:
@@ -95,10 +148,11 @@ class _FusedBalance:
 
     def __call__(self, t, x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf):
         pq, pv, pa = self._at(t)
-        R, nR, ref, g, a, v, q, Ma, qf, vf, fc, Fn = balance_kernel(
-            x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, self.free, self.pdof, pq, pv, pa, self.red,
+        R, nR, ref, g, a, v, q, Ma, qf, vf, af, fc, Fn = balance_kernel(
+            x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, self.free, self.pdof, pq, pv, pa,
             self.kind, self.dofs, self.par, *self.model.kernel_args)
         self.model.note_contact(qf, vf, fc, Fn)
+        self.last = (q, v, qf, vf, af)
         return R, nR, ref, g, a, v, q, Ma
 
 

@@ -51,6 +51,14 @@ class FEProblem:
         self.n_force += 1
         return out
 
+    def full_state(self, t, q, v, a):
+        """Full q, v, a of a state: the fused evaluation's own when the state is the one it
+        computed last (an accepted step's), else expanded from the free DOFs."""
+        last = self._balance.last if self._balance is not None else None
+        if last is not None and last[0] is q and last[1] is v:
+            return last[2], last[3], last[4]
+        return self.model.expand(q, t, v, a)
+
     def force_inertia(self, t, q, v, a):
         """(g, M a) from one pass over the model (the integrators' optional fused hook)."""
         t0 = time.perf_counter()

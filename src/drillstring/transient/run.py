@@ -319,6 +319,14 @@ def _accumulate(Fn, Ff, Tf, sum_fn, max_fn, sum_ff, max_ff, sum_tf, max_tf, impa
         max_tf[i] = max(max_tf[i], abs(Tf[i]))
 
 
+@njit(cache=True)
+def _scatter_accumulate(fc, fn, idx, has_radius, radius, Fn, Ff, Tf, sum_fn, max_fn, sum_ff, max_ff, sum_tf, max_tf,
+                        impacts, in_contact):
+    """:func:`_scatter_contact` then :func:`_accumulate`."""
+    _scatter_contact(fc, fn, idx, has_radius, radius, Fn, Ff, Tf)
+    _accumulate(Fn, Ff, Tf, sum_fn, max_fn, sum_ff, max_ff, sum_tf, max_tf, impacts, in_contact)
+
+
 class Observer:
     """Derived quantities from a full state: monitors, snapshots, profiles (compiled per-node loops).
 
@@ -384,6 +392,21 @@ class Observer:
         _accumulate(*contact, p["sum_fn"], p["max_fn"], p["sum_ff"], p["max_ff"], p["sum_tf"], p["max_tf"],
                     p["impacts"], p["in_contact"])
         p["n"] += 1
+
+    def observe(self, t, qf, vf):
+        """The contact at an accepted state, added to the profiles: :meth:`contact` then
+        :meth:`update_profiles`, in one compiled call."""
+        if self.idx.size == 0 or t < self.prof_start - 1e-12:
+            con = self.contact(qf, vf)
+            self.update_profiles(t, con)
+            return con
+        fc, fn = self.m.contact_node_forces(qf, vf, copy=False)
+        Fn, Ff, Tf = self._contact
+        p = self.p
+        _scatter_accumulate(fc, fn, self.idx, self.has_radius, self.radius, Fn, Ff, Tf, p["sum_fn"], p["max_fn"],
+                            p["sum_ff"], p["max_ff"], p["sum_tf"], p["max_tf"], p["impacts"], p["in_contact"])
+        p["n"] += 1
+        return Fn, Ff, Tf
 
     def profiles(self):
         p = self.p
@@ -520,13 +543,11 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
                                        f"({spec.integrator}; an explicit run needs a smaller dt)")
             k += 1
             stats += (status.n_iter, status.n_rejected, status.n_factorizations)
-            qf, vf, af = model.expand(state.q, state.t, state.v)
-            af[model.free] = state.a
+            qf, vf, af = problem.full_state(state.t, state.q, state.v, state.a)
             for term in prep.terms:
                 term.force_entries(state.t, qf, vf)   # its ``last`` (W, T; τ) at the accepted state
                 term.commit(state.t, qf, vf)
-            con = obs.contact(qf, vf)
-            obs.update_profiles(state.t, con)
+            con = obs.observe(state.t, qf, vf)
             if k % k_mon == 0:
                 writer.add_row(obs.sample_row(state.t, qf, vf, af, con, _extra(prep, status.n_iter, status.n_substeps)))
             if k % k_snap == 0:
