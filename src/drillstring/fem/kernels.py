@@ -63,6 +63,16 @@ def _rotate(Tb, x, out, transpose):
 
 
 @njit(cache=True)
+def _chord_state(qf, Tb, EAL, Pfix, geo, xe, d, P):
+    """d = T q (12, ne) in the chord frames (xe: scratch) and the axial force P (ne,): from the
+    chord stretch EA/L (d₆ − d₀) for geo 1, Pfix for geo 2, 0 for geo 0."""
+    _gather(qf, xe)
+    _rotate(Tb, xe, d, False)
+    for e in range(d.shape[1]):
+        P[e] = EAL[e] * (d[6, e] - d[0, e]) if geo == 1 else (Pfix[e] if geo == 2 else 0.0)
+
+
+@njit(cache=True)
 def _rows(rp, col, vals, x, out, add):
     """out[i] (+)= Σ_k vals[k] x[col[k]] over the pattern's row i (all (·, ne), elements last)."""
     ne = x.shape[1]
@@ -118,10 +128,7 @@ def element_pass(qf, vf, af, dyn, scale, geo, Pfix, Tb, dmis, EAL, rp, col, ev, 
     d = np.empty((12, ne))
     w = np.empty((12, ne))
     fc = np.empty((12, ne))
-    _gather(qf, xe)
-    _rotate(Tb, xe, d, False)
-    for e in range(ne):
-        P[e] = EAL[e] * (d[6, e] - d[0, e]) if geo == 1 else (Pfix[e] if geo == 2 else 0.0)
+    _chord_state(qf, Tb, EAL, Pfix, geo, xe, d, P)
     for i in range(12):
         di = d[i]
         mi = dmis[i]
@@ -222,10 +229,7 @@ def element_pass_compact(qf, vf, af, geo, Pfix, Tb, dmis, EAL, plane, bars, G, r
     fc = np.zeros((12, ne))
     fa = np.zeros((12, ne))
     spin = np.empty(ne)
-    _gather(qf, xe)
-    _rotate(Tb, xe, d, False)
-    for e in range(ne):
-        P[e] = EAL[e] * (d[6, e] - d[0, e]) if geo == 1 else (Pfix[e] if geo == 2 else 0.0)
+    _chord_state(qf, Tb, EAL, Pfix, geo, xe, d, P)
     for i in range(12):
         for e in range(ne):
             d[i, e] += dmis[i, e]
@@ -294,6 +298,24 @@ def dynamic_element_pass(qf, vf, af, geo, Pfix, Tb, dmis, EAL, rp, col, ev, grp,
     else:
         element_pass(qf, vf, af, True, 1.0, geo, Pfix, Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, ray_a, ray_b,
                      f, fm, P)
+
+
+@njit(cache=True)
+def dynamic_forces(qf, vf, af, geo, Pfix, Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, cidx, cpar, me, ub, dcoef,
+                   sdof, sk, bnode, bM, bG, cplane, cbars, cG, ray_a, ray_b):
+    """Both passes of a dynamic residual at full qf, vf (af empty: no inertia): the full force
+    f, inertia M a (empty without af), element axial forces P, and the contact force (nc,4) and
+    normal force (nc,) at the contact nodes."""
+    nf = qf.shape[0]
+    f = np.zeros(nf)
+    fm = np.zeros(nf if af.shape[0] > 0 else 0)
+    P = np.empty(Tb.shape[1])
+    dynamic_element_pass(qf, vf, af, geo, Pfix, Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, cplane, cbars, cG,
+                         ray_a, ray_b, f, fm, P)
+    fc = np.zeros((cidx.shape[0], 4))
+    Fn = np.zeros(cidx.shape[0])
+    node_pass(qf, vf, af, True, f, fm, cidx, cpar, me, ub, dcoef, sdof, sk, bnode, bM, bG, ray_a, ray_b, fc, Fn)
+    return f, fm, P, fc, Fn
 
 
 @njit(cache=True)
@@ -388,17 +410,10 @@ def residual_kernel(q, v, a, free, pdof, pq, pv, pa, Mfp, grav, loads, Pfix, geo
         af = np.zeros(nf)
         for k in range(n):
             af[free[k]] = a[k]
-        fm = np.zeros(nf)
     else:
         af = np.zeros(0)
-        fm = np.zeros(0)
-    f = np.zeros(nf)
-    P = np.empty(Tb.shape[1])
-    dynamic_element_pass(qf, vf, af, geo, Pfix, Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, cplane, cbars, cG,
-                         ray_a, ray_b, f, fm, P)
-    fc = np.zeros((cidx.shape[0], 4))
-    Fn = np.zeros(cidx.shape[0])
-    node_pass(qf, vf, af, True, f, fm, cidx, cpar, me, ub, dcoef, sdof, sk, bnode, bM, bG, ray_a, ray_b, fc, Fn)
+    f, fm, P, fc, Fn = dynamic_forces(qf, vf, af, geo, Pfix, Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, cidx, cpar,
+                                      me, ub, dcoef, sdof, sk, bnode, bM, bG, cplane, cbars, cG, ray_a, ray_b)
     r = np.empty(n)
     for k in range(n):
         i = free[k]
@@ -478,10 +493,7 @@ def tangent_kernel(qf, vf, dyn, scale, geo, Pfix, Tb, dmis, EAL, rp, col, ev, gr
     gc = np.empty((12, ne))
     g = np.empty((12, ne))
     P = np.empty(ne)
-    _gather(qf, xe)
-    _rotate(Tb, xe, d, False)
-    for e in range(ne):
-        P[e] = EAL[e] * (d[6, e] - d[0, e]) if geo == 1 else (Pfix[e] if geo == 2 else 0.0)
+    _chord_state(qf, Tb, EAL, Pfix, geo, xe, d, P)
     if geo != 0:
         for i in range(12):
             for e in range(ne):

@@ -20,7 +20,7 @@ import numpy as np
 from numba import njit
 
 from ..controls import pi_torque
-from ..fem.kernels import dynamic_element_pass, node_pass
+from ..fem.kernels import dynamic_forces
 from .bitrock import LAW_PI_TOP_DRIVE, LAW_RATE_INDEPENDENT_BIT, rate_independent_law
 
 _N_PAR = 9   # parameters per point law (the longest: the rate-independent bit)
@@ -81,14 +81,8 @@ def balance_kernel(x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, free, pdof, 
     for p in range(pdof.shape[0]):
         qf[pdof[p]] = pq[p]
         vf[pdof[p]] = pv[p]
-    f = np.zeros(nf)
-    fm = np.zeros(nf)
-    P = np.empty(Tb.shape[1])
-    dynamic_element_pass(qf, vf, af, geo, Pfix, Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, cplane, cbars, cG,
-                         ray_a, ray_b, f, fm, P)
-    fc = np.zeros((cidx.shape[0], 4))
-    Fn = np.zeros(cidx.shape[0])
-    node_pass(qf, vf, af, True, f, fm, cidx, cpar, me, ub, dcoef, sdof, sk, bnode, bM, bG, ray_a, ray_b, fc, Fn)
+    f, fm, _, fc, Fn = dynamic_forces(qf, vf, af, geo, Pfix, Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, cidx, cpar,
+                                      me, ub, dcoef, sdof, sk, bnode, bM, bG, cplane, cbars, cG, ray_a, ray_b)
     _point_laws(kind, dofs, par, qf, vf, f)
     for p in range(pdof.shape[0]):      # after the passes: their inertia comes through M_fp a_p
         af[pdof[p]] = pa[p]
