@@ -62,7 +62,7 @@ def contact_kernel(x, xd, clearance, radius, k, cd, mu, v_reg, delta_s):
     return f, Jq, Jv, Fn_out
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def contact_node(x1, x2, xd0, xd1, xd2, xd3, clearance, radius, k, cd, mu, v_reg, delta_s, f, Jq, Jv, jac):
     """One node of :func:`contact_kernel`: F_n (0 when not in contact: f, Jq, Jv untouched).
 
