@@ -163,14 +163,17 @@ def test_contact_node_forces_match_contact_force_cached_or_not():
     f_full, _, _, Fn_ref = m.contact_force(qf, vf)
     ref = f_full.reshape(-1, 6)[m.contact_nodes, :4]
     assert np.any(Fn_ref > 0)
-    fc, Fn = m.contact_node_forces(qf, vf)          # computed
-    assert np.array_equal(fc, ref) and np.array_equal(Fn, Fn_ref)
+    # the residual's branch-free sweep and the law with Jacobians: the same law, summed in
+    # another order (round-off only)
+    close = lambda a, b: np.abs(a - b).max() <= 1e-12 * np.abs(b).max()   # noqa: E731
+    fc0, Fn0 = m.contact_node_forces(qf, vf)        # computed
+    assert close(fc0, ref) and close(Fn0, Fn_ref)
     m.residual(0.3, q, v)
-    fc, Fn = m.contact_node_forces(qf, vf)          # from the residual at the same state
-    assert np.array_equal(fc, ref) and np.array_equal(Fn, Fn_ref)
+    fc, Fn = m.contact_node_forces(qf, vf)          # from the residual at the same state: the same numbers
+    assert np.array_equal(fc, fc0) and np.array_equal(Fn, Fn0)
     fc, Fn = m.contact_node_forces(qf * 1.01, vf)   # another state: computed afresh
     f2 = m.contact_force(qf * 1.01, vf)[0].reshape(-1, 6)[m.contact_nodes, :4]
-    assert np.array_equal(fc, f2)
+    assert close(fc, f2) and not np.allclose(fc, fc0)
 
 
 class _FarCoupling:
@@ -311,3 +314,29 @@ def test_fused_full_state_is_the_expanded_state():
     assert got[0] is prob._balance.last[2]            # taken, not recomputed
     for x, y in zip(got, m.expand(s.q, s.t, s.v, s.a)):
         assert np.abs(x - y).max() <= 1e-14 * max(np.abs(y).max(), 1.0)
+
+
+def test_contact_pass_is_the_contact_law():
+    """The branch-free residual sweep (fem.contact.contact_pass) against the per-node law with
+    Jacobians (contact_kernel): off the wall, in the smoothing zone, beyond it, pulling away (F_n < 0
+    → 0), with and without friction."""
+    from drillstring.fem.contact import contact_kernel, contact_pass
+    rng = np.random.default_rng(21)
+    n = 400
+    c = np.full(n, 0.02)
+    rho = c + rng.choice([-1e-3, 2e-4, 5e-4, 3e-3], n) * rng.uniform(0.2, 1.0, n)
+    ang = rng.uniform(-np.pi, np.pi, n)
+    x = np.zeros((n, 4))
+    x[:, 1], x[:, 2] = rho * np.cos(ang), rho * np.sin(ang)
+    xd = rng.normal(scale=[0.2, 0.5, 0.5, 6.0], size=(n, 4))
+    mu = np.where(np.arange(n) % 3 == 0, 0.0, 0.35)
+    par = (c, np.full(n, 0.06), np.full(n, 1e7), np.full(n, 2e4), mu, np.full(n, 0.01), np.full(n, 1e-3))
+    f_ref, _, _, Fn_ref = contact_kernel(x, xd, *par)
+    qf, vf = np.zeros(6 * n), np.zeros(6 * n)
+    qf.reshape(-1, 6)[:, :4], vf.reshape(-1, 6)[:, :4] = x, xd
+    fc, Fn, f = np.zeros((n, 4)), np.zeros(n), np.zeros(6 * n)
+    contact_pass(qf, vf, np.arange(n), np.ascontiguousarray(np.stack(par, axis=1)), fc, Fn, f)
+    assert 50 < np.count_nonzero(Fn_ref) < n - 50 and np.any((rho > c) & (Fn_ref == 0))   # every regime met
+    assert np.abs(Fn - Fn_ref).max() <= 1e-12 * Fn_ref.max()
+    assert np.abs(fc - f_ref).max() <= 1e-12 * np.abs(f_ref).max()
+    assert np.array_equal(f.reshape(-1, 6)[:, :4], -fc) and not f.reshape(-1, 6)[:, 4:].any()

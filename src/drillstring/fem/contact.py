@@ -63,6 +63,56 @@ def contact_kernel(x, xd, clearance, radius, k, cd, mu, v_reg, delta_s):
 
 
 @njit(cache=True)
+def contact_pass(qf, vf, cidx, cpar, fc, Fn, f):
+    """The law of :func:`contact_node` at the nodes ``cidx`` without Jacobians, for residuals:
+    fc (nc,4) and Fn (nc,) receive the force on the string and the normal force (zero off the
+    wall), and f (full) has −fc subtracted on (u, v, w, θx) of each node (f −= force on the string
+    is how the residual takes it). cpar (nc,7): clearance, radius, k, c_d, μ, v_reg, δ_s.
+
+    Written without branches per node (selects instead), in structure-of-arrays sweeps, so the
+    compiler vectorizes it: whether a node touches the wall changes from step to step, and the
+    branchy per-node form spent most of its time on mispredicted branches (3–4× slower).
+    """
+    nc = cidx.shape[0]
+    x = np.empty((6, nc))          # v, w, u̇, v̇, ẇ, θ̇x of the contact nodes
+    for m in range(nc):
+        o = 6 * cidx[m]
+        x[0, m] = qf[o + 1]
+        x[1, m] = qf[o + 2]
+        x[2, m] = vf[o]
+        x[3, m] = vf[o + 1]
+        x[4, m] = vf[o + 2]
+        x[5, m] = vf[o + 3]
+    out = np.empty((4, nc))
+    for m in range(nc):
+        p1, p2, va, v1, v2, om = x[0, m], x[1, m], x[2, m], x[3, m], x[4, m], x[5, m]
+        c, R, k, cd, mu, vreg, ds = cpar[m, 0], cpar[m, 1], cpar[m, 2], cpar[m, 3], cpar[m, 4], cpar[m, 5], cpar[m, 6]
+        rho = np.sqrt(max(p1 * p1 + p2 * p2, 1e-300))
+        delta = rho - c
+        dl = max(delta, 0.0)
+        lin = dl >= ds
+        Fe = k * (dl - 0.5 * ds) if lin else k * dl * dl / (2.0 * ds)
+        s = 1.0 if lin else dl / ds
+        n1 = p1 / rho
+        n2 = p2 / rho
+        F = Fe + cd * s * (n1 * v1 + n2 * v2)
+        F = F if (delta > 0.0 and F > 0.0) else 0.0
+        Vp = -n2 * v1 + n1 * v2 + R * om          # circumferential sliding speed, e = (−n2, n1)
+        a = -mu * F / np.sqrt(va * va + Vp * Vp + vreg * vreg)
+        fp = a * Vp
+        Fn[m] = F
+        out[0, m] = a * va
+        out[1, m] = -F * n1 - fp * n2
+        out[2, m] = -F * n2 + fp * n1
+        out[3, m] = R * fp
+    for m in range(nc):
+        o = 6 * cidx[m]
+        for j in range(4):
+            fc[m, j] = out[j, m]
+            f[o + j] -= out[j, m]
+
+
+@njit(cache=True)
 def contact_node(x1, x2, xd0, xd1, xd2, xd3, clearance, radius, k, cd, mu, v_reg, delta_s, f, Jq, Jv, jac):
     """One node of :func:`contact_kernel`: F_n (0 when not in contact: f, Jq, Jv untouched).
 

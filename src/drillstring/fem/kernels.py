@@ -22,7 +22,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from .contact import contact_node
+from .contact import contact_node, contact_pass
 from .loads import drag_node, unbalance_node
 
 _DRAG_V_REG = 1e-4   # m/s, regularization of |V| in the fluid drag
@@ -46,7 +46,7 @@ def _scatter_add(fe, out):
             out[6 * e + c] += fe[c, e]
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"contract"})
 def _rotate(Tb, x, out, transpose):
     """out = T x (or Tᵀ x) per element, x and out (12, ne), Tb (36, ne) = T's 3×3 blocks (b, i, j)."""
     ne = x.shape[1]
@@ -215,7 +215,7 @@ def compact_element_data(K0e, KGe, Me, Ge):
     return np.ascontiguousarray(plane), np.ascontiguousarray(bars), G
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"contract"})
 def element_pass_compact(qf, vf, af, geo, Pfix, Tb, dmis, EAL, plane, bars, G, ray_a, ray_b, f, fm, P):
     """:func:`element_pass` with dyn (and inertia if af is not empty), from the compact element data of
     :func:`compact_element_data`: the same forces from a sixth of the element data and half
@@ -324,16 +324,7 @@ def node_pass(qf, vf, af, dyn, f, fm, cidx, cpar, me, ub, dcoef, sdof, sk, bnode
     """Node forces into full vectors: f += springs − contact, and with dyn the Rayleigh and
     gyroscopic forces of point masses, − unbalance, − drag; fm += point-mass inertia.
     fc (nc,4) and Fn (nc,) receive the contact force and normal force at the contact nodes."""
-    jq = np.empty((4, 4))
-    jv = np.empty((4, 4))
-    for m in range(cidx.shape[0]):
-        o = 6 * cidx[m]
-        fq = fc[m]
-        Fn[m] = contact_node(qf[o + 1], qf[o + 2], vf[o], vf[o + 1], vf[o + 2], vf[o + 3], cpar[m, 0], cpar[m, 1],
-                             cpar[m, 2], cpar[m, 3], cpar[m, 4], cpar[m, 5], cpar[m, 6], fq, jq, jv, False)
-        if Fn[m] > 0.0:
-            for k in range(4):
-                f[o + k] -= fq[k]
+    contact_pass(qf, vf, cidx, cpar, fc, Fn, f)
     for m in range(sdof.shape[0]):
         i = sdof[m]
         f[i] += sk[m] * qf[i]
@@ -375,12 +366,7 @@ def contact_forces(qf, vf, cidx, cpar):
     nc = cidx.shape[0]
     fc = np.zeros((nc, 4))
     Fn = np.zeros(nc)
-    jq = np.empty((4, 4))
-    jv = np.empty((4, 4))
-    for m in range(nc):
-        o = 6 * cidx[m]
-        Fn[m] = contact_node(qf[o + 1], qf[o + 2], vf[o], vf[o + 1], vf[o + 2], vf[o + 3], cpar[m, 0], cpar[m, 1],
-                             cpar[m, 2], cpar[m, 3], cpar[m, 4], cpar[m, 5], cpar[m, 6], fc[m], jq, jv, False)
+    contact_pass(qf, vf, cidx, cpar, fc, Fn, np.zeros(qf.shape[0]))
     return fc, Fn
 
 

@@ -78,9 +78,10 @@ def _predict(v_n, a_n, h, beta, gamma, a_prev):
     return c0, vt, x
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"reassoc", "contract"})
 def _update(x, d_neg, lam):
-    """x − λ d_neg and ‖d_neg‖ (d_neg = S⁻¹R, the Newton correction with its sign flipped)."""
+    """x − λ d_neg and ‖d_neg‖ (d_neg = S⁻¹R, the Newton correction with its sign flipped; the
+    sum reassociated so that it vectorizes, NaN and inf still propagate)."""
     n = x.shape[0]
     out = np.empty(n)
     s = 0.0
@@ -105,9 +106,13 @@ def kinematics(x, c0, q_n, v_tilde, bh2, gh):
     return a, v, q
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"reassoc", "contract"})
 def balance(Ma, Ma_n, g, f_n, cm, cf):
-    """R = cm M a + Ma_n + cf g + f_n, ‖R‖ (inf if not finite) and the reference max(‖inertia‖, ‖forces‖)."""
+    """R = cm M a + Ma_n + cf g + f_n, ‖R‖ (inf if not finite) and the reference max(‖inertia‖, ‖forces‖).
+
+    The sums of squares are reassociated (``fastmath`` reassoc/contract, no finite-math
+    assumption) so that they vectorize: a serial sum over 2 500 unknowns cost as much as the
+    rest of the sweep."""
     n = g.shape[0]
     R = np.empty(n)
     si = 0.0

@@ -89,27 +89,39 @@ def balance_kernel(x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, free, pdof, 
     g = np.empty(n)
     Ma = np.empty(n)
     R = np.empty(n)
-    si = 0.0
-    sf = 0.0
-    sr = 0.0
-    for k in range(n):      # g, M a and R = cm M a + α_m M a_n + cf g + α_f g_n with its norms
+    inertia = np.empty(n)
+    forces = np.empty(n)
+    for k in range(n):      # g, M a and R = cm M a + α_m M a_n + cf g + α_f g_n
         i = free[k]
         gk = f[i] - grav[i] - loads[i]
-        for p in range(pdof.shape[0]):
-            if pa[p] != 0.0:    # the mass coupling of an accelerating prescribed DOF
-                gk += Mfp[p, k] * pa[p]
         mk = fm[i]
         g[k] = gk
         Ma[k] = mk
-        inertia = cm * mk + Ma_n[k]
-        forces = cf * gk + f_n[k]
-        rk = inertia + forces
-        R[k] = rk
-        si += inertia * inertia
-        sf += forces * forces
-        sr += rk * rk
+        inertia[k] = cm * mk + Ma_n[k]
+        forces[k] = cf * gk + f_n[k]
+    for p in range(pdof.shape[0]):
+        if pa[p] != 0.0:    # the mass coupling of an accelerating prescribed DOF
+            for k in range(n):
+                g[k] += Mfp[p, k] * pa[p]
+                forces[k] += cf * Mfp[p, k] * pa[p]
+    for k in range(n):
+        R[k] = inertia[k] + forces[k]
+    si, sf, sr = _sums_of_squares(inertia, forces, R)
     nR = np.sqrt(sr) if np.isfinite(sr) else np.inf
     return R, nR, np.sqrt(max(si, sf)), g, a, v, q, Ma, qf, vf, af, fc, Fn
+
+
+@njit(cache=True, fastmath={"reassoc", "contract"})
+def _sums_of_squares(a, b, c):
+    """Σa², Σb², Σc² (reassociated: the three sums vectorize; NaN and inf still propagate)."""
+    sa = 0.0
+    sb = 0.0
+    sc = 0.0
+    for k in range(a.shape[0]):
+        sa += a[k] * a[k]
+        sb += b[k] * b[k]
+        sc += c[k] * c[k]
+    return sa, sb, sc
 
 
 class _FusedBalance:
