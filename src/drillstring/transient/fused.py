@@ -56,17 +56,17 @@ def balance_kernel(x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, free, pdof, 
     :func:`~drillstring.fem.kernels.residual_kernel` and
     :func:`~drillstring.integrators.generalized_alpha.balance` in sequence, with the Newmark
     update fused into the expansion to full vectors and the reduction fused into the balance
-    (two sweeps over the unknowns instead of eight). Returns R, ‖R‖, R_ref, g, a, v, q (the
-    integrator's), and the full q, v, a and the contact forces (nc,4), normal forces (nc,).
+    (two sweeps over the unknowns instead of eight). Returns ``red`` (6,n): the rows R, g, a, v,
+    q, M a (the integrator's), ‖R‖, R_ref, ``full`` (3,nf): the rows q, v, a of all DOFs, the
+    contact forces (nc,4) and normal forces (nc,). Stacked rows: every array handed back to
+    Python costs its boxing, as much as a sweep over it.
     """
     nf = grav.shape[0]
     n = free.shape[0]
-    qf = np.zeros(nf)
-    vf = np.zeros(nf)
-    af = np.zeros(nf)
-    a = np.empty(n)
-    v = np.empty(n)
-    q = np.empty(n)
+    red = np.empty((6, n))
+    full = np.zeros((3, nf))
+    R, g, a, v, q, Ma = red[0], red[1], red[2], red[3], red[4], red[5]
+    qf, vf, af = full[0], full[1], full[2]
     for k in range(n):      # a = (x − c0)/(β h²), v = ṽ + γ h a, q = q_n + x
         ak = (x[k] - c0[k]) / bh2
         vk = v_tilde[k] + gh * ak
@@ -86,9 +86,6 @@ def balance_kernel(x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, free, pdof, 
     _point_laws(kind, dofs, par, qf, vf, f)
     for p in range(pdof.shape[0]):      # after the passes: their inertia comes through M_fp a_p
         af[pdof[p]] = pa[p]
-    g = np.empty(n)
-    Ma = np.empty(n)
-    R = np.empty(n)
     inertia = np.empty(n)
     forces = np.empty(n)
     for k in range(n):      # g, M a and R = cm M a + α_m M a_n + cf g + α_f g_n
@@ -108,7 +105,7 @@ def balance_kernel(x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, free, pdof, 
         R[k] = inertia[k] + forces[k]
     si, sf, sr = _sums_of_squares(inertia, forces, R)
     nR = np.sqrt(sr) if np.isfinite(sr) else np.inf
-    return R, nR, np.sqrt(max(si, sf)), g, a, v, q, Ma, qf, vf, af, fc, Fn
+    return red, nR, np.sqrt(max(si, sf)), full, fc, Fn
 
 
 @njit(cache=True, fastmath={"reassoc", "contract"})
@@ -154,9 +151,11 @@ class _FusedBalance:
 
     def __call__(self, t, x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf):
         pq, pv, pa = self._at(t)
-        R, nR, ref, g, a, v, q, Ma, qf, vf, af, fc, Fn = balance_kernel(
+        red, nR, ref, full, fc, Fn = balance_kernel(
             x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, self.free, self.pdof, pq, pv, pa,
             self.kind, self.dofs, self.par, *self.model.kernel_args)
+        R, g, a, v, q, Ma = red
+        qf, vf, af = full
         self.model.note_contact(qf, vf, fc, Fn)
         self.last = (q, v, qf, vf, af)
         return R, nR, ref, g, a, v, q, Ma
