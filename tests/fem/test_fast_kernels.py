@@ -340,3 +340,49 @@ def test_contact_pass_is_the_contact_law():
     assert np.abs(Fn - Fn_ref).max() <= 1e-12 * Fn_ref.max()
     assert np.abs(fc - f_ref).max() <= 1e-12 * np.abs(f_ref).max()
     assert np.array_equal(f.reshape(-1, 6)[:, :4], -fc) and not f.reshape(-1, 6)[:, 4:].any()
+
+
+def test_fused_and_general_paths_take_the_same_steps():
+    """30 steps of generalized-α through the one-call iterate and through the general path
+    (kinematics + force_inertia + balance), with the top spin prescribed on a ramp (M_fp a_p
+    acts) and a rate-independent bit: the same Newton iterations, the same states up to
+    round-off."""
+    from drillstring.integrators import GeneralizedAlpha, NewtonOptions
+    from drillstring.transient.bitrock import RateIndependentBit
+    from drillstring.transient.problem import FEProblem
+    bit = RateIndependentBit(13, 1e8, 1e4, 0.005, -1e-4, 0.8, 0.08, 0.5, 2.0, 0.1, 1e-4)
+    m = build(bends=False, extra=[bit])
+    solver = GeneralizedAlpha.chung_hulbert(0.8, newton=NewtonOptions(rtol_r=1e-6, atol_r=1e-6),
+                                            predictor="extrapolated")
+    runs = {}
+    for fused in (True, False):
+        prob = FEProblem(m, fused=fused)
+        assert (prob.balance is not None) == fused
+        s = solver.init(prob, 0.0, np.zeros(m.n), np.zeros(m.n))
+        its = []
+        for _ in range(30):
+            s, st = solver.step(prob, s, 2e-3)
+            its.append(st.n_iter)
+        runs[fused] = (s, its)
+    (s1, it1), (s0, it0) = runs[True], runs[False]
+    assert it1 == it0 and sum(it1) > 30
+    assert np.abs(s1.v[m.asm.reduced_index[3::6][1:]]).max() > 0.1       # the string spins up
+    for x1, x0 in ((s1.q, s0.q), (s1.v, s0.v), (s1.a, s0.a)):
+        assert np.abs(x1 - x0).max() <= 1e-10 * np.abs(x0).max()
+
+
+def test_loads_changed_after_construction_reach_the_compiled_residual():
+    m = build(bends=False)
+    q, v = state(m, 2)
+    r0 = m.residual(0.3, q, v)
+    bit_u = 6 * (m.n_nodes - 1)
+    m.set_loads({bit_u: -5e4})
+    r1 = m.residual(0.3, q, v)
+    assert (r0 - r1)[m.asm.reduced_index[bit_u]] == pytest.approx(-5e4, rel=1e-12)
+
+
+def test_friction_regularization_must_be_positive():
+    from drillstring.errors import CaseError
+    from drillstring.fem.model import WallContact
+    with pytest.raises(CaseError, match="v_reg"):
+        WallContact(np.full(3, 0.02), np.full(3, 0.06), np.full(3, 1e6), np.full(3, 0.5), np.full(3, 0.3), v_reg=0.0)

@@ -62,14 +62,15 @@ def contact_kernel(x, xd, clearance, radius, k, cd, mu, v_reg, delta_s):
     return f, Jq, Jv, Fn_out
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def contact_pass(qf, vf, cidx, cpar, fc, Fn, f):
     """The law of :func:`contact_node` at the nodes ``cidx`` without Jacobians, for residuals:
     fc (nc,4) and Fn (nc,) receive the force on the string and the normal force (zero off the
     wall), and f (full) has −fc subtracted on (u, v, w, θx) of each node (f −= force on the string
     is how the residual takes it). cpar (nc,7): clearance, radius, k, c_d, μ, v_reg, δ_s.
 
-    Written without branches per node (selects instead), in structure-of-arrays sweeps, so the
+    Written without branches per node (selects instead), in structure-of-arrays sweeps and with
+    numpy's error model (no division checks: every denominator is kept positive), so the
     compiler vectorizes it: whether a node touches the wall changes from step to step, and the
     branchy per-node form spent most of its time on mispredicted branches (3–4× slower).
     """
@@ -92,13 +93,13 @@ def contact_pass(qf, vf, cidx, cpar, fc, Fn, f):
         dl = max(delta, 0.0)
         lin = dl >= ds
         Fe = k * (dl - 0.5 * ds) if lin else k * dl * dl / (2.0 * ds)
-        s = 1.0 if lin else dl / ds
+        s = 1.0 if lin else dl / ds          # ds > 0 (WallContact checks it)
         n1 = p1 / rho
         n2 = p2 / rho
         F = Fe + cd * s * (n1 * v1 + n2 * v2)
         F = F if (delta > 0.0 and F > 0.0) else 0.0
         Vp = -n2 * v1 + n1 * v2 + R * om          # circumferential sliding speed, e = (−n2, n1)
-        a = -mu * F / np.sqrt(va * va + Vp * Vp + vreg * vreg)
+        a = -mu * F / max(np.sqrt(va * va + Vp * Vp + vreg * vreg), 1e-300)   # > 0 off the wall at rest too
         fp = a * Vp
         Fn[m] = F
         out[0, m] = a * va

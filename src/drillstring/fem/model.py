@@ -127,6 +127,8 @@ class WallContact:
     delta_s: float | np.ndarray = 2e-5
 
     def __post_init__(self):
+        if not (np.isfinite(self.v_reg) and self.v_reg > 0):
+            raise CaseError("contact.v_reg", self.v_reg, "> 0 m/s (regularization speed of the friction direction)")
         if np.any(~(np.asarray(self.delta_s, float) > 0)):
             raise CaseError("contact.delta_s", self.delta_s, "> 0 m (smoothing depth of the contact onset)")
         k = np.asarray(self.stiffness, float)
@@ -360,7 +362,7 @@ class FEModel:
 
     def set_loads(self, loads: dict[int, float]) -> None:
         """Replace the nodal loads (full DOF → N or N·m), e.g. another WOB for the next load case."""
-        self.loads_full = np.zeros(self.n_nodes * NDOF)
+        self.loads_full[:] = 0.0        # in place: the compiled kernels hold this array
         for dof, f in loads.items():
             self.loads_full[dof] += f
 

@@ -12,7 +12,8 @@ their time-dependent parameters (rock surface at ROP·t, speed set point) fixed 
 (``balance``, see :mod:`drillstring.integrators.generalized_alpha`) or None where the model has
 what the kernel does not cover: a bent housing (its prebend turns with the spin) or an extra
 term without ``compiled_law`` (the RGD bit with its history). Those runs take the general path,
-with the same equations; the tests check that both paths give the same steps.
+with the same equations; the tests check that both paths give the same iterates and the same
+steps (tests/fem/test_fast_kernels.py).
 """
 from __future__ import annotations
 
@@ -123,7 +124,11 @@ def _sums_of_squares(a, b, c):
 
 class _FusedBalance:
     """The ``balance`` hook of one model: prescribed motions and point laws are set up once
-    per time t (all the iterates of a step share it), then each call is one kernel call."""
+    per time t (all the iterates of a step share it), then each call is one kernel call.
+
+    The laws' parameters are read from the terms when t changes: a term whose parameters are
+    changed by hand between two calls at the same t is seen at the next t only (the laws here
+    depend on t and their constants alone)."""
 
     def __init__(self, model, terms):
         self.model = model
@@ -161,9 +166,15 @@ class _FusedBalance:
         return R, nR, ref, g, a, v, q, Ma
 
 
+_KNOWN_LAWS = (LAW_RATE_INDEPENDENT_BIT, LAW_PI_TOP_DRIVE)
+
+
 def fused_balance(model):
-    """The compiled ``balance`` hook for ``model`` (an FEModel), or None (module docstring)."""
+    """The compiled ``balance`` hook for ``model`` (an FEModel), or None (module docstring):
+    also None for a term whose ``compiled_law`` names a kind :func:`_point_laws` does not know."""
     if model.bends or not all(hasattr(term, "compiled_law") for term in model.extra_terms):
+        return None
+    if any(term.compiled_law(0.0)[0] not in _KNOWN_LAWS for term in model.extra_terms):
         return None
     return _FusedBalance(model, list(model.extra_terms))
 

@@ -68,7 +68,7 @@ class FEProblem:
         return r, ma
 
     def iteration_matrix(self, t, q, v, cM, cC, cK):
-        """cM M + cC C + cK K assembled by the model (banded LAPACK storage)."""
+        """cM M + cC C + cK K assembled by the model (6×6 node blocks, block tridiagonal)."""
         t0 = time.perf_counter()
         S = self.model.iteration_matrix(t, q, v, cM, cC, cK)
         self.t_tangent += time.perf_counter() - t0
