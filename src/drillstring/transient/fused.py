@@ -3,8 +3,8 @@
 The generalized-α solver evaluates, at each Newton iterate x (the step increment), the Newmark
 kinematics (a, v, q from x), the model's forces g and inertia M a, and the balance
 R = (1 − α_m) M a + α_m M a_n + (1 − α_f) g + α_f g_n with its norms. In Python these are
-five calls and a dozen temporaries per iterate, as much time as the residual kernel itself on
-the Jinqian string; :func:`balance_kernel` does all of it in one compiled call, including the
+five calls and a dozen temporaries per iterate; :func:`balance_kernel` does all of it in one
+compiled call (on the Jinqian string a run is 5–8 % faster for it), including the
 bit–rock law and the top drive, which enter as compiled point laws (:func:`_point_laws`) with
 their time-dependent parameters (rock surface at ROP·t, speed set point) fixed per call.
 
