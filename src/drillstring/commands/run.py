@@ -23,7 +23,10 @@ def _default_out(case_file: Path) -> Path:
 
 
 def _run_fem(case, out: Path, resume: bool, duration: float | None) -> Path:
-    from ..transient import run_transient
+    from ..transient import prepare, run_transient
+    with console.status("preparing: mesh, static equilibrium, transient model (the first run after an "
+                        "install also compiles the numerical kernels, about 30 s)"):
+        prep = prepare(case, duration=duration)
     with Progress(TextColumn("[bold]t = {task.fields[t]:.3f} s"), BarColumn(),
                   TextColumn("{task.percentage:>5.1f} %  {task.fields[rtf]:.2f}× real time  "
                              "{task.fields[newton]:.2f} Newton/step  {task.fields[rej]} rejected"),
@@ -34,7 +37,7 @@ def _run_fem(case, out: Path, resume: bool, duration: float | None) -> Path:
             bar.update(task, completed=info["t"] / info["t_end"], t=info["t"], rtf=info["rtf"],
                        newton=info["newton_per_step"], rej=info["rejected"])
 
-        path = run_transient(case, out, resume=resume, duration=duration, progress=progress)
+        path = run_transient(case, out, resume=resume, progress=progress, prepared=prep)
     return path
 
 
