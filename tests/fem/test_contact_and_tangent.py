@@ -12,9 +12,9 @@ from drillstring.fem.model import Bend, FEModel, WallContact
 from fem_helpers import bent_test_string
 
 
-def kernel_args(n, mu=0.3, cd=50.0):
+def kernel_args(n, mu=0.3, cd=50.0, static_ratio=1.0, v_s=0.1):
     return (np.full(n, 0.02), np.full(n, 0.06), np.full(n, 1e6), np.full(n, cd), np.full(n, mu),
-            np.full(n, 0.05), np.full(n, 1e-3))
+            np.full(n, 0.05), np.full(n, 1e-3), np.full(n, static_ratio * mu), np.full(n, v_s))
 
 
 def test_contact_law_values():
@@ -49,14 +49,15 @@ def test_restitution_damping_ratio():
     assert damping_ratio(0.99) == pytest.approx(-np.log(0.99) / np.pi, rel=1e-4)
 
 
-def test_contact_jacobians_match_finite_differences():
+@pytest.mark.parametrize("static_ratio", [1.0, 1.3])    # Coulomb; seed 001's μ_s/μ with the Stribeck fall
+def test_contact_jacobians_match_finite_differences(static_ratio):
     rng = np.random.default_rng(1)
     n = 40
     ang = rng.uniform(0, 2 * np.pi, n)
     rad = rng.uniform(0.0195, 0.0215, n)     # around the smoothing zone and beyond
     x = np.stack([rng.normal(size=n), rad * np.cos(ang), rad * np.sin(ang), rng.normal(size=n)], 1)
-    xd = rng.normal(scale=0.2, size=(n, 4))
-    args = kernel_args(n)
+    xd = rng.normal(scale=0.2, size=(n, 4))   # sliding speeds around v_s = 0.1 m/s: the Stribeck slope acts
+    args = kernel_args(n, static_ratio=static_ratio)
     f, Jq, Jv, _ = contact_kernel(x, xd, *args)
     h = 1e-8
     for j in range(4):
@@ -113,3 +114,18 @@ def test_bad_contact_input_raises():
         WallContact(np.full(3, 0.02), np.full(3, 0.06), np.full(3, 1e6), np.full(3, 1.5), np.full(3, 0.3))
     with pytest.raises(CaseError, match="contact_od"):
         WallContact(np.full(3, -0.01), np.full(3, 0.06), np.full(3, 1e6), np.full(3, 0.5), np.full(3, 0.3))
+
+
+def test_stribeck_friction_from_static_to_kinetic():
+    """μ(S) = μ + (μ_s − μ) exp(−(S/v_s)²) in the regularized sliding speed S = √(V² + v_reg²):
+    seed 001's μ_s = 0.45 at break-away, μ = 0.35 once sliding well above v_s."""
+    x = np.array([[0.0, 0.021 * 0.6, 0.021 * 0.8, 0.0]])          # 1 mm into the wall
+    args = kernel_args(1, mu=0.35, static_ratio=0.45 / 0.35, v_s=0.1)
+    coef = {}
+    for V in (1e-3, 0.05, 0.1, 0.3, 5.0):                           # axial sliding speeds (m/s)
+        f, _, _, Fn = contact_kernel(x, np.array([[-V, 0, 0, 0]]), *args)
+        S = np.hypot(V, 0.05)                                       # v_reg = 0.05 m/s
+        coef[V] = f[0, 0] / (Fn[0] * V / S)                         # the coefficient the law used
+        assert coef[V] == pytest.approx(0.35 + 0.10 * np.exp(-(S / 0.1) ** 2), rel=1e-12)
+    assert coef[1e-3] > 0.42 and coef[5.0] == pytest.approx(0.35, abs=1e-12)
+    assert all(coef[a] > coef[b] for a, b in ((1e-3, 0.05), (0.05, 0.1), (0.1, 0.3), (0.3, 5.0)))

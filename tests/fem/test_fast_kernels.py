@@ -330,7 +330,8 @@ def test_contact_pass_is_the_contact_law():
     x[:, 1], x[:, 2] = rho * np.cos(ang), rho * np.sin(ang)
     xd = rng.normal(scale=[0.2, 0.5, 0.5, 6.0], size=(n, 4))
     mu = np.where(np.arange(n) % 3 == 0, 0.0, 0.35)
-    par = (c, np.full(n, 0.06), np.full(n, 1e7), np.full(n, 2e4), mu, np.full(n, 0.01), np.full(n, 1e-3))
+    par = (c, np.full(n, 0.06), np.full(n, 1e7), np.full(n, 2e4), mu, np.full(n, 0.01), np.full(n, 1e-3),
+           np.where(np.arange(n) % 2 == 0, 1.3, 1.0) * mu, np.full(n, 0.2))     # Stribeck on half of them
     f_ref, _, _, Fn_ref = contact_kernel(x, xd, *par)
     qf, vf = np.zeros(6 * n), np.zeros(6 * n)
     qf.reshape(-1, 6)[:, :4], vf.reshape(-1, 6)[:, :4] = x, xd

@@ -93,11 +93,13 @@ def sections_of(case, mesh, eccentricity: float | None = None) -> Sections:
                               linear_mass=e.linear_mass, eccentricity=ecc, g=case.g)
 
 
-def wall_contact_of(mesh, v_reg: float = 1e-3, delta_s: float | None = 3e-4) -> WallContact:
+def wall_contact_of(mesh, v_reg: float = 1e-3, delta_s: float | None = 3e-4, static_ratio: float = 1.0,
+                    stribeck_speed: float = 0.1) -> WallContact:
     """Wall contact at every node but the top and the bit (held on the hole axis).
 
     ``delta_s`` (m): contact-onset smoothing, capped at a tenth of each node's clearance;
-    None for the contact law's own (sharp) default.
+    None for the contact law's own (sharp) default. ``static_ratio`` μ_s/μ and
+    ``stribeck_speed`` (m/s): the static coefficient and the Stribeck fall to the hole's μ.
     """
     h = mesh.node_hole
     clearance = (h.diameter - mesh.node_contact_od) / 2.0
@@ -110,7 +112,8 @@ def wall_contact_of(mesh, v_reg: float = 1e-3, delta_s: float | None = 3e-4) -> 
                         f"not larger than the hole ({h.diameter[i]:.4f} m at MD {mesh.node_md[i]:.1f} m)")
     smooth = {} if delta_s is None else {"delta_s": np.minimum(delta_s, np.maximum(0.1 * clearance, 1e-6))}
     return WallContact(clearance, mesh.node_contact_od / 2.0, h.contact_stiffness, h.restitution,
-                       h.friction, active=active, v_reg=v_reg, **smooth)
+                       h.friction, active=active, v_reg=v_reg, static_ratio=static_ratio,
+                       stribeck_speed=stribeck_speed, **smooth)
 
 
 def fe_model(case, mesh=None, ec: EndConditions | None = None, options: FEOptions = FEOptions()):

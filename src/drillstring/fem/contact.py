@@ -20,7 +20,12 @@ string; friction torque M_x = R_c F_fφ (seed 002 writes d_o/2; the lever is the
 string where it touches the wall). Near V_s = 0 the direction is regularized,
 V_s/√(|V_s|² + v_reg²), the usual smooth Coulomb model; static analyses pass an imposed
 kinematic velocity (tripping speed, surface rotation) so the same kernel gives the stiff-string
-drag and torque.
+drag and torque. The coefficient falls from its static value μ_s to the kinetic μ along a
+smooth Stribeck curve in the regularized sliding speed S = √(|V_s|² + v_reg²),
+
+    μ(S) = μ + (μ_s − μ) exp(−(S/v_s)²),
+
+(seed 001 Table 1 gives μ_s = 0.45, μ = 0.35); μ_s = μ is plain Coulomb friction.
 
 The kernel works on one 4-vector per contact node, (u, v, w, θx) in the node frame, and returns
 the force *on the string* with its exact Jacobians, so the residual −f and tangent −∂f are
@@ -40,13 +45,14 @@ def damping_ratio(restitution):
 
 
 @njit(cache=True)
-def contact_kernel(x, xd, clearance, radius, k, cd, mu, v_reg, delta_s):
+def contact_kernel(x, xd, clearance, radius, k, cd, mu, v_reg, delta_s, mu_s, v_s):
     """Contact and friction forces on the string at each node.
 
     x, xd: (n,4) positions and velocities (u, v, w, θx) in node frames (m, rad, m/s, rad/s).
-    clearance, radius, k, cd, mu, v_reg, delta_s: (n,) radial clearance (m), contact radius (m),
-    wall stiffness (N/m), damping (N·s/m), friction coefficient, regularization speed (m/s),
-    smoothing depth (m).
+    clearance, radius, k, cd, mu, v_reg, delta_s, mu_s, v_s: (n,) radial clearance (m), contact
+    radius (m), wall stiffness (N/m), damping (N·s/m), kinetic friction coefficient,
+    regularization speed (m/s), smoothing depth (m), static friction coefficient, Stribeck
+    speed (m/s).
     Returns f (n,4) [axial friction N, lateral force N (2), friction torque N·m], dfdx and
     dfdxd (n,4,4), and the normal force F_n (n,).
     """
@@ -58,7 +64,7 @@ def contact_kernel(x, xd, clearance, radius, k, cd, mu, v_reg, delta_s):
     for i in range(n):
         Fn_out[i] = contact_node(x[i, 1], x[i, 2], xd[i, 0], xd[i, 1], xd[i, 2], xd[i, 3],
                                  clearance[i], radius[i], k[i], cd[i], mu[i], v_reg[i], delta_s[i],
-                                 f[i], Jq[i], Jv[i], True)
+                                 mu_s[i], v_s[i], f[i], Jq[i], Jv[i], True)
     return f, Jq, Jv, Fn_out
 
 
@@ -67,7 +73,7 @@ def contact_pass(qf, vf, cidx, cpar, fc, Fn, f):
     """The law of :func:`contact_node` at the nodes ``cidx`` without Jacobians, for residuals:
     fc (nc,4) and Fn (nc,) receive the force on the string and the normal force (zero off the
     wall), and f (full) has −fc subtracted on (u, v, w, θx) of each node (f −= force on the string
-    is how the residual takes it). cpar (nc,7): clearance, radius, k, c_d, μ, v_reg, δ_s.
+    is how the residual takes it). cpar (nc,9): clearance, radius, k, c_d, μ, v_reg, δ_s, μ_s, v_s.
 
     Written without branches per node (selects instead), in structure-of-arrays sweeps and with
     numpy's error model (no division checks: every denominator is kept positive), so the
@@ -84,7 +90,7 @@ def contact_pass(qf, vf, cidx, cpar, fc, Fn, f):
         x[3, m] = vf[o + 1]
         x[4, m] = vf[o + 2]
         x[5, m] = vf[o + 3]
-    out = np.empty((4, nc))
+    y = np.empty((6, nc))          # F_n, n1, n2, circumferential speed, −F_n/S, friction coefficient
     for m in range(nc):
         p1, p2, va, v1, v2, om = x[0, m], x[1, m], x[2, m], x[3, m], x[4, m], x[5, m]
         c, R, k, cd, mu, vreg, ds = cpar[m, 0], cpar[m, 1], cpar[m, 2], cpar[m, 3], cpar[m, 4], cpar[m, 5], cpar[m, 6]
@@ -99,22 +105,33 @@ def contact_pass(qf, vf, cidx, cpar, fc, Fn, f):
         F = Fe + cd * s * (n1 * v1 + n2 * v2)
         F = F if (delta > 0.0 and F > 0.0) else 0.0
         Vp = -n2 * v1 + n1 * v2 + R * om          # circumferential sliding speed, e = (−n2, n1)
-        a = -mu * F / max(np.sqrt(va * va + Vp * Vp + vreg * vreg), 1e-300)   # > 0 off the wall at rest too
+        S = max(np.sqrt(va * va + Vp * Vp + vreg * vreg), 1e-300)   # > 0 off the wall at rest too
+        y[0, m], y[1, m], y[2, m], y[3, m], y[4, m], y[5, m] = F, n1, n2, Vp, -F / S, mu
+        x[1, m] = S
+    stribeck = False
+    for m in range(nc):
+        stribeck |= cpar[m, 7] != cpar[m, 4]
+    if stribeck:    # μ(S) = μ + (μ_s − μ) exp(−(S/v_s)²): exp in a sweep of its own
+        for m in range(nc):
+            z = x[1, m] / cpar[m, 8]
+            y[5, m] += (cpar[m, 7] - cpar[m, 4]) * np.exp(-z * z)
+    for m in range(nc):
+        F, n1, n2, Vp, b, mu = y[0, m], y[1, m], y[2, m], y[3, m], y[4, m], y[5, m]
+        a = mu * b
         fp = a * Vp
         Fn[m] = F
-        out[0, m] = a * va
-        out[1, m] = -F * n1 - fp * n2
-        out[2, m] = -F * n2 + fp * n1
-        out[3, m] = R * fp
-    for m in range(nc):
         o = 6 * cidx[m]
-        for j in range(4):
-            fc[m, j] = out[j, m]
-            f[o + j] -= out[j, m]
+        f0, f1, f2, f3 = a * x[2, m], -F * n1 - fp * n2, -F * n2 + fp * n1, cpar[m, 1] * fp
+        fc[m, 0], fc[m, 1], fc[m, 2], fc[m, 3] = f0, f1, f2, f3
+        f[o] -= f0
+        f[o + 1] -= f1
+        f[o + 2] -= f2
+        f[o + 3] -= f3
 
 
 @njit(cache=True)
-def contact_node(x1, x2, xd0, xd1, xd2, xd3, clearance, radius, k, cd, mu, v_reg, delta_s, f, Jq, Jv, jac):
+def contact_node(x1, x2, xd0, xd1, xd2, xd3, clearance, radius, k, cd, mu, v_reg, delta_s, mu_s, v_s, f, Jq, Jv,
+                 jac):
     """One node of :func:`contact_kernel`: F_n (0 when not in contact: f, Jq, Jv untouched).
 
     In contact f (4,) is overwritten with the force and, if ``jac``, Jq and Jv (4,4) with its
@@ -163,10 +180,16 @@ def contact_node(x1, x2, xd0, xd1, xd2, xd3, clearance, radius, k, cd, mu, v_reg
     S = np.sqrt(S2)
     ga = Va / S
     gp = Vp / S
-    m = mu
+    m = mu              # Stribeck μ(S) and dμ/dS (module docstring)
+    dm = 0.0
+    if mu_s != mu:
+        z = S / v_s
+        ez = np.exp(-z * z)
+        m = mu + (mu_s - mu) * ez
+        dm = -2.0 * (mu_s - mu) * z / v_s * ez
     fa = -m * Fn * ga
     fp = -m * Fn * gp
-    if mu > 0.0:
+    if mu > 0.0 or mu_s > 0.0:
         f[0] += fa
         f[1] += fp * e1
         f[2] += fp * e2
@@ -195,7 +218,7 @@ def contact_node(x1, x2, xd0, xd1, xd2, xd3, clearance, radius, k, cd, mu, v_reg
     Jv[1, 2] += -n1 * dFv2
     Jv[2, 1] += -n2 * dFv1
     Jv[2, 2] += -n2 * dFv2
-    if mu <= 0.0:
+    if mu <= 0.0 and mu_s <= 0.0:
         return Fn
     # ∂e/∂x = Rot P, Rot = [[0,−1],[1,0]]
     de11 = -P12
@@ -224,6 +247,20 @@ def contact_node(x1, x2, xd0, xd1, xd2, xd3, clearance, radius, k, cd, mu, v_reg
     dfp_v1 = -m * (gp * dFv1 + Fn * dgp_dVp * e1)
     dfp_v2 = -m * (gp * dFv2 + Fn * dgp_dVp * e2)
     dfp_v3 = -m * Fn * dgp_dVp * R
+    if dm != 0.0:       # μ(S): dS/dVa = ga, dS/dVp = gp
+        for_a, for_p = -dm * Fn * ga, -dm * Fn * gp
+        dfa_x1 += for_a * gp * dVpx1
+        dfa_x2 += for_a * gp * dVpx2
+        dfp_x1 += for_p * gp * dVpx1
+        dfp_x2 += for_p * gp * dVpx2
+        dfa_v0 += for_a * ga
+        dfp_v0 += for_p * ga
+        dfa_v1 += for_a * gp * e1
+        dfp_v1 += for_p * gp * e1
+        dfa_v2 += for_a * gp * e2
+        dfp_v2 += for_p * gp * e2
+        dfa_v3 += for_a * gp * R
+        dfp_v3 += for_p * gp * R
     Jq[0, 1] += dfa_x1
     Jq[0, 2] += dfa_x2
     Jq[1, 1] += e1 * dfp_x1 + fp * de11

@@ -112,9 +112,10 @@ class WallContact:
     """Contact parameters per node (arrays (nn,)): the wall a node can touch.
 
     clearance = (D_hole − D_contact)/2 (m), radius = D_contact/2 (m), stiffness (N/m per
-    contact node), restitution e ∈ (0, 1], friction μ ≥ 0, active: where contact is checked.
-    v_reg (m/s) regularizes the friction direction, delta_s (m, scalar or per node) smooths
-    contact onset.
+    contact node), restitution e ∈ (0, 1], friction μ ≥ 0 (kinetic), active: where contact is
+    checked. v_reg (m/s) regularizes the friction direction, delta_s (m, scalar or per node)
+    smooths contact onset. static_ratio μ_s/μ ≥ 1 and stribeck_speed v_s (m/s) give the static
+    coefficient and the Stribeck fall to μ (:mod:`.contact`); 1 is Coulomb friction.
     """
 
     clearance: np.ndarray
@@ -125,10 +126,16 @@ class WallContact:
     active: np.ndarray | None = None
     v_reg: float = 1e-3
     delta_s: float | np.ndarray = 2e-5
+    static_ratio: float = 1.0
+    stribeck_speed: float = 0.1
 
     def __post_init__(self):
         if not (np.isfinite(self.v_reg) and self.v_reg > 0):
             raise CaseError("contact.v_reg", self.v_reg, "> 0 m/s (regularization speed of the friction direction)")
+        if not (np.isfinite(self.static_ratio) and self.static_ratio >= 1.0):
+            raise CaseError("friction_static_ratio", self.static_ratio, ">= 1 (static over kinetic friction)")
+        if not (np.isfinite(self.stribeck_speed) and self.stribeck_speed > 0):
+            raise CaseError("friction_stribeck_speed", self.stribeck_speed, "> 0 m/s")
         if np.any(~(np.asarray(self.delta_s, float) > 0)):
             raise CaseError("contact.delta_s", self.delta_s, "> 0 m (smoothing depth of the contact onset)")
         k = np.asarray(self.stiffness, float)
@@ -349,11 +356,11 @@ class FEModel:
             mu = np.ascontiguousarray(np.asarray(c.friction, float)[self._cidx])
             nc = self._cidx.size
             ds = np.ascontiguousarray(np.broadcast_to(np.asarray(c.delta_s, float), (nn,))[self._cidx])
-            self._c_args += [cd, mu, np.full(nc, c.v_reg), ds]
+            self._c_args += [cd, mu, np.full(nc, c.v_reg), ds, c.static_ratio * mu, np.full(nc, c.stribeck_speed)]
             self._cpar = np.ascontiguousarray(np.stack(self._c_args, axis=1))
         else:
             self._cidx = np.zeros(0, np.int64)
-            self._cpar = np.zeros((0, 7))
+            self._cpar = np.zeros((0, 9))
         self._Pfix = np.ascontiguousarray(self.axial_force if geometric == "fixed" else np.zeros(nn - 1), dtype=float)
         self._geo = {"none": 0, "state": 1, "fixed": 2}[geometric]
         self._kernel_args = None
@@ -457,7 +464,9 @@ class FEModel:
         idx = self._cidx
         x = np.ascontiguousarray(q_full.reshape(-1, 6)[idx, :4])
         xd = np.ascontiguousarray(v_full.reshape(-1, 6)[idx, :4])
-        args = self._c_args if friction else self._c_args[:4] + [np.zeros(idx.size)] + self._c_args[5:]
+        z = np.zeros(idx.size)
+        a = self._c_args
+        args = a if friction else a[:4] + [z] + a[5:7] + [z] + a[8:]    # μ and μ_s off
         return contact_kernel(x, xd, *args)
 
     def contact_force(self, q_full, v_full, friction=True):

@@ -110,7 +110,8 @@ def prepare(case, spec: SimulationSpec | None = None, duration: float | None = N
     radius = 0.5 * (bitc.od if bitc is not None else case.hole().sections[-1].diameter)
 
     sec = sections_of(case, mesh, spec.unbalance)
-    contact = wall_contact_of(mesh, v_reg=spec.friction_v_reg, delta_s=None)  # sharp onset
+    contact = wall_contact_of(mesh, v_reg=spec.friction_v_reg, delta_s=None,  # sharp onset
+                              static_ratio=spec.friction_static_ratio, stribeck_speed=spec.friction_stribeck_speed)
     b = spec.bit
     bit = None
     tob0 = 0.0

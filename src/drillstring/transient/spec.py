@@ -218,6 +218,11 @@ class SimulationSpec(FrozenModel):
     newton_tol: Number = 1e-4           # residual test (relative); displacement test (seed 000 eq. 16) at 1e-2 of it
     newton_max_iter: int = 15
     friction_v_reg: Velocity = 1.0e-2   # regularization speed of wall friction
+    # wall friction: the hole's μ is the kinetic coefficient; the static one is μ_s = ratio·μ,
+    # falling to μ along a Stribeck curve exp(−(S/v_s)²) in the sliding speed S (fem.contact);
+    # seed 001 Table 1: 0.45/0.35 = 1.286. 1: Coulomb friction (the default, as seed 000)
+    friction_static_ratio: Number = 1.0
+    friction_stribeck_speed: Velocity = 0.1
     wob: Optional[Force] = None         # default: operation.wob
     unbalance: Optional[Length] = None  # mass eccentricity applied to every element (default: components')
     top_drive: TopDriveSpec = TopDriveSpec()
@@ -245,6 +250,10 @@ class SimulationSpec(FrozenModel):
             raise CaseError("newton_max_iter", self.newton_max_iter, ">= 1")
         if not self.friction_v_reg > 0:
             raise CaseError("friction_v_reg", self.friction_v_reg, "> 0 m/s")
+        if not self.friction_static_ratio >= 1:
+            raise CaseError("friction_static_ratio", self.friction_static_ratio, ">= 1 (static over kinetic friction)")
+        if not self.friction_stribeck_speed > 0:
+            raise CaseError("friction_stribeck_speed", self.friction_stribeck_speed, "> 0 m/s")
         if self.run != "drilling" and self.axial.top == "hook_load" and self.run.startswith("tripping"):
             raise CaseError("axial.top", "hook_load", "tripping runs move the hook: use 'position'")
         if self.wob is not None and self.wob < 0:
