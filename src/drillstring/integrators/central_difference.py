@@ -26,15 +26,22 @@ from drillstring.integrators.linalg import Factorization, diagonal_if_diagonal
 log = logging.getLogger(__name__)
 
 
+def _start_vector(n: int) -> np.ndarray:
+    """A fixed, generic Lanczos start vector (every mode present, the same in every run)."""
+    return np.random.default_rng(20261212).standard_normal(n)
+
+
 def max_frequency(K, M, tol: float = 1e-4) -> float:
     """Largest circular frequency omega_max (rad/s) of K u = omega^2 M u (M positive definite).
 
     Small systems (n <= 64): dense eigvalsh, exact. Otherwise Lanczos (ARPACK) for the largest
     eigenvalue, on M^{-1/2} K M^{-1/2} for a diagonal mass and on the generalized problem
-    otherwise. The Ritz value theta satisfies |lambda - theta| <= tol theta and approaches the
-    extreme eigenvalue from below, so theta (1 + tol) is returned (a stable step from it errs on
-    the safe side); for a diagonal mass it is capped by the Gershgorin bound max_i sum_j |K_ij| / m_i,
-    which is never below lambda_max.
+    otherwise. The Ritz value theta approaches the extreme eigenvalue from below; ARPACK runs to a
+    hundredth of tol (its residual test bounds the distance to an eigenvalue, and the top of a
+    long chain's spectrum is a tight cluster: at tol itself a random start once stopped 1.2e-5
+    below lambda_max) from a fixed start vector (reproducible), and theta (1 + tol) is returned,
+    so a stable step from it errs on the safe side; for a diagonal mass it is capped by the
+    Gershgorin bound max_i sum_j |K_ij| / m_i, which is never below lambda_max.
     """
     n = M.shape[0]
     d = diagonal_if_diagonal(M)
@@ -48,13 +55,14 @@ def max_frequency(K, M, tol: float = 1e-4) -> float:
             raise CaseError("mass", "diagonal with entries <= 0", "a positive definite mass matrix")
         s = 1.0 / np.sqrt(d)
         A = sp.diags(s) @ Ks @ sp.diags(s)
-        lam = spla.eigsh(A, k=1, which="LA", tol=tol, return_eigenvectors=False)[0] * (1.0 + tol)
+        lam = spla.eigsh(A, k=1, which="LA", tol=0.01 * tol, v0=_start_vector(n),
+                         return_eigenvectors=False)[0] * (1.0 + tol)
         gersh = float(np.max(np.asarray(abs(Ks).sum(axis=1)).ravel() / d))
         lam = min(lam, gersh)
     else:
         fac = Factorization(M)
         Minv = spla.LinearOperator((n, n), matvec=fac.solve, dtype=float)
-        lam = spla.eigsh(Ks, k=1, M=M, Minv=Minv, which="LA", tol=tol,
+        lam = spla.eigsh(Ks, k=1, M=M, Minv=Minv, which="LA", tol=0.01 * tol, v0=_start_vector(n),
                          return_eigenvectors=False)[0] * (1.0 + tol)
     return float(np.sqrt(max(lam, 0.0)))
 
