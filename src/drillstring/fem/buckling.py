@@ -36,7 +36,8 @@ def buckling_load(model: FEModel, state: StaticState, n: int = 1):
     lu = spla.splu(Kt)
     op = spla.LinearOperator(Kt.shape, matvec=lambda x: lu.solve(KG1 @ x))
     try:
-        mu, phi = spla.eigs(op, k=n + 2, which="LR", tol=1e-10)
+        v0 = np.random.default_rng(0).standard_normal(Kt.shape[0])    # reproducible runs
+        mu, phi = spla.eigs(op, k=n + 2, which="LR", tol=1e-10, v0=v0)
     except spla.ArpackNoConvergence as exc:
         raise ConvergenceError(f"buckling eigen-solve did not converge ({exc})") from exc
     mu = mu.real
