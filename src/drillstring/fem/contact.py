@@ -107,7 +107,7 @@ def contact_pass(qf, vf, cidx, cpar, fc, Fn, f):
         Vp = -n2 * v1 + n1 * v2 + R * om          # circumferential sliding speed, e = (−n2, n1)
         S = max(np.sqrt(va * va + Vp * Vp + vreg * vreg), 1e-300)   # > 0 off the wall at rest too
         y[0, m], y[1, m], y[2, m], y[3, m], y[4, m], y[5, m] = F, n1, n2, Vp, -F / S, mu
-        x[1, m] = S
+        x[1, m] = S                 # row 1 (w) is read for this node: it keeps S for the Stribeck sweep
     stribeck = False
     for m in range(nc):
         stribeck |= cpar[m, 7] != cpar[m, 4]
