@@ -372,6 +372,38 @@ def contact_forces(qf, vf, cidx, cpar):
 
 
 @njit(cache=True)
+def expand_free(q, v, a, free, pdof, pq, pv, qf, vf, af):
+    """Full vectors from the free DOFs: qf, vf (and af unless empty) take q, v, a at ``free`` and
+    the prescribed values pq, pv at ``pdof`` (their acceleration stays 0 here: it enters the
+    residual through M_fp a_p, see :func:`reduce_forces`)."""
+    for k in range(free.shape[0]):
+        i = free[k]
+        qf[i] = q[k]
+        vf[i] = v[k]
+    if af.shape[0] > 0:
+        for k in range(free.shape[0]):
+            af[free[k]] = a[k]
+    for p in range(pdof.shape[0]):
+        qf[pdof[p]] = pq[p]
+        vf[pdof[p]] = pv[p]
+
+
+@njit(cache=True)
+def reduce_forces(f, fm, grav, loads, Mfp, pa, free, r, ma):
+    """The reduced residual r = f − gravity − loads + M_fp a_p at the free DOFs, and M a (ma,
+    unless empty) from the full inertia fm."""
+    for k in range(free.shape[0]):
+        i = free[k]
+        r[k] = f[i] - grav[i] - loads[i]
+    for p in range(pa.shape[0]):
+        if pa[p] != 0.0:           # a prescribed DOF at constant speed couples nothing
+            for k in range(free.shape[0]):
+                r[k] += Mfp[p, k] * pa[p]
+    for k in range(ma.shape[0]):
+        ma[k] = fm[free[k]]
+
+
+@njit(cache=True)
 def residual_kernel(q, v, a, free, pdof, pq, pv, pa, Mfp, grav, loads, Pfix, geo, ray_a, ray_b,
                     Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, cidx, cpar, me, ub, dcoef, sdof, sk, bnode, bM, bG,
                     cplane, cbars, cG):
@@ -384,35 +416,15 @@ def residual_kernel(q, v, a, free, pdof, pq, pv, pa, Mfp, grav, loads, Pfix, geo
     """
     nf = grav.shape[0]
     n = free.shape[0]
-    qf = np.zeros(nf)
-    vf = np.zeros(nf)
-    for k in range(n):
-        qf[free[k]] = q[k]
-        vf[free[k]] = v[k]
-    for p in range(pdof.shape[0]):
-        qf[pdof[p]] = pq[p]
-        vf[pdof[p]] = pv[p]
     inertia = a.shape[0] > 0
-    if inertia:
-        af = np.zeros(nf)
-        for k in range(n):
-            af[free[k]] = a[k]
-    else:
-        af = np.zeros(0)
+    qf, vf = np.zeros(nf), np.zeros(nf)
+    af = np.zeros(nf if inertia else 0)
+    expand_free(q, v, a, free, pdof, pq, pv, qf, vf, af)
     f, fm, P, fc, Fn = dynamic_forces(qf, vf, af, geo, Pfix, Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, cidx, cpar,
                                       me, ub, dcoef, sdof, sk, bnode, bM, bG, cplane, cbars, cG, ray_a, ray_b)
     r = np.empty(n)
-    for k in range(n):
-        i = free[k]
-        r[k] = f[i] - grav[i] - loads[i]
-    for p in range(pdof.shape[0]):
-        if pa[p] != 0.0:           # a prescribed DOF at constant speed couples nothing
-            for k in range(n):
-                r[k] += Mfp[p, k] * pa[p]
     ma = np.empty(n if inertia else 0)
-    if inertia:
-        for k in range(n):
-            ma[k] = fm[free[k]]
+    reduce_forces(f, fm, grav, loads, Mfp, pa, free, r, ma)
     return r, ma, qf, vf, P, fc, Fn
 
 

@@ -4,7 +4,7 @@ The generalized-α solver evaluates, at each Newton iterate x (the step incremen
 kinematics (a, v, q from x), the model's forces g and inertia M a, and the balance
 R = (1 − α_m) M a + α_m M a_n + (1 − α_f) g + α_f g_n with its norms. In Python these are
 five calls and a dozen temporaries per iterate; :func:`balance_kernel` does all of it in one
-compiled call (on the Jinqian string a run is 5–8 % faster for it), including the
+compiled call (on the Jinqian string a run is about 5 % faster for it), including the
 bit–rock law and the top drive, which enter as compiled point laws (:func:`_point_laws`) with
 their time-dependent parameters (rock surface at ROP·t, speed set point) fixed per call.
 
@@ -21,15 +21,17 @@ import numpy as np
 from numba import njit
 
 from ..controls import pi_torque
-from ..fem.kernels import dynamic_forces
+from ..fem.kernels import dynamic_forces, expand_free, reduce_forces
+from ..integrators.generalized_alpha import balance, kinematics
 from .bitrock import LAW_PI_TOP_DRIVE, LAW_RATE_INDEPENDENT_BIT, rate_independent_law
 
 _N_PAR = 9   # parameters per point law (the longest: the rate-independent bit)
 
 
 @njit(cache=True)
-def _point_laws(kind, dofs, par, qf, vf, f):
-    """f −= the laws' forces on the string at their (full) DOFs; a DOF < 0 is unused."""
+def _point_laws(kind, dofs, par, qf, vf, red, r):
+    """r −= the laws' forces on the string at their DOFs (reduced; DOFs < 0 or fixed skipped),
+    as the general path takes an extra term's ``force_entries``."""
     for m in range(kind.shape[0]):
         p = par[m]
         i, j = dofs[m, 0], dofs[m, 1]
@@ -41,85 +43,44 @@ def _point_laws(kind, dofs, par, qf, vf, f):
             f0, f1 = -W, -T
         elif kind[m] == LAW_PI_TOP_DRIVE:           # motor torque on θx of the top
             f0 = pi_torque(p[0], p[1], vf[i], qf[i], p[2], p[3], p[4], p[5])[0]
-        if i >= 0:
-            f[i] -= f0
-        if j >= 0:
-            f[j] -= f1
+        if i >= 0 and red[i] >= 0:
+            r[red[i]] -= f0
+        if j >= 0 and red[j] >= 0:
+            r[red[j]] -= f1
 
 
 @njit(cache=True)
-def balance_kernel(x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, free, pdof, pq, pv, pa,
+def balance_kernel(x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, free, pdof, pq, pv, pa, red_idx,
                    kind, dofs, par, Mfp, grav, loads, Pfix, geo, ray_a, ray_b, Tb, dmis, EAL, rp, col, ev,
                    grp, gcol, gv, cidx, cpar, me, ub, dcoef, sdof, sk, bnode, bM, bG, cplane, cbars, cG):
     """Kinematics, residual with point laws, and balance at the increment x (module docstring).
 
-    The same equations as :func:`~drillstring.integrators.generalized_alpha.kinematics`,
-    :func:`~drillstring.fem.kernels.residual_kernel` and
-    :func:`~drillstring.integrators.generalized_alpha.balance` in sequence, with the Newmark
-    update fused into the expansion to full vectors and the reduction fused into the balance
-    (two sweeps over the unknowns instead of eight). Returns ``red`` (6,n): the rows R, g, a, v,
-    q, M a (the integrator's), ‖R‖, R_ref, ``full`` (3,nf): the rows q, v, a of all DOFs, the
-    contact forces (nc,4) and normal forces (nc,). Stacked rows: every array handed back to
-    Python costs its boxing, as much as a sweep over it.
+    :func:`~drillstring.integrators.generalized_alpha.kinematics`, the residual of
+    :func:`~drillstring.fem.kernels.residual_kernel` (the same helpers) with the point laws, and
+    :func:`~drillstring.integrators.generalized_alpha.balance`, in one call. Returns ``red``
+    (6,n): the rows R, g, a, v, q, M a (the integrator's), ‖R‖, R_ref, ``full`` (3,nf): the rows
+    q, v, a of all DOFs, the contact forces (nc,4) and normal forces (nc,). Stacked rows: every
+    array handed back to Python costs its boxing, as much as a sweep over it.
     """
-    nf = grav.shape[0]
     n = free.shape[0]
     red = np.empty((6, n))
-    full = np.zeros((3, nf))
-    R, g, a, v, q, Ma = red[0], red[1], red[2], red[3], red[4], red[5]
+    full = np.zeros((3, grav.shape[0]))
+    a, v, q = kinematics(x, c0, q_n, v_tilde, bh2, gh)
     qf, vf, af = full[0], full[1], full[2]
-    for k in range(n):      # a = (x − c0)/(β h²), v = ṽ + γ h a, q = q_n + x
-        ak = (x[k] - c0[k]) / bh2
-        vk = v_tilde[k] + gh * ak
-        qk = q_n[k] + x[k]
-        a[k] = ak
-        v[k] = vk
-        q[k] = qk
-        i = free[k]
-        qf[i] = qk
-        vf[i] = vk
-        af[i] = ak
-    for p in range(pdof.shape[0]):
-        qf[pdof[p]] = pq[p]
-        vf[pdof[p]] = pv[p]
+    expand_free(q, v, a, free, pdof, pq, pv, qf, vf, af)
     f, fm, _, fc, Fn = dynamic_forces(qf, vf, af, geo, Pfix, Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, cidx, cpar,
                                       me, ub, dcoef, sdof, sk, bnode, bM, bG, cplane, cbars, cG, ray_a, ray_b)
-    _point_laws(kind, dofs, par, qf, vf, f)
-    for p in range(pdof.shape[0]):      # after the passes: their inertia comes through M_fp a_p
+    g, Ma = red[1], red[5]
+    reduce_forces(f, fm, grav, loads, Mfp, pa, free, g, Ma)
+    _point_laws(kind, dofs, par, qf, vf, red_idx, g)
+    for p in range(pdof.shape[0]):      # after the passes: the observer's full a has a_p too
         af[pdof[p]] = pa[p]
-    inertia = np.empty(n)
-    forces = np.empty(n)
-    for k in range(n):      # g, M a and R = cm M a + α_m M a_n + cf g + α_f g_n
-        i = free[k]
-        gk = f[i] - grav[i] - loads[i]
-        mk = fm[i]
-        g[k] = gk
-        Ma[k] = mk
-        inertia[k] = cm * mk + Ma_n[k]
-        forces[k] = cf * gk + f_n[k]
-    for p in range(pdof.shape[0]):
-        if pa[p] != 0.0:    # the mass coupling of an accelerating prescribed DOF
-            for k in range(n):
-                g[k] += Mfp[p, k] * pa[p]
-                forces[k] += cf * Mfp[p, k] * pa[p]
-    for k in range(n):
-        R[k] = inertia[k] + forces[k]
-    si, sf, sr = _sums_of_squares(inertia, forces, R)
-    nR = np.sqrt(sr) if np.isfinite(sr) else np.inf
-    return red, nR, np.sqrt(max(si, sf)), full, fc, Fn
-
-
-@njit(cache=True, fastmath={"reassoc", "contract"})
-def _sums_of_squares(a, b, c):
-    """Σa², Σb², Σc² (reassociated: the three sums vectorize; NaN and inf still propagate)."""
-    sa = 0.0
-    sb = 0.0
-    sc = 0.0
-    for k in range(a.shape[0]):
-        sa += a[k] * a[k]
-        sb += b[k] * b[k]
-        sc += c[k] * c[k]
-    return sa, sb, sc
+    R, nR, ref = balance(Ma, Ma_n, g, f_n, cm, cf)
+    red[0, :] = R
+    red[2, :] = a
+    red[3, :] = v
+    red[4, :] = q
+    return red, nR, ref, full, fc, Fn
 
 
 class _FusedBalance:
@@ -134,6 +95,7 @@ class _FusedBalance:
         self.model = model
         self.terms = terms
         self.free = np.nonzero(model.free)[0].astype(np.int64)
+        self.red = np.ascontiguousarray(model.asm.reduced_index, dtype=np.int64)
         self.pdof = np.array([p.dof for p in model.prescribed], dtype=np.int64)
         n = len(terms)
         self.kind = np.zeros(n, dtype=np.int64)
@@ -157,7 +119,7 @@ class _FusedBalance:
     def __call__(self, t, x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf):
         pq, pv, pa = self._at(t)
         red, nR, ref, full, fc, Fn = balance_kernel(
-            x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, self.free, self.pdof, pq, pv, pa,
+            x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, self.free, self.pdof, pq, pv, pa, self.red,
             self.kind, self.dofs, self.par, *self.model.kernel_args)
         R, g, a, v, q, Ma = red
         qf, vf, af = full
