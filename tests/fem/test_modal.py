@@ -131,9 +131,10 @@ def test_lateral_convergence_rates():
     assert np.all(sT > 1.8)   # geometric stiffness term converges at least at second order
 
 
-def friswell_rotor():
+def friswell_rotor(n_el=6, fixed=()):
+    """Friswell et al. Example 5.9.1: a 1.5 m shaft on two bearings (1 MN/m) with two disks at a
+    third and two thirds of its length, in ``n_el`` elements; ``fixed``: DOFs held."""
     E, G, rho = 211e9, 81.2e9, 7810.0
-    n_el = 6
     xyz, F = straight_line(np.linspace(0.0, 1.5, n_el + 1))
     sec = Sections.from_pipe(0.05, 0.0, E, G, rho, n=n_el)
 
@@ -143,8 +144,8 @@ def friswell_rotor():
         return PointMass(node, m, Ip / 2 + m * w**2 / 12, Ip)
 
     springs = {6 * i + k: 1e6 for i in (0, n_el) for k in (1, 2)}
-    return FEModel(xyz, F, sec, Supports(springs=springs), point_masses=[disk(2, 0.28), disk(4, 0.35)],
-                   geometric="none")
+    return FEModel(xyz, F, sec, Supports(fixed=fixed, springs=springs),
+                   point_masses=[disk(n_el // 3, 0.28), disk(2 * n_el // 3, 0.35)], geometric="none")
 
 
 @pytest.mark.parametrize("rpm,expected", [
@@ -184,19 +185,8 @@ def test_campbell_and_critical_speed_of_friswell_rotor():
 
 def test_sparse_gyroscopic_path_matches_dense_and_the_book(monkeypatch):
     import drillstring.fem.modal as modal
-    E, G, rho, n_el = 211e9, 81.2e9, 7810.0, 72
-    xyz, F = straight_line(np.linspace(0.0, 1.5, n_el + 1))
-    sec = Sections.from_pipe(0.05, 0.0, E, G, rho, n=n_el)
-
-    def disk(node, D, d=0.05, w=0.07):
-        m = rho * np.pi * w * (D**2 - d**2) / 4
-        Ip = m * (D**2 + d**2) / 8
-        return PointMass(node, m, Ip / 2 + m * w**2 / 12, Ip)
-
-    springs = {6 * i + k: 1e6 for i in (0, n_el) for k in (1, 2)}
     # axial and torsion held at node 0: K is then regular for the shift-invert at σ = 0
-    m = FEModel(xyz, F, sec, Supports(fixed=(0, 3), springs=springs),
-                point_masses=[disk(24, 0.28), disk(48, 0.35)], geometric="none")
+    m = friswell_rotor(72, fixed=(0, 3))
     kinds, vi, wi = dof_labels(m)
     args = (m.linear_stiffness(), m.mass(), 8)
     kw = dict(G=m.gyroscopic_matrix(), spin=4000 * RPM, dof_kind=kinds, v_idx=vi, w_idx=wi, min_omega=1.0)
