@@ -386,8 +386,11 @@ class Observer:
         _scatter_contact(fc, fn, self.idx, self.has_radius, self.radius, Fn, Ff, Tf)
         return Fn, Ff, Tf
 
+    def _in_profiles(self, t):
+        return t >= self.prof_start - 1e-12
+
     def update_profiles(self, t, contact):
-        if t < self.prof_start - 1e-12:
+        if not self._in_profiles(t):
             return
         p = self.p
         _accumulate(*contact, p["sum_fn"], p["max_fn"], p["sum_ff"], p["max_ff"], p["sum_tf"], p["max_tf"],
@@ -397,7 +400,7 @@ class Observer:
     def observe(self, t, qf, vf):
         """The contact at an accepted state, added to the profiles: :meth:`contact` then
         :meth:`update_profiles`, in one compiled call."""
-        if self.idx.size == 0 or t < self.prof_start - 1e-12:
+        if self.idx.size == 0 or not self._in_profiles(t):
             con = self.contact(qf, vf)
             self.update_profiles(t, con)
             return con
