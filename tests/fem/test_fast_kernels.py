@@ -387,3 +387,21 @@ def test_friction_regularization_must_be_positive():
     from drillstring.fem.model import WallContact
     with pytest.raises(CaseError, match="v_reg"):
         WallContact(np.full(3, 0.02), np.full(3, 0.06), np.full(3, 1e6), np.full(3, 0.5), np.full(3, 0.3), v_reg=0.0)
+
+
+def test_compiled_end_forces_of_the_sampler_match_the_model():
+    """The run's per-step sampler (transient.run._end_forces on FEModel.end_force_operator) gives
+    element_end_forces' tension, torque and bending moment; a bent element gets no operator."""
+    from drillstring.transient.run import _end_forces
+    m = build(bends=False)
+    q, v = state(m, 13)
+    qf, _, _ = m.expand(q, 0.3, v)
+    elems = np.array([0, 4, 9, 11])
+    s = m.element_end_forces(qf, elements=elems)
+    P, T, Mb = (np.empty(elems.size) for _ in range(3))
+    _end_forces(qf, *m.end_force_operator(elems), P, T, Mb)
+    scale = np.abs(s).max()
+    assert np.abs(P - s[:, 6]).max() <= 1e-12 * scale
+    assert np.abs(T + s[:, 9]).max() <= 1e-12 * scale
+    assert np.abs(Mb - np.hypot(s[:, 10], s[:, 11])).max() <= 1e-12 * scale
+    assert build(bends=True).end_force_operator(np.array([8, 9])) is None
