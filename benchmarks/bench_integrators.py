@@ -99,14 +99,14 @@ def main():
         K, M = chain(n)
         lin = LinearProblem(M, K)
         q0 = 1e-4 * rng.standard_normal(n)
-        bench(f"linear chain, Newmark, modified Newton", GeneralizedAlpha.newmark(), lin, q0,
+        bench("linear chain, Newmark, modified Newton", GeneralizedAlpha.newmark(), lin, q0,
               0 * q0, 1e-3, n_steps)
-        bench(f"linear chain, central difference", CentralDifference(), lin, q0, 0 * q0,
+        bench("linear chain, central difference", CentralDifference(), lin, q0, 0 * q0,
               0.9 * 2 / np.sqrt(4e6), n_steps)
         nl = CubicChain(n)
-        bench(f"cubic chain, gen-alpha 0.8, modified Newton", GeneralizedAlpha.chung_hulbert(0.8),
+        bench("cubic chain, gen-alpha 0.8, modified Newton", GeneralizedAlpha.chung_hulbert(0.8),
               nl, q0, 0 * q0, 1e-3, n_steps)
-        bench(f"cubic chain, gen-alpha 0.8, full Newton",
+        bench("cubic chain, gen-alpha 0.8, full Newton",
               GeneralizedAlpha.chung_hulbert(0.8, newton=NewtonOptions(reuse_factorization=False)),
               nl, q0, 0 * q0, 1e-3, n_steps)
 

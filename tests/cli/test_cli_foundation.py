@@ -3,8 +3,6 @@ import subprocess
 import sys
 from pathlib import Path
 
-import pytest
-
 ROOT = Path(__file__).resolve().parents[2]
 JINQIAN = ROOT / "examples" / "jinqian_511_7_h1" / "case.toml"
 

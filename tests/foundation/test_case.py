@@ -6,8 +6,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from drillstring.case import Case, case_from_dict, load_case
-from drillstring.errors import CaseError, UnitError
+from drillstring.case import case_from_dict, load_case
+from drillstring.errors import CaseError
 from drillstring.units import parse_quantity
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -8,12 +8,9 @@ not covering the string) run when the case is validated.
 """
 from __future__ import annotations
 
-import functools
-import math
 from pathlib import Path
-from typing import Annotated, Literal, Optional, Union
+from typing import Annotated, Literal, Optional
 
-import numpy as np
 from pydantic import AfterValidator, ConfigDict, Field, PrivateAttr, ValidationInfo, field_validator, model_validator
 
 from ..errors import CaseError

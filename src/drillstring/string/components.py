@@ -31,7 +31,7 @@ from __future__ import annotations
 import math
 from typing import Literal, Optional, Union
 
-from pydantic import Field, model_validator
+from pydantic import model_validator
 
 from ..quantities import (Angle, Density, FrozenModel, Length, LinearMass, Number, Pressure)
 

@@ -13,7 +13,6 @@ included) and mass eccentricity.
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import Sequence
 

@@ -7,7 +7,6 @@ the case (JSON), the code version, units and the published analytics next to the
 """
 from __future__ import annotations
 
-import json
 import logging
 from pathlib import Path
 

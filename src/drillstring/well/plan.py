@@ -19,7 +19,6 @@ and keeps the kick-off, target inclination and total depth.
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
-from typing import Sequence
 
 import numpy as np
 
