@@ -34,8 +34,10 @@ class PlacedComponent:
     md_top: float
     md_bottom: float
 
-    def __getattr__(self, name):  # expose the spec's fields and properties (od, id, kind, ...)
-        return getattr(self.spec, name)
+    # The spec's fields and derived values (od, id, kind, ...) are delegated explicitly, one
+    # property each (added below the class), not through ``__getattr__``: pickle looks up
+    # ``__setstate__`` etc. on an instance whose ``spec`` is not set yet, and a ``__getattr__``
+    # that reads ``self.spec`` then recursed forever, so a case could not reach another process.
 
     @property
     def E(self) -> float:
@@ -52,6 +54,26 @@ class PlacedComponent:
     @property
     def linear_mass(self) -> float:
         return self.spec.computed_linear_mass
+
+    def label(self) -> str:
+        return self.spec.label()
+
+
+#: ComponentSpec fields and derived values read through a PlacedComponent (``length`` is the
+#: placed length, E/G/rho/linear_mass are the resolved material values defined on the class).
+DELEGATED = ("kind", "name", "catalogue", "od", "id", "nu", "eccentricity", "tool_joint_od",
+             "tool_joint_id", "tool_joint_length", "joint_length", "blade_od", "blade_length",
+             "bend_angle", "bend_position", "speed_ratio", "material", "contact_od", "area",
+             "inertia", "computed_linear_mass")
+
+
+def _delegate(name: str) -> property:
+    return property(lambda self: getattr(self.spec, name), doc=f"The spec's ``{name}``.")
+
+
+for _name in DELEGATED:
+    setattr(PlacedComponent, _name, _delegate(_name))
+del _name
 
 
 @dataclass(frozen=True)
