@@ -8,13 +8,16 @@ not covering the string) run when the case is validated.
 """
 from __future__ import annotations
 
+import logging
 from pathlib import Path
 from typing import Annotated, Literal, Optional
 
-from pydantic import AfterValidator, ConfigDict, Field, PrivateAttr, ValidationInfo, field_validator, model_validator
+from pydantic import ValidationError, AfterValidator, ConfigDict, Field, PrivateAttr, ValidationInfo, field_validator, model_validator
 
 from ..errors import CaseError
-from ..string.components import ComponentSpec
+from .pydantic_errors import from_validation_error
+from ..string.components import ComponentSpec, FlowRate
+from ..string.motor import check_motors
 from ..string.drillstring import DrillString
 from ..well.hole import Hole, HoleSection
 from ..well.plan import Segment, WellPlan
@@ -25,6 +28,8 @@ from ..quantities import (Angle, AngularVelocity, Curvature, Density, Force, Fro
 
 __all__ = ["Case", "WellSpec", "SurveyStation", "PlanSpec", "SegmentSpec", "TieIn", "HoleSpec",
            "MudSpec", "StringSpec", "OperationSpec", "MeshSpec", "MeshZone"]
+
+log = logging.getLogger(__name__)
 
 
 def _check_friction(v: float) -> float:
@@ -158,6 +163,7 @@ class OperationSpec(FrozenModel):
     torque_on_bit: Torque = 0.0
     bit_depth: Optional[Length] = None  # default: TD
     friction: Friction = 0.25
+    flow_rate: Optional[FlowRate] = None  # mud through the string (a motor's speed_ratio needs it)
     mode: Literal["drilling", "off_bottom", "tripping_out", "tripping_in", "sliding", "back_reaming"] = "drilling"
 
     @field_validator("wob", "torque_on_bit")
@@ -204,6 +210,7 @@ class Case(FrozenModel):
     description: str = ""
     source: str = ""  # which seed and table the case follows
     model: Literal["fem", "lumped", "torsion"] = "fem"
+    display_units: Literal["si", "field"] = "si"  # tables, CSVs, figures, report (CLI --units overrides)
     g: float = 9.80665
     well: WellSpec
     hole_sections: list[HoleSpec] = Field(alias="hole")  # [[hole]] in TOML
@@ -224,6 +231,7 @@ class Case(FrozenModel):
             self._base_dir = Path(info.context["base_dir"])
         # build the derived objects now so that inconsistent input fails at load time
         self.drillstring()
+        check_motors(self)
         return self
 
     def replace(self, **changes) -> "Case":
@@ -231,19 +239,56 @@ class Case(FrozenModel):
 
         ``case.replace(**{"operation.wob": 60e3, "mud.density": 1200.0})``; list items by
         index, e.g. ``"hole.0.friction"``. Derived objects are rebuilt for the new case.
+
+        Friction precedence: a hole section's own ``friction`` wins over ``operation.friction``
+        (which is only the default of sections without one). Replacing ``operation.friction``
+        on a case whose sections carry their own logs a warning naming them; the key
+        ``friction`` sets one coefficient everywhere (the operation's and every section's).
+
+        Raises :class:`CaseError` for a key that names no field (a typo) and for a value the
+        case refuses.
         """
         data = self.model_dump(by_alias=True)
         for key, value in changes.items():
+            if key == "friction":
+                data["operation"]["friction"] = value
+                for h in data["hole"]:
+                    h["friction"] = value
+                continue
             parts = key.split(".")
+            if parts[0] == "hole_sections":
+                parts[0] = "hole"
+            free = parts[0] in ("simulation", "lumped", "torsion")   # free tables, checked by their models
             target = data
-            for p in parts[:-1]:
-                target = target[int(p)] if isinstance(target, list) else target[p]
-            last = parts[-1]
-            if isinstance(target, list):
-                target[int(last)] = value
-            else:
-                target[last] = value
-        return Case.model_validate(data, context={"base_dir": str(self._base_dir)})
+            for depth, p in enumerate(parts):
+                last = depth == len(parts) - 1
+                if isinstance(target, list):
+                    if not (p.lstrip("-").isdigit() and -len(target) <= int(p) < len(target)):
+                        raise CaseError(f"replace({key!r})", value,
+                                        f"{'.'.join(parts[:depth]) or 'case'} has items 0–{len(target) - 1}")
+                    p = int(p)
+                elif not isinstance(target, dict) or (p not in target and not free):
+                    here = ".".join(parts[:depth]) or "case"
+                    fields = sorted(target) if isinstance(target, dict) else []
+                    raise CaseError(f"replace({key!r})", value,
+                                    f"no field {p!r} in {here}" + (f"; fields are {', '.join(fields)}" if fields else ""))
+                if last:
+                    target[p] = value
+                else:
+                    if free and isinstance(target, dict) and target.get(p) is None:
+                        target[p] = {}
+                    target = target[p]
+        if "operation.friction" in changes and "friction" not in changes:
+            own = [f"hole.{k} ({h.name or h.kind}: {h.friction:g})" for k, h in enumerate(self.hole_sections)
+                   if h.friction is not None and f"hole.{k}.friction" not in changes]
+            if own:
+                log.warning("replace: operation.friction = %s applies only to hole sections without their own "
+                            "friction; %s keep theirs (use the key 'friction' to set every section)",
+                            changes["operation.friction"], ", ".join(own))
+        try:
+            return Case.model_validate(data, context={"base_dir": str(self._base_dir)})
+        except ValidationError as exc:
+            raise from_validation_error(exc, data, None) from None
 
     # ------------------------------------------------------------------ derived objects
     def _cached(self, key, build):

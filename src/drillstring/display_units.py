@@ -1,0 +1,143 @@
+"""Display units: SI values shown in SI or oilfield ("field") units, for tables, CSVs and figures.
+
+Everything inside the package stays SI; this is the one place that turns an SI value into the
+number and unit a reader sees. Two systems:
+
+========================  =============  ==============
+quantity (key)            ``si``         ``field``
+========================  =============  ==============
+``depth`` (MD, TVD, N/E)  m              ft
+``length`` (components)   m              ft
+``diameter``              mm             in
+``displacement``          mm             in
+``force``                 kN             klbf
+``torque``                kN·m           ft·lbf
+``force_per_length``      N/m            lbf/ft
+``density``               kg/m³          ppg
+``dls``                   °/30 m         °/100 ft
+``stress``                MPa            ksi
+``velocity`` (hook)       m/s            ft/min
+``rop``                   m/h            ft/h
+``angle``                 °              °
+``rotary_speed``          rpm            rpm
+``frequency``             Hz             Hz
+``time``                  s              s
+========================  =============  ==============
+
+The factors come from the pint registry of :mod:`drillstring.units` (the same definitions that
+read case files), so ``"10 ppg"`` read in and shown back is 10 ppg.
+
+Use::
+
+    from drillstring.display_units import display_units
+    u = display_units("field")          # or display_units(None, case): the case's default
+    u(traj.md, "depth")                 # array in ft
+    u.label("MD", "depth")              # 'MD (ft)'   — axis labels and table headers
+    u.column("md", "depth")             # 'md_ft'     — CSV column names (name_unit style)
+"""
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import CaseError
+from .units import ureg
+
+__all__ = ["SYSTEMS", "QUANTITIES", "DisplayUnits", "display_units", "resolve_system"]
+
+SYSTEMS = ("si", "field")
+
+# key → (pint unit of the SI value, (si label, pint unit, csv suffix), (field label, pint unit, csv suffix))
+QUANTITIES: dict[str, tuple[str, tuple[str, str, str], tuple[str, str, str]]] = {
+    "depth": ("m", ("m", "m", "m"), ("ft", "ft", "ft")),
+    "length": ("m", ("m", "m", "m"), ("ft", "ft", "ft")),
+    "diameter": ("m", ("mm", "mm", "mm"), ("in", "inch", "in")),
+    "displacement": ("m", ("mm", "mm", "mm"), ("in", "inch", "in")),
+    "force": ("N", ("kN", "kN", "kN"), ("klbf", "kilolbf", "klbf")),
+    "torque": ("N*m", ("kN·m", "kN*m", "kN_m"), ("ft·lbf", "ft*lbf", "ft_lbf")),
+    "force_per_length": ("N/m", ("N/m", "N/m", "N_per_m"), ("lbf/ft", "lbf/ft", "lbf_per_ft")),
+    "density": ("kg/m**3", ("kg/m³", "kg/m**3", "kg_per_m3"), ("ppg", "ppg", "ppg")),
+    "dls": ("rad/m", ("°/30 m", "deg/(30 m)", "deg_per_30m"), ("°/100 ft", "deg/(100 ft)", "deg_per_100ft")),
+    "stress": ("Pa", ("MPa", "MPa", "MPa"), ("ksi", "ksi", "ksi")),
+    "velocity": ("m/s", ("m/s", "m/s", "m_per_s"), ("ft/min", "ft/min", "ft_per_min")),
+    "rop": ("m/s", ("m/h", "m/hour", "m_per_h"), ("ft/h", "ft/hour", "ft_per_h")),
+    "angle": ("rad", ("°", "deg", "deg"), ("°", "deg", "deg")),
+    "rotary_speed": ("rad/s", ("rpm", "rpm", "rpm"), ("rpm", "rpm", "rpm")),
+    "frequency": ("Hz", ("Hz", "Hz", "Hz"), ("Hz", "Hz", "Hz")),
+    "time": ("s", ("s", "s", "s"), ("s", "s", "s")),
+}
+
+
+@functools.lru_cache(maxsize=None)
+def _factor(si_unit: str, unit: str) -> float:
+    """Multiplier from an SI value to ``unit`` (every quantity above is a pure scale)."""
+    # unit may carry a number ("deg/(30 m)"): divide quantities rather than convert units
+    return float((ureg.Quantity(1.0, si_unit) / ureg.Quantity(unit)).to("dimensionless").magnitude)
+
+
+def resolve_system(system: str | None, case=None) -> str:
+    """The display system: ``system`` if given, else the case's ``display_units``, else ``"si"``.
+
+    Raises :class:`CaseError` for anything but ``"si"`` or ``"field"``.
+    """
+    if system is None:
+        system = getattr(case, "display_units", None) or "si"
+    s = str(system).strip().lower()
+    if s not in SYSTEMS:
+        raise CaseError("--units" if case is None or system is not None else "display_units", system,
+                        "'si' or 'field' (ft, in, klbf, ft·lbf, ppg, °/100 ft)")
+    return s
+
+
+@dataclass(frozen=True)
+class DisplayUnits:
+    """Converts SI values for display in ``system`` (``"si"`` or ``"field"``)."""
+
+    system: str = "si"
+
+    def __post_init__(self):
+        if self.system not in SYSTEMS:
+            raise CaseError("--units", self.system, "'si' or 'field'")
+
+    def _entry(self, quantity: str) -> tuple[str, str, str, str]:
+        try:
+            si_unit, si, field = QUANTITIES[quantity]
+        except KeyError:
+            raise KeyError(f"unknown display quantity {quantity!r}; one of {sorted(QUANTITIES)}") from None
+        label, unit, suffix = si if self.system == "si" else field
+        return si_unit, label, unit, suffix
+
+    def factor(self, quantity: str) -> float:
+        """Multiplier from the SI value of ``quantity`` to its display unit."""
+        si_unit, _, unit, _ = self._entry(quantity)
+        return _factor(si_unit, unit)
+
+    def __call__(self, value, quantity: str):
+        """``value`` (SI; number or array) in the display unit of ``quantity``."""
+        f = self.factor(quantity)
+        if np.isscalar(value):
+            return float(value) * f
+        return np.asarray(value, float) * f
+
+    def unit(self, quantity: str) -> str:
+        """The display unit's label, e.g. ``'klbf'`` or ``'°/100 ft'``."""
+        return self._entry(quantity)[1]
+
+    def label(self, name: str, quantity: str) -> str:
+        """An axis label or table header: ``'hook load (klbf)'``."""
+        return f"{name} ({self.unit(quantity)})"
+
+    def column(self, name: str, quantity: str) -> str:
+        """A CSV column name in the ``name_unit`` style: ``'hook_load_klbf'``."""
+        return f"{name}_{self._entry(quantity)[3]}"
+
+    def format(self, value, quantity: str, digits: int = 1) -> str:
+        """``'8.75 in'``: a value with its unit, for messages and summaries."""
+        return f"{self(value, quantity):.{digits}f} {self.unit(quantity)}"
+
+
+def display_units(system: str | None = "si", case=None) -> DisplayUnits:
+    """A :class:`DisplayUnits` for ``system``, or the case's default when ``system`` is None."""
+    return DisplayUnits(resolve_system(system, case))
