@@ -1,4 +1,18 @@
-"""Shared figure helpers (matplotlib, non-interactive backend)."""
+"""Shared figure helpers (matplotlib, non-interactive backend) and the house conventions.
+
+Every figure of the package follows the same rules, written once here:
+
+* depth runs down: anything along the string is drawn with MD (or TVD) on a vertical axis that
+  increases downwards (:func:`depth_axis`), as engineers read logs;
+* geometry (plan view, vertical section, orbits) is drawn at equal scale with a sensible minimum
+  extent, so a straight hole is a straight line on a readable axis, not noise on ±0.04 m
+  (:func:`equal_extent`);
+* tick labels are plain numbers: no offset or multiplier text (``+4.304e2``);
+* legends have one entry per label (:func:`unique_legend`); load-case names are printed as
+  words (:func:`pretty`);
+* engineering units: mm for lateral motion, kN and kN·m for forces and torques, N/m for
+  distributed contact force, rpm for speeds.
+"""
 from __future__ import annotations
 
 from pathlib import Path
@@ -7,14 +21,88 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
 
-__all__ = ["plt", "save"]
+# no offset text ("+4.304e2") and no "1e5" multipliers above the axes: plain numbers
+matplotlib.rcParams["axes.formatter.useoffset"] = False
+matplotlib.rcParams["axes.formatter.limits"] = (-5, 7)
+
+__all__ = ["plt", "save", "depth_axis", "equal_extent", "unique_legend", "pretty", "plain_ticks",
+           "RPM", "no_data"]
+
+RPM = 30.0 / np.pi   # rad/s -> rev/min
+
+_PRETTY = {"pick_up": "pick-up", "slack_off": "slack-off", "rotating_off_bottom": "rotating off bottom",
+           "rotary_drilling": "rotary drilling", "sliding": "sliding", "back_reaming": "back-reaming"}
 
 
-def save(fig, path: Path) -> Path:
-    """Save ``fig`` as PNG at ``path`` (folders created) and close it."""
+def pretty(name: str) -> str:
+    """A load-case (or other snake_case) name as words: ``rotating_off_bottom`` -> ``rotating off bottom``."""
+    return _PRETTY.get(name, str(name).replace("_", " "))
+
+
+def save(fig, path: Path, dpi: int = 130) -> Path:
+    """Save ``fig`` as PNG at ``path`` (folders created) and close it (pyplot figures)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=130, bbox_inches="tight")
+    fig.savefig(path, dpi=dpi, bbox_inches="tight")
     plt.close(fig)
     return path
+
+
+def plain_ticks(ax) -> None:
+    """Plain tick labels on every axis of ``ax`` (no offset, no scientific multiplier)."""
+    for axis in (ax.xaxis, ax.yaxis):
+        fmt = axis.get_major_formatter()
+        if isinstance(fmt, matplotlib.ticker.ScalarFormatter):
+            fmt.set_useOffset(False)
+            fmt.set_scientific(False)
+
+
+def depth_axis(ax, label: str = "MD (m)", lo: float | None = None, hi: float | None = None) -> None:
+    """Make the y axis of ``ax`` a depth axis: increasing downwards, labelled, optionally limited."""
+    if lo is not None and hi is not None:
+        ax.set_ylim(hi, lo)
+    elif not ax.yaxis_inverted():
+        ax.invert_yaxis()
+    ax.set_ylabel(label)
+    plain_ticks(ax)
+
+
+def equal_extent(ax, x, y, min_half: float = 1.0, pad: float = 0.08) -> None:
+    """Equal scale on x and y, limits covering the data with at least ``min_half`` each side.
+
+    The larger of the two data spans sets both extents, so a line along one axis is shown
+    straight in a square window of that size, centred on the data.
+    """
+    x = np.asarray(x, float)[np.isfinite(x)]
+    y = np.asarray(y, float)[np.isfinite(y)]
+    if x.size == 0 or y.size == 0:
+        x = y = np.zeros(1)
+    cx, cy = 0.5 * (x.min() + x.max()), 0.5 * (y.min() + y.max())
+    half = max(0.5 * (x.max() - x.min()), 0.5 * (y.max() - y.min()), min_half) * (1 + pad)
+    ax.set_xlim(cx - half, cx + half)
+    if ax.yaxis_inverted():
+        ax.set_ylim(cy + half, cy - half)
+    else:
+        ax.set_ylim(cy - half, cy + half)
+    ax.set_aspect("equal", adjustable="box")
+    plain_ticks(ax)
+
+
+def unique_legend(ax, **kw):
+    """A legend with one entry per label (the first artist of each), or none if nothing is labelled."""
+    handles, labels = ax.get_legend_handles_labels()
+    seen: dict[str, object] = {}
+    for h, lab in zip(handles, labels):
+        if lab and not lab.startswith("_") and lab not in seen:
+            seen[lab] = h
+    if not seen:
+        return None
+    return ax.legend(list(seen.values()), list(seen.keys()), **kw)
+
+
+def no_data(ax, text: str) -> None:
+    """Say in the panel why it holds no curve (instead of leaving it blank)."""
+    ax.text(0.5, 0.5, text, transform=ax.transAxes, ha="center", va="center", fontsize=9,
+            color="0.3", wrap=True, bbox={"boxstyle": "round", "fc": "0.95", "ec": "0.7"})
