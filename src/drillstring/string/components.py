@@ -16,9 +16,12 @@ Kinds and their own fields:
 ``drill_pipe``     with ``tool_joint_od``, ``tool_joint_id``, ``tool_joint_length``, ``joint_length``
 ``stabilizer``     ``blade_od`` (contact diameter), ``blade_length`` (default: whole length)
 ``mwd``            measurement-while-drilling collar
-``motor``          positive-displacement motor: ``bend_angle``, ``bend_position`` (distance of
-                   the bend above the motor's bottom), ``speed_ratio`` (rotor rev per rev of
-                   the string's rotation rate, for later)
+``motor``          positive-displacement motor: ``bend_angle`` (at most 4°), ``bend_position``
+                   (distance of the bend above the motor's bottom, within the motor; required
+                   with a bend), and its rotor speed relative to the housing, either
+                   ``motor_speed`` (e.g. ``"180 rpm"``) or ``speed_ratio`` (rotor revolutions per
+                   volume of mud, e.g. ``"0.5 rev/L"`` or ``"0.17 rev/gal"``) times the case's
+                   ``operation.flow_rate`` (see :mod:`drillstring.string.motor`)
 ``sub`` / ``pipe`` generic tubular
 =================  ==========================================================================
 
@@ -29,13 +32,47 @@ eccentricity (m) of seed 000 eq. 3.
 from __future__ import annotations
 
 import math
-from typing import Literal, Optional, Union
+import re
+from typing import Annotated, Literal, Optional, Union
 
-from pydantic import model_validator
+from pydantic import BeforeValidator, ValidationInfo, model_validator
 
-from ..quantities import (Angle, Density, FrozenModel, Length, LinearMass, Number, Pressure)
+from ..errors import CaseError, UnitError
+from ..quantities import (Angle, AngularVelocity, Density, FrozenModel, Length, LinearMass, Number, Pressure)
+from ..units import ureg
 
-__all__ = ["ComponentSpec", "COMPONENT_KINDS", "STEEL"]
+__all__ = ["ComponentSpec", "COMPONENT_KINDS", "STEEL", "FlowRate", "SpeedRatio", "MAX_BEND_DEG"]
+
+#: Largest bend of a bent housing accepted (deg): adjustable PDM housings go to about 3–4°.
+MAX_BEND_DEG = 4.0
+
+
+def _pint_quantity(dim: str, description: str) -> BeforeValidator:
+    """A validator for kinds the shared unit table does not list (flow rate, rev per volume)."""
+
+    def _convert(value, info: ValidationInfo):
+        field = info.field_name or "value"
+        if value is None or (isinstance(value, (int, float)) and not isinstance(value, bool)):
+            return value if value is None else float(value)
+        if not isinstance(value, str):
+            raise UnitError(field, value, f"expected {description}")
+        text = re.sub(r"\brev\b", "revolution", value).replace("gpm", "gallon/minute").replace("m3", "m**3")
+        try:
+            q = ureg.Quantity(text)
+        except Exception as exc:   # pint raises several unrelated types for bad text
+            raise UnitError(field, value, f"unknown unit or bad number ({exc}); expected {description}") from None
+        if not hasattr(q, "check") or not q.check(dim):
+            raise UnitError(field, value, f"expected {description}")
+        return float(q.to_base_units().magnitude)
+
+    return BeforeValidator(_convert)
+
+
+#: Volumetric flow rate (m³/s): "30 L/s", "475 gallon/minute", "1.8 m3/min".
+FlowRate = Annotated[float, _pint_quantity("[length] ** 3 / [time]", "a flow rate such as '30 L/s' or '475 gpm'")]
+#: Rotor speed per flow rate (rad/m³): "0.5 rev/L", "0.17 rev/gal".
+SpeedRatio = Annotated[float, _pint_quantity("1 / [length] ** 3",
+                                             "rotor revolutions per volume such as '0.5 rev/L' or '0.17 rev/gal'")]
 
 COMPONENT_KINDS = ("bit", "drill_collar", "nonmag_collar", "heavy_weight", "drill_pipe",
                    "stabilizer", "mwd", "motor", "sub", "pipe")
@@ -71,7 +108,8 @@ class ComponentSpec(FrozenModel):
     # motor
     bend_angle: Angle = 0.0
     bend_position: Optional[Length] = None
-    speed_ratio: Optional[Number] = None
+    motor_speed: Optional[AngularVelocity] = None   # rotor relative to the housing, rad/s
+    speed_ratio: Optional[SpeedRatio] = None        # rotor speed per flow rate, rad/m³
 
     @model_validator(mode="before")
     @classmethod
@@ -105,8 +143,15 @@ class ComponentSpec(FrozenModel):
             raise ValueError(f"eccentricity = {self.eccentricity!r} m: must be ≥ 0")
         if self.bend_angle != 0.0 and k != "motor":
             raise ValueError(f"bend_angle = {math.degrees(self.bend_angle):g}° is only allowed on a motor, not a {k}")
-        if not -math.radians(5.0) <= self.bend_angle <= math.radians(5.0):
-            raise ValueError(f"bend_angle = {math.degrees(self.bend_angle):g}°: must be within 0–5°")
+        if not 0.0 <= self.bend_angle <= math.radians(MAX_BEND_DEG) + 1e-12:
+            raise CaseError("bend_angle", f"{math.degrees(self.bend_angle):g} deg",
+                            f"a bend of 0–{MAX_BEND_DEG:g}° (turn the toolface for another direction)")
+        if k == "motor":
+            self._check_motor()
+        else:
+            for name in ("motor_speed", "speed_ratio"):
+                if getattr(self, name) is not None:
+                    raise CaseError(name, getattr(self, name), f"only on a motor, not a {k}")
         if k == "stabilizer":
             if self.blade_od is None:
                 raise ValueError("a stabilizer needs blade_od")
@@ -124,9 +169,34 @@ class ComponentSpec(FrozenModel):
             nu = self.E / (2 * self.G) - 1
             if abs(nu - self.nu) > 0.02:
                 raise ValueError(f"E, G and nu disagree (E/(2G) − 1 = {nu:.3f}, nu = {self.nu:g}); give two of them")
-        if self.bend_position is not None and self.length != "fill" and not 0 <= self.bend_position <= self.length:
-            raise ValueError(f"bend_position = {self.bend_position:g} m must lie within the motor (0–{self.length:g} m)")
         return self
+
+    def _check_motor(self):
+        L = self.length
+        if self.bend_position is not None:
+            if L == "fill" or not 0 < self.bend_position < L:
+                raise CaseError("bend_position", f"{self.bend_position:g} m",
+                                f"inside the motor, 0–{L if L == 'fill' else f'{L:g}'} m above its bottom "
+                                "(bends at its very ends are kinks of the neighbours)")
+        elif self.bend_angle:
+            raise CaseError("bend_position", None, "the distance of the bend above the motor's bottom "
+                            f"(the motor has a bend of {math.degrees(self.bend_angle):g}°)")
+        if self.motor_speed is not None and self.speed_ratio is not None:
+            raise CaseError("speed_ratio", self.speed_ratio, "either motor_speed or speed_ratio, not both")
+        if self.speed_ratio is not None and not self.speed_ratio > 0:
+            raise CaseError("speed_ratio", f"{self.speed_ratio * 1e-3 / (2 * math.pi):g} rev/L",
+                            "> 0 rotor revolutions per volume of mud")
+        if self.motor_speed is not None and not self.motor_speed > 0:
+            raise CaseError("motor_speed", f"{self.motor_speed * 30 / math.pi:g} rpm", "> 0 rpm")
+
+    def rotor_speed(self, flow_rate: float | None) -> float | None:
+        """Rotor speed relative to the housing (rad/s) of a motor: ``motor_speed``, or
+        ``speed_ratio`` (rad/m³) × ``flow_rate`` (m³/s); None when neither is known."""
+        if self.motor_speed is not None:
+            return float(self.motor_speed)
+        if self.speed_ratio is not None and flow_rate is not None:
+            return float(self.speed_ratio * flow_rate)
+        return None
 
     # --------------------------------------------------------------- derived values (SI)
     @property
