@@ -44,6 +44,13 @@ def _solve_case(model: FEModel, lc: LoadCase, q0, options: StaticOptions) -> Sta
     return solve_static(model, v, q0=q0, options=options)
 
 
+def bit_reaction(model: FEModel, st: StaticState) -> np.ndarray:
+    """Force of the hole and rock on the bit (N), hole frame at the bit [t, h, r]: the support
+    reaction on the bit's DOFs plus the loads applied there (the WOB is the rock's push)."""
+    b = 6 * (model.n_nodes - 1)
+    return st.reactions[b:b + 3] + model.loads_full[b:b + 3]
+
+
 def _profiles(model: FEModel, st: StaticState):
     qn = st.q_full.reshape(-1, 6)
     fc, _, _, Fn = model.contact_force(st.q_full, st.v_kin)
@@ -74,7 +81,7 @@ def static_analysis(case, load_cases=None, options: FEOptions = FEOptions(),
     load_cases = default_load_cases(case) if load_cases is None else tuple(load_cases)
     if model is None:
         model, mesh, _ = fe_model(case, options=options)
-    names, nodes, elems, hooks, torques, its = [], [], [], [], [], []
+    names, nodes, elems, hooks, torques, its, bits = [], [], [], [], [], [], []
     q = None                # each case from the soft-string guess (a neighbouring case's shape is no better start)
     t0 = time.perf_counter()
     for lc in load_cases:
@@ -82,13 +89,15 @@ def static_analysis(case, load_cases=None, options: FEOptions = FEOptions(),
         n, e = _profiles(model, st)
         names.append(lc.name); nodes.append(n); elems.append(e)
         hooks.append(-st.reactions[0]); torques.append(st.reactions[3]); its.append(st.iterations)
+        bits.append(bit_reaction(model, st))
         log.info("static %s: hook %.1f kN, torque %.2f kN·m, %d iterations", lc.name, hooks[-1] / 1e3,
                  torques[-1] / 1e3, st.iterations)
     stack = lambda ds: {k: np.stack([d[k] for d in ds]) for k in ds[0]}
     attrs = {"case": case.name, "nodes": model.n_nodes, "unknowns": model.n,
              "solve_seconds": time.perf_counter() - t0}
     return StaticResult(tuple(names), model.node_md, 0.5 * (model.node_md[:-1] + model.node_md[1:]),
-                        stack(nodes), stack(elems), np.array(hooks), np.array(torques), np.array(its), attrs)
+                        stack(nodes), stack(elems), np.array(hooks), np.array(torques), np.array(its), attrs,
+                        np.array(bits))
 
 
 def modal_analysis(case, n_modes: int = 20, rpm=None, orders=(1.0,), about: str = "static",

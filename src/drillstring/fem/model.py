@@ -411,6 +411,11 @@ class FEModel:
             f[dof] += k * q_full[dof]
         return f, P, self.asm.gather(q_full)
 
+    def set_toolface(self, toolface: float) -> None:
+        """Turn every bent housing to ``toolface`` (rad from the high side towards the right side),
+        e.g. the next toolface of a static sweep over one revolution (the bends are not in f0)."""
+        self.bends = tuple(Bend(b.element, b.angle, float(toolface)) for b in self.bends)
+
     def _add_bend_forces(self, f, q_full, P, scale):
         for b, (fb, _) in zip(self.bends, self._bend_terms(q_full, P, scale)):
             f[6 * b.element:6 * b.element + 12] += fb

@@ -34,7 +34,10 @@ class _SavesAsNetCDF:
 class StaticResult(_SavesAsNetCDF):
     """Static equilibrium of several load cases: per-node (case, node) and per-element (case, element) arrays.
 
-    Scalars per load case: hook_load (N), surface_torque (N·m), iterations.
+    Scalars per load case: hook_load (N), surface_torque (N·m), iterations. ``bit_reaction``
+    (n_cases, 3): the force of the hole and the rock on the bit (N) in the hole frame at the bit,
+    [t (down-hole), h (high side), r (right side)]: t is minus the WOB, (h, r) the lateral
+    reaction that holds the bit on the hole axis (the bit pushes the formation the other way).
     """
 
     load_cases: tuple[str, ...]
@@ -46,6 +49,7 @@ class StaticResult(_SavesAsNetCDF):
     surface_torque: np.ndarray
     iterations: np.ndarray
     attrs: dict = field(default_factory=dict)
+    bit_reaction: np.ndarray | None = None     # (n_cases, 3) N, hole frame [t, h, r]
 
     def case_index(self, name: str) -> int:
         return self.load_cases.index(name)
@@ -60,6 +64,11 @@ class StaticResult(_SavesAsNetCDF):
         ds["hook_load"] = ("load_case", self.hook_load, {"units": "N"})
         ds["surface_torque"] = ("load_case", self.surface_torque, {"units": "N m"})
         ds["iterations"] = ("load_case", self.iterations)
+        if self.bit_reaction is not None:
+            ds = ds.assign_coords(hole_axis=["t", "h", "r"])
+            ds["bit_reaction"] = (("load_case", "hole_axis"), np.asarray(self.bit_reaction, float),
+                                  {"units": "N", "description": "force of the hole and rock on the bit, hole frame "
+                                   "(t down-hole, h high side, r right side)"})
         ds["node_md"].attrs["units"] = "m"
         ds["elem_md"].attrs["units"] = "m"
         ds.attrs.update(_attrs(self.attrs, "static"))
@@ -74,7 +83,8 @@ class StaticResult(_SavesAsNetCDF):
         elem = {k: ds[k].values for k in ds.data_vars if ds[k].dims == ("load_case", "elem_md")}
         return cls(tuple(str(x) for x in ds["load_case"].values), ds["node_md"].values, ds["elem_md"].values,
                    node, elem, ds["hook_load"].values, ds["surface_torque"].values, ds["iterations"].values,
-                   json.loads(ds.attrs.get("info", "{}")))
+                   json.loads(ds.attrs.get("info", "{}")),
+                   ds["bit_reaction"].values if "bit_reaction" in ds else None)
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,71 @@
+"""``drillstring steer CASE``: steering force of a bent-housing motor BHA over one revolution (seed 004).
+
+Solves the static FE with the bend at ``--toolfaces`` toolfaces over one revolution (rotating
+friction at the case's rpm), and writes into ``--out``: ``steering.csv`` (one row per toolface:
+the bit side force on the formation, its build and walk components, eq. 10), ``steering_summary.csv``
+(eqs. 11–14: the resultant steering force and its direction, the mean build-up and drop-off
+forces, the side-force range) and ``steering_polar.png``.
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Optional
+
+import numpy as np
+import typer
+
+from ..case import load_case
+from ..fem.build import FEOptions
+from ..post.steering import static_sweep, summarize
+from ..post.steering_plot import polar_figure
+from ..string.motor import motors_of
+from ._common import console, default_out, print_table, write_csv
+
+
+def steering_rows(forces):
+    """Rows of ``steering.csv`` (SI with the unit in the column name)."""
+    return [{"toolface_deg": math.degrees(t), "side_force_N": float(f), "build_force_N": float(b),
+             "walk_force_N": float(w), "force_direction_deg": math.degrees(d), "axial_force_N": float(a)}
+            for t, f, b, w, d, a in zip(forces.toolface, forces.side_force, forces.build, forces.walk,
+                                        forces.direction, forces.axial)]
+
+
+def summary_row(case, s, n: int) -> dict:
+    """The one row of ``steering_summary.csv``."""
+    traj = case.trajectory()
+    inc = math.degrees(float(traj.at(np.array([case.bit_depth])).inc[0]))
+    m = motors_of(case)
+    return {"resultant_N": s.resultant, "direction_deg": math.degrees(s.direction),
+            "build_mean_N": s.build_mean, "drop_mean_N": s.drop_mean,
+            "build_resultant_N": s.build_resultant, "walk_resultant_N": s.walk_resultant,
+            "side_force_min_N": s.side_min, "side_force_max_N": s.side_max, "side_force_mean_N": s.side_mean,
+            "toolfaces": n, "wob_N": case.operation.wob, "inclination_deg": inc,
+            "bend_angle_deg": math.degrees(m[0].bend_angle) if m else 0.0,
+            "string_rpm": (case.operation.rpm if case.operation.rpm > 0 else 2 * math.pi) * 30 / math.pi,
+            "rotor_rpm": m[0].rotor_speed * 30 / math.pi if m else 0.0, "source": "static FE"}
+
+
+def steer(case_file: Path = typer.Argument(..., help="Case file (TOML) with a bent-housing motor."),
+          toolfaces: int = typer.Option(36, "--toolfaces", "-n", help="Toolfaces over one revolution."),
+          out: Optional[Path] = typer.Option(None, "--out", "-o", help="Folder for the CSVs and the figure."),
+          ) -> None:
+    """Bit side force over one revolution of the bend and the resultant steering force (seed 004 eqs. 10–14)."""
+    case = load_case(case_file)
+    out = default_out(case_file, "steer") if out is None else out
+    forces = static_sweep(case, toolfaces, options=FEOptions())
+    s = summarize(forces)
+    row = summary_row(case, s, toolfaces)
+    print_table(f"{case.name}: bit side force over one revolution (static FE, {toolfaces} toolfaces)",
+                [{"side force kN": f"{s.side_min / 1e3:.2f}–{s.side_max / 1e3:.2f}",
+                  "mean kN": s.side_mean / 1e3, "build-up kN": s.build_mean / 1e3, "drop-off kN": s.drop_mean / 1e3,
+                  "resultant kN": s.resultant / 1e3, "direction deg": row["direction_deg"]}])
+    written = [write_csv(out / "steering.csv", steering_rows(forces)),
+               write_csv(out / "steering_summary.csv", [row]),
+               polar_figure(forces, s, out / "steering_polar.png", title=case.name)]
+    console.print("wrote " + ", ".join(str(p) for p in written))
+
+
+def register(app: typer.Typer) -> None:
+    """Add the ``steer`` command to the CLI."""
+    app.command("steer")(steer)
