@@ -26,9 +26,10 @@ from ._common import console, default_out, print_table, write_csv
 def steering_rows(forces):
     """Rows of ``steering.csv`` (SI with the unit in the column name)."""
     return [{"toolface_deg": math.degrees(t), "side_force_N": float(f), "build_force_N": float(b),
-             "walk_force_N": float(w), "force_direction_deg": math.degrees(d), "axial_force_N": float(a)}
-            for t, f, b, w, d, a in zip(forces.toolface, forces.side_force, forces.build, forces.walk,
-                                        forces.direction, forces.axial)]
+             "walk_force_N": float(w), "force_direction_deg": math.degrees(d), "axial_force_N": float(a),
+             "face_build_force_N": float(fb), "face_walk_force_N": float(fw)}
+            for t, f, b, w, d, a, (fb, fw) in zip(forces.toolface, forces.side_force, forces.build, forces.walk,
+                                                  forces.direction, forces.axial, forces.face)]
 
 
 def summary_row(case, s, n: int) -> dict:

@@ -44,11 +44,20 @@ def _solve_case(model: FEModel, lc: LoadCase, q0, options: StaticOptions) -> Sta
     return solve_static(model, v, q0=q0, options=options)
 
 
-def bit_reaction(model: FEModel, st: StaticState) -> np.ndarray:
+def bit_reaction(model: FEModel, st: StaticState, face_only: bool = False) -> np.ndarray:
     """Force of the hole and rock on the bit (N), hole frame at the bit [t, h, r]: the support
-    reaction on the bit's DOFs plus the loads applied there (the WOB is the rock's push)."""
+    reaction on the face node plus the loads applied there (the WOB is the rock's push), plus
+    the wall contact (normal and friction) on the bit's other nodes (``model.bit_nodes``, e.g.
+    the top of a full-gauge bit body), unless ``face_only``. A bit whose gauge touches above
+    its face is held against tilting by a couple: the face reaction alone is then one half of it.
+    (Node frames differ by less than the hole's turn over the bit's length, ~1e-4 rad: added as is.)"""
     b = 6 * (model.n_nodes - 1)
-    return st.reactions[b:b + 3] + model.loads_full[b:b + 3]
+    f = st.reactions[b:b + 3] + model.loads_full[b:b + 3]
+    others = [n for n in getattr(model, "bit_nodes", ()) if n != model.n_nodes - 1]
+    if others and not face_only and model.contact is not None:
+        fc = model.contact_force(st.q_full, st.v_kin)[0].reshape(-1, 6)
+        f = f + fc[others, :3].sum(axis=0)
+    return f
 
 
 def _profiles(model: FEModel, st: StaticState):

@@ -131,7 +131,19 @@ def fe_model(case, mesh=None, ec: EndConditions | None = None, options: FEOption
                     fluid_density=case.mud.density, drag_coefficient=case.mud.drag_coefficient,
                     lumped=options.lumped, geometric=options.geometric, node_md=mesh.node_md,
                     bends=bends_of(case, mesh, options.toolface))
+    model.bit_nodes = bit_nodes_of(case, mesh)
     return model, mesh, ec
+
+
+def bit_nodes_of(case, mesh) -> np.ndarray:
+    """Nodes on the bit (its face, the last node, first): where the formation and the hole
+    touch the bit, the face held on the hole axis, the gauge through wall contact."""
+    ds = case.drillstring()
+    bit = ds.components[0]
+    if bit.kind != "bit":
+        return np.array([mesh.n_nodes - 1])
+    on = np.nonzero(mesh.node_md >= bit.md_top - 1e-6)[0]
+    return np.concatenate([[mesh.n_nodes - 1], on[on != mesh.n_nodes - 1]])
 
 
 def bit_loads(model: FEModel, wob: float, tob: float) -> dict[int, float]:

@@ -37,7 +37,8 @@ class StaticResult(_SavesAsNetCDF):
     Scalars per load case: hook_load (N), surface_torque (N·m), iterations. ``bit_reaction``
     (n_cases, 3): the force of the hole and the rock on the bit (N) in the hole frame at the bit,
     [t (down-hole), h (high side), r (right side)]: t is minus the WOB, (h, r) the lateral
-    reaction that holds the bit on the hole axis (the bit pushes the formation the other way).
+    reaction that holds the bit's face on the hole axis plus the wall contact on the rest of the
+    bit (its gauge); the bit pushes the formation the other way.
     """
 
     load_cases: tuple[str, ...]

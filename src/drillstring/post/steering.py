@@ -3,7 +3,8 @@
 In fully rotary drilling the housing, and with it the bend, turns with the string, so the
 bit's side force sweeps round the hole once per revolution; what steers the well is its mean.
 Here the side force is the force of the bit *on the formation* in the hole frame at the bit
-(minus the FE reaction that holds the bit on the hole axis): ``build`` along the high side
+(minus the FE reaction that holds the bit's face on the hole axis and minus the wall contact
+on the bit's gauge above its face, :func:`drillstring.fem.analysis.bit_reaction`): ``build`` along the high side
 (+ builds, − drops), ``walk`` along the right side (+ walks right).
 
 Eq. 10 splits the side force |F_i| at angle ω_i (from the high side towards the right side)
@@ -42,13 +43,16 @@ class SideForces:
 
     ``toolface``: the bend's toolface of each sample (from the high side towards the right
     side); ``build``, ``walk``: the force of the bit on the formation along the high side and
-    the right side of the hole at the bit; ``axial``: the rock's axial push on the bit (N, −WOB).
+    the right side of the hole at the bit (face and gauge together); ``axial``: the rock's axial
+    push on the bit (N, −WOB); ``face``: (n, 2) build and walk of the face alone (the FE's
+    support reaction), which differs from the whole when the bit's gauge touches above its face.
     """
 
     toolface: np.ndarray
     build: np.ndarray
     walk: np.ndarray
     axial: np.ndarray | None = None
+    face: np.ndarray | None = None
 
     @property
     def side_force(self) -> np.ndarray:
@@ -138,13 +142,15 @@ def static_sweep(case, n: int | np.ndarray = 36, rpm: float | None = None, wob: 
     # sliding: friction along the hole (a slow slide down-hole, 1 mm/s; only its direction counts)
     v = kinematic_velocity(model, 1e-3, 0.0) if sliding else kinematic_velocity(model, 0.0, spin)
     out = np.zeros((tf.size, 3))
+    face = np.zeros((tf.size, 3))
     q = None
     for i, t in enumerate(tf):
         model.set_toolface(t)
         st = solve_static(model, v, q0=q, options=static_options)
         q = st.q
         out[i] = bit_reaction(model, st)
+        face[i] = bit_reaction(model, st, face_only=True)
     log.info("steering: %d toolfaces, side force %.1f–%.1f kN", tf.size,
              np.hypot(out[:, 1], out[:, 2]).min() / 1e3, np.hypot(out[:, 1], out[:, 2]).max() / 1e3)
     # the bit pushes the formation opposite to the reaction that holds it on the axis
-    return SideForces(tf, -out[:, 1], -out[:, 2], out[:, 0])
+    return SideForces(tf, -out[:, 1], -out[:, 2], out[:, 0], -face[:, 1:3])
