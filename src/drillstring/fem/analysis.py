@@ -20,7 +20,8 @@ from ..errors import CaseError
 from ..tnd.loadcases import LoadCase, standard_load_cases
 from .build import FEOptions, bit_loads, fe_model
 from .buckling import contact_springs
-from .modal import campbell, critical_speeds, dof_labels, solve_modes
+from ..plots.bha import bha_window
+from .modal import campbell, critical_speeds, dof_labels, energy_share, solve_modes
 from .model import FEModel
 from .profiles import section_forces, stresses
 from .results import ModalResult, StaticResult
@@ -103,7 +104,7 @@ def static_analysis(case, load_cases=None, options: FEOptions = FEOptions(),
                  torques[-1] / 1e3, st.iterations)
     stack = lambda ds: {k: np.stack([d[k] for d in ds]) for k in ds[0]}
     attrs = {"case": case.name, "nodes": model.n_nodes, "unknowns": model.n,
-             "solve_seconds": time.perf_counter() - t0}
+             "solve_seconds": time.perf_counter() - t0, "bha_top_md": float(bha_window(case.drillstring())[0])}
     return StaticResult(tuple(names), model.node_md, 0.5 * (model.node_md[:-1] + model.node_md[1:]),
                         stack(nodes), stack(elems), np.array(hooks), np.array(torques), np.array(its), attrs,
                         np.array(bits))
@@ -147,7 +148,7 @@ def modal_analysis(case, n_modes: int = 20, rpm=None, orders=(1.0,), about: str 
         log.warning("modal: %d mode(s) with ω² < 0 — the static state is past buckling; "
                     "the modes about it are not physical", unstable)
     cd = campbell(K, M, G, rpms * RPM, n_modes, dof_kind=kinds, v_idx=vi, w_idx=wi)
-    crit = critical_speeds(cd, orders)
+    crit = critical_speeds(cd, orders) if not unstable else []   # none from a state past buckling
     for c in crit:
         c["rpm"] = c.pop("spin") / RPM
         c["frequency_hz"] = c.pop("omega") / (2 * np.pi)
@@ -156,10 +157,15 @@ def modal_analysis(case, n_modes: int = 20, rpm=None, orders=(1.0,), about: str 
     full[model.free] = m0.shapes
     sh = np.abs(full.reshape(model.n_nodes, 6, -1)[:, [0, 1, 2, 3], :]).transpose(2, 0, 1)
     sh /= np.maximum(sh.reshape(sh.shape[0], -1).max(axis=1), 1e-300)[:, None, None]
+    # share of each mode's kinetic energy in the BHA window (the figures' BHA panel)
+    bha_top, _ = bha_window(case.drillstring())
+    node_of_free = np.nonzero(model.free)[0] // 6
+    bha = energy_share(m0.shapes, M.diagonal(), model.node_md[node_of_free] >= bha_top)
     attrs = {"case": case.name, "about": about, "unknowns": model.n, "modes_seconds": t_modes,
-             "orders": list(map(float, orders)), "unstable_modes": unstable}
+             "orders": list(map(float, orders)), "unstable_modes": unstable, "physical": int(not unstable),
+             "operating_rpm": float(rpm_case), "bha_top_md": float(bha_top)}
     # the Campbell sweep and the first-speed solve may keep different numbers of modes (modes
     # with ω² < 0 are dropped): store the modes both have
     k = min(cd.omega.shape[1], sh.shape[0])
     return ModalResult(rpms, cd.omega[:, :k] / (2 * np.pi), cd.kind[:, :k], cd.whirl[:, :k],
-                       model.node_md, sh[:k], crit, attrs)
+                       model.node_md, sh[:k], crit, attrs, bha_energy=bha[:k], mac=cd.mac[:, :k])

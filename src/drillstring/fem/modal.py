@@ -174,32 +174,84 @@ def _quadratic(K, M, D, k, sigma):
 
 @dataclass(frozen=True)
 class Campbell:
-    """Natural frequencies (rad/s) over spin speeds (rad/s): omega[i_speed, i_mode]."""
+    """Natural frequencies (rad/s) over spin speeds (rad/s): omega[i_speed, i_branch].
+
+    Branches are tracked by mode shape (:func:`track_modes`), not by frequency order: branch
+    ``j`` is the mode that is ``j``-th in frequency at the first speed, followed from speed to
+    speed by its shape. ``mac`` (n_speeds, n_branches) is the modal assurance criterion between
+    the shape at a speed and at the speed before (1 at the first speed).
+    """
 
     spin: np.ndarray
     omega: np.ndarray
     kind: np.ndarray
     whirl: np.ndarray
+    mac: np.ndarray | None = None
+
+
+def mac_matrix(a, b):
+    """Modal assurance criterion |a_jᴴ b_k|² / (|a_j|² |b_k|²) between the columns of a and b."""
+    num = np.abs(np.conj(a).T @ b) ** 2
+    den = np.outer(np.sum(np.abs(a) ** 2, axis=0), np.sum(np.abs(b) ** 2, axis=0))
+    return num / np.maximum(den, 1e-300)
+
+
+def track_modes(omegas, shapes):
+    """Order the modes of each speed so that column j follows one mode by its shape.
+
+    ``omegas[i]`` (k_i,) and ``shapes[i]`` (n, k_i) are the modes at speed i in frequency
+    order. At each speed the modes are matched to those of the speed before by maximizing the
+    summed MAC (Hungarian assignment); a small frequency-distance term breaks ties between the
+    two shapes of a degenerate pair (forward and backward whirl at zero spin span the same
+    plane, so their MAC alone cannot tell them apart). Returns, per speed, the permutation of
+    its modes and the MAC of each match.
+    """
+    from scipy.optimize import linear_sum_assignment
+    k = min(len(o) for o in omegas)
+    perms = [np.arange(k)]
+    macs = [np.ones(k)]
+    prev_phi, prev_om = shapes[0][:, :k], omegas[0][:k]
+    for om, phi in zip(omegas[1:], shapes[1:]):
+        m = mac_matrix(prev_phi, phi)                      # (k, k_i)
+        scale = np.maximum(np.abs(prev_om), 1e-9)[:, None]
+        cost = -m + 0.1 * np.abs(om[None, :] - prev_om[:, None]) / scale
+        rows, cols = linear_sum_assignment(cost)
+        perm = np.empty(k, int)
+        perm[rows] = cols
+        perms.append(perm)
+        macs.append(m[np.arange(k), perm])
+        prev_phi, prev_om = phi[:, perm], om[perm]
+    return perms, macs
 
 
 def campbell(K, M, G, spins, n_modes, C=None, sigma=0.0, dof_kind=None, v_idx=None, w_idx=None,
-             min_omega=0.0):
-    """Campbell diagram: modes at each spin speed (rad/s), sorted by frequency at each speed."""
-    om, kd, wh = [], [], []
+             min_omega=0.0, extra: int = 4):
+    """Campbell diagram: modes at each spin speed (rad/s), branches tracked by shape (MAC).
+
+    ``extra`` more modes than asked are solved at each speed, so that a branch of the first
+    ``n_modes`` whose frequency rises past a neighbour's is still found among them.
+    """
+    om, kd, wh, sh = [], [], [], []
     for s in np.asarray(spins, float):
-        m = solve_modes(K, M, n_modes, G=G, spin=float(s), C=C, sigma=sigma, dof_kind=dof_kind,
+        m = solve_modes(K, M, n_modes + extra, G=G, spin=float(s), C=C, sigma=sigma, dof_kind=dof_kind,
                         v_idx=v_idx, w_idx=w_idx, min_omega=min_omega, quadratic=True)
-        k = min(n_modes, m.omega.size)
-        om.append(m.omega[:k]); kd.append(m.kind[:k]); wh.append(m.whirl[:k])
-    k = min(len(o) for o in om)
-    return Campbell(np.asarray(spins, float), np.array([o[:k] for o in om]),
-                    np.array([x[:k] for x in kd]), np.array([x[:k] for x in wh]))
+        om.append(m.omega); kd.append(m.kind); wh.append(m.whirl); sh.append(m.shapes)
+    perms, macs = track_modes(om, sh)
+    k = min(n_modes, len(perms[0]))
+    pick = lambda xs: np.array([x[p[:k]] for x, p in zip(xs, perms)])
+    return Campbell(np.asarray(spins, float), pick(om), pick(kd), pick(wh), np.array([m[:k] for m in macs]))
+
+
+def energy_share(shapes, mass_diag, mask):
+    """Share of each mode's kinetic energy (diagonal-mass estimate) in the DOFs where ``mask``."""
+    e = np.asarray(mass_diag)[:, None] * np.abs(shapes) ** 2
+    return e[np.asarray(mask)].sum(axis=0) / np.maximum(e.sum(axis=0), 1e-300)
 
 
 def critical_speeds(cd: Campbell, orders=(1.0,)):
     """Spin speeds where an excitation order × spin crosses a natural frequency.
 
-    Each branch (mode index in frequency order) is scanned for sign changes of ω_j(Ω) − kΩ and
+    Each branch (a mode tracked by its shape, :func:`campbell`) is scanned for sign changes of ω_j(Ω) − kΩ and
     the crossing is found by linear interpolation between the sampled speeds. Returns a list of
     dicts with order, mode index, spin (rad/s), frequency (rad/s), kind and whirl.
     """

@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 from matplotlib.patches import Patch, Rectangle
 
+from .bha import bha_length, bha_window
 from .style import depth_axis, equal_extent, no_data, plain_ticks, plt, save, unique_legend
 
 __all__ = ["well_figures", "string_schematic", "bha_length"]
@@ -107,16 +108,6 @@ def well_figures(case, outdir: Path) -> list[Path]:
     return out
 
 
-def bha_length(ds) -> float:
-    """Length of the BHA proper (m): everything below the lowest heavy-weight or drill pipe."""
-    below = 0.0
-    for p in ds.components:
-        if p.kind in ("heavy_weight", "drill_pipe"):
-            break
-        below += p.length
-    return below
-
-
 def string_schematic(case, path: Path) -> Path:
     """Side view of the string in the hole (whole string and the BHA magnified).
 
@@ -127,7 +118,7 @@ def string_schematic(case, path: Path) -> Path:
     ds = case.drillstring()
     hole = case.hole()
     fig, axes = plt.subplots(1, 2, figsize=(9, 7), gridspec_kw={"width_ratios": [1, 2]})
-    bha_top = max(ds.top_md, ds.bit_md - max(30.0, 1.5 * bha_length(ds)))
+    bha_top = bha_window(ds)[0]
     rmax = 0.0
     for ax, (lo, hi), title in ((axes[0], (ds.top_md, ds.bit_md), "whole string"),
                                 (axes[1], (bha_top, ds.bit_md), "bottom-hole assembly")):

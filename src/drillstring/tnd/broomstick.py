@@ -7,7 +7,6 @@ per bit depth and reused for every friction coefficient.
 """
 from __future__ import annotations
 
-import csv
 import logging
 from dataclasses import dataclass
 from pathlib import Path
@@ -42,19 +41,29 @@ class Broomstick:
     surface_torque: np.ndarray
     lockup: np.ndarray
 
+    def to_dataset(self):
+        """The chart as a CF :class:`xarray.Dataset` over (friction, load_case, bit_depth)."""
+        import xarray as xr
+
+        from ..cf import global_attrs, var
+        dims = ("friction", "load_case", "bit_depth")
+        ds = xr.Dataset(
+            {"hook_load": (dims, self.hook_load, var("N", "hook load")),
+             "surface_torque": (dims, self.surface_torque, var("N m", "torque at surface")),
+             "lockup": (dims, self.lockup.astype(np.int8),
+                        var(None, "lock-up: the string cannot be pushed in", flag_values=np.array([0, 1], np.int8),
+                            flag_meanings="free locked_up"))},
+            coords={"friction": ("friction", self.friction, var("1", "wall friction coefficient")),
+                    "load_case": ("load_case", list(self.cases), var(None, "load case")),
+                    "bit_depth": ("bit_depth", self.bit_depth, var("m", "measured depth of the bit"))})
+        ds.attrs.update(global_attrs("broomstick chart: hook load and surface torque vs bit depth", "broomstick"))
+        return ds
+
     def to_csv(self, path: str | Path) -> Path:
-        """Tidy table: one row per friction, load case and bit depth."""
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        with path.open("w", newline="") as fh:
-            w = csv.writer(fh)
-            w.writerow(["friction", "load_case", "bit_depth_m", "hook_load_N", "surface_torque_N_m", "lockup"])
-            for i, mu in enumerate(self.friction):
-                for j, name in enumerate(self.cases):
-                    for k, d in enumerate(self.bit_depth):
-                        w.writerow([f"{mu:.6g}", name, f"{d:.6g}", f"{self.hook_load[i, j, k]:.6g}",
-                                    f"{self.surface_torque[i, j, k]:.6g}", bool(self.lockup[i, j, k])])
-        return path
+        """Tidy table: one row per friction, load case and bit depth (headers ``name [unit]``)."""
+        from ..cf import dataset_csv
+        return dataset_csv(self.to_dataset(), path, ("hook_load", "surface_torque", "lockup"),
+                           ("friction", "load_case", "bit_depth"))
 
 
 def broomstick(stations_at: Callable[[float], StationModel], bit_depths: Sequence[float],

@@ -9,6 +9,9 @@ from pathlib import Path
 
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+
+from ..plots.style import depth_axis, no_data, plain_ticks, pretty, unique_legend
 
 from .broomstick import Broomstick
 from .result import TndResult
@@ -23,73 +26,121 @@ def _colour(name: str, k: int) -> str:
     return _STYLE.get(name, f"C{k % 10}")
 
 
+def _limit_line(limit: np.ndarray, lo: float) -> np.ndarray:
+    """A buckling limit (N, compression) as a compressive force (kN) for plotting.
+
+    Left out (NaN) where it lies beyond the visible compression side ``lo`` (kN) or is not
+    finite, and broken at every jump between sections (a jump of more than 5 % of the visible
+    range): the limit is drawn only where it can be compared with the loads, never as a
+    closed box running off the chart.
+    """
+    y = np.where(np.isfinite(limit), -limit / 1e3, np.nan)
+    y[y < lo] = np.nan
+    jump = np.abs(np.diff(y)) > 0.05 * abs(lo)
+    y = y.copy()
+    y[1:][jump] = np.nan
+    return y
+
+
 def plot_force_torque(res: TndResult, title: str = ""):
-    """Axial force (with the buckling limits as compression) and torque vs MD."""
+    """Axial force (with the buckling limits as compression) and torque vs MD (depth down)."""
     fig = Figure(figsize=(11, 6))
     ax1, ax2 = fig.subplots(1, 2, sharey=True)
-    for k, (name, r) in enumerate(res.cases.items()):
-        ax1.plot(r.force / 1e3, res.md, color=_colour(name, k), label=name)
-        ax2.plot(r.torque / 1e3, res.md, color=_colour(name, k), label=name)
-        hel = r.buckling == 2
-        if np.any(hel):
-            ax1.plot(np.where(hel, r.force, np.nan) / 1e3, res.md, color=_colour(name, k), lw=4, alpha=0.4)
-    finite = np.isfinite(res.sinusoidal_limit)
-    ax1.plot(np.where(finite, -res.sinusoidal_limit, np.nan) / 1e3, res.md, "k--", lw=1,
-             label="sinusoidal buckling limit")
-    ax1.plot(np.where(np.isfinite(res.helical_limit), -res.helical_limit, np.nan) / 1e3, res.md, "k:", lw=1,
-             label=f"helical limit ({res.attrs.get('helical_model', '')})")
-    ax1.axvline(0.0, color="0.6", lw=0.8)
     forces = np.concatenate([r.force[np.isfinite(r.force)] for r in res.cases.values()])
     lo, hi = min(float(forces.min()), 0.0), max(float(forces.max()), 0.0)
     # show the compression side far enough to see the limits near the loads, not to infinity
-    ax1.set_xlim(min(1.3 * lo, -0.4 * hi) / 1e3, 1.05 * hi / 1e3)
+    xlo = min(1.3 * lo, -0.4 * hi) / 1e3
+    rotating = 0
+    for k, (name, r) in enumerate(res.cases.items()):
+        ax1.plot(r.force / 1e3, res.md, color=_colour(name, k), label=pretty(name))
+        if np.any(np.abs(r.torque) > 0):
+            ax2.plot(r.torque / 1e3, res.md, color=_colour(name, k), label=pretty(name))
+            rotating += 1
+        hel = r.buckling == 2
+        if np.any(hel):
+            ax1.plot(np.where(hel, r.force, np.nan) / 1e3, res.md, color=_colour(name, k), lw=4, alpha=0.4,
+                     label="helically buckled (thick)")
+    ax1.plot(_limit_line(res.sinusoidal_limit, xlo), res.md, "k--", lw=1, label="sinusoidal buckling limit")
+    ax1.plot(_limit_line(res.helical_limit, xlo), res.md, "k:", lw=1.2,
+             label=f"helical buckling limit ({res.attrs.get('helical_model', '')})")
+    ax1.axvline(0.0, color="0.6", lw=0.8)
+    ax1.set_xlim(xlo, 1.05 * hi / 1e3)
     ax1.set_xlabel("axial force (kN, tension +)")
     ax2.set_xlabel("torque (kN·m)")
-    ax1.set_ylabel("measured depth (m)")
-    ax1.invert_yaxis()
-    ax1.legend(fontsize=7, loc="upper left")
+    if not rotating:
+        no_data(ax2, "no rotating load case:\nsurface torque is zero")
+    depth_axis(ax1, "measured depth (m)")
+    unique_legend(ax1, fontsize=7, loc="upper left")
+    unique_legend(ax2, fontsize=7, loc="lower right")
     for ax in (ax1, ax2):
         ax.grid(alpha=0.3)
+        plain_ticks(ax)
     fig.suptitle(title or "Soft-string torque and drag")
     fig.tight_layout()
     return fig
 
 
 def plot_side_force(res: TndResult, title: str = ""):
-    """Wall contact force per length vs MD for every load case."""
+    """Wall contact force per length vs MD (depth down) for every load case."""
     fig = Figure(figsize=(6, 6))
     ax = fig.subplots()
+    peak = 0.0
     for k, name in enumerate(res.cases):
-        ax.plot(res.normal_per_length(name) / 1e3, res.md, color=_colour(name, k), label=name)
-    ax.set_xlabel("side force (kN/m)")
-    ax.set_ylabel("measured depth (m)")
-    ax.invert_yaxis()
+        q = res.normal_per_length(name)
+        peak = max(peak, float(np.nanmax(np.abs(q))))
+        ax.plot(q, res.md, color=_colour(name, k), label=pretty(name))
+    ax.set_xlabel("side force (N/m)")
+    depth_axis(ax, "measured depth (m)")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7)
+    plain_ticks(ax)
+    if peak <= 0.0:
+        ax.set_xlim(-1, 10)
+        why = ("straight vertical hole and no buckling: the string hangs free of the wall"
+               if np.degrees(np.max(res.inc)) < 0.1 else "no wall contact in any load case")
+        no_data(ax, f"side force is zero everywhere:\n{why}")
+    else:
+        unique_legend(ax, fontsize=7)
     ax.set_title(title or "Wall contact force per length")
     fig.tight_layout()
     return fig
 
 
 def plot_broomstick(b: Broomstick, title: str = ""):
-    """Hook load and surface torque vs bit depth, one line per load case and friction."""
-    fig = Figure(figsize=(11, 6))
-    ax1, ax2 = fig.subplots(1, 2, sharey=True)
+    """Hook load and surface torque vs bit depth: colour = load case, line style = friction."""
+    rotating = [j for j in range(len(b.cases)) if np.any(np.abs(np.nan_to_num(b.surface_torque[:, j])) > 0)]
+    fig = Figure(figsize=(11 if rotating else 6.5, 6))
+    axes = fig.subplots(1, 2 if rotating else 1, sharey=True, squeeze=False)[0]
+    ax1 = axes[0]
     styles = ["-", "--", "-.", ":"]
     for j, name in enumerate(b.cases):
         for i, mu in enumerate(b.friction):
-            lab = f"{name} μ={mu:g}"
-            ax1.plot(b.hook_load[i, j] / 1e3, b.bit_depth, styles[i % 4], color=_colour(name, j), label=lab)
-            if np.any(np.abs(np.nan_to_num(b.surface_torque[i, j])) > 0):
-                ax2.plot(b.surface_torque[i, j] / 1e3, b.bit_depth, styles[i % 4], color=_colour(name, j), label=lab)
+            ax1.plot(b.hook_load[i, j] / 1e3, b.bit_depth, styles[i % 4], color=_colour(name, j))
+            if j in rotating:
+                axes[1].plot(b.surface_torque[i, j] / 1e3, b.bit_depth, styles[i % 4], color=_colour(name, j))
     ax1.set_xlabel("hook load (kN)")
-    ax2.set_xlabel("surface torque (kN·m)")
-    ax1.set_ylabel("bit depth (m)")
-    ax1.invert_yaxis()
-    for ax in (ax1, ax2):
+    depth_axis(ax1, "bit depth, MD (m)")
+    if rotating:
+        axes[1].set_xlabel("surface torque (kN·m)")
+    # two short legends instead of one entry per (case, friction): colours and line styles
+    cases = [Line2D([], [], color=_colour(n, j), label=pretty(n)) for j, n in enumerate(b.cases)]
+    mus = [Line2D([], [], color="k", ls=styles[i % 4], label=f"μ = {mu:g}") for i, mu in enumerate(b.friction)]
+    leg = ax1.legend(handles=cases, fontsize=7, loc="lower left", title="load case", title_fontsize=7)
+    ax1.add_artist(leg)
+    (axes[1] if rotating else ax1).legend(handles=mus, fontsize=7, loc="lower right", title="friction",
+                                         title_fontsize=7)
+    notes = []
+    spread = np.nanmax(b.hook_load, axis=0) - np.nanmin(b.hook_load, axis=0)
+    if np.all(np.nan_to_num(spread) < 1e-3 * np.nanmax(np.abs(b.hook_load))):
+        notes.append("friction changes nothing: no wall contact (straight vertical hole);\n"
+                     "pick-up, slack-off and rotating coincide")
+    if not rotating:
+        notes.append("surface torque is zero in every load case")
+    if notes:
+        ax1.text(0.98, 0.98, "\n".join(notes), transform=ax1.transAxes, ha="right", va="top", fontsize=8,
+                 color="0.3", bbox={"boxstyle": "round", "fc": "0.95", "ec": "0.7"})
+    for ax in axes:
         ax.grid(alpha=0.3)
-        if ax.get_legend_handles_labels()[0]:
-            ax.legend(fontsize=6)
+        plain_ticks(ax)
     fig.suptitle(title or "Broomstick chart")
     fig.tight_layout()
     return fig

@@ -15,7 +15,6 @@ Definitions used in summaries:
 """
 from __future__ import annotations
 
-import csv
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -24,12 +23,19 @@ import numpy as np
 
 from .loadcases import LoadCase
 
-__all__ = ["LoadCaseResult", "TndResult", "CSV_COLUMNS", "BUCKLING_STATES"]
+__all__ = ["LoadCaseResult", "TndResult", "CSV_COLUMNS", "PROFILE_VARS", "SUMMARY_VARS", "BUCKLING_STATES"]
 
 BUCKLING_STATES = ("none", "sinusoidal", "helical")
 
-CSV_COLUMNS = ("load_case", "md_m", "tvd_m", "inc_deg", "axial_force_N", "torque_N_m",
-               "normal_force_N_per_m", "sinusoidal_limit_N", "helical_limit_N", "buckling")
+#: variables of the tidy table (:meth:`TndResult.to_csv`), over (load_case, md)
+PROFILE_VARS = ("tvd", "inclination", "axial_force", "torque", "normal_force_per_length", "sinusoidal_limit",
+                "helical_limit", "buckling")
+#: variables of the summary table (:meth:`TndResult.summary_csv`), over load_case
+SUMMARY_VARS = ("wob", "tob", "hook_load", "surface_torque", "drag", "sinusoidal_buckled_length",
+                "helical_buckled_length", "lockup")
+#: headers of the tidy table: the Dataset's names with their units (``name [unit]``)
+CSV_COLUMNS = ("load_case", "md [m]", "tvd [m]", "inclination [degree]", "axial_force [N]", "torque [N m]",
+               "normal_force_per_length [N/m]", "sinusoidal_limit [N]", "helical_limit [N]", "buckling")
 
 
 @dataclass(frozen=True)
@@ -128,28 +134,65 @@ class TndResult:
         for name, r in self.cases.items():
             q = self.normal_per_length(name)
             for i in range(self.md.size):
-                yield {
-                    "load_case": name, "md_m": self.md[i], "tvd_m": self.tvd[i], "inc_deg": inc_deg[i],
-                    "axial_force_N": r.force[i], "torque_N_m": r.torque[i], "normal_force_N_per_m": q[i],
-                    "sinusoidal_limit_N": self.sinusoidal_limit[i], "helical_limit_N": self.helical_limit[i],
-                    "buckling": BUCKLING_STATES[int(r.buckling[i])],
-                }
+                yield dict(zip(CSV_COLUMNS, (
+                    name, self.md[i], self.tvd[i], inc_deg[i], r.force[i], r.torque[i], q[i],
+                    self.sinusoidal_limit[i], self.helical_limit[i], BUCKLING_STATES[int(r.buckling[i])])))
+
+    def to_dataset(self):
+        """The result as a CF :class:`xarray.Dataset` over (load_case, md); summaries over load_case."""
+        import xarray as xr
+
+        from ..cf import global_attrs, scalar_attrs, var
+        names = list(self.cases)
+        stack = lambda f: np.stack([f(self.cases[n]) for n in names])
+        summ = {row["load_case"]: row for row in self.summary_rows()}
+        col = lambda key: np.array([summ[n][key] for n in names], float)
+        flags = {"flag_values": np.arange(len(BUCKLING_STATES), dtype=np.int8),
+                 "flag_meanings": " ".join(BUCKLING_STATES)}
+        ds = xr.Dataset(
+            {"tvd": ("md", self.tvd, var("m", "true vertical depth", "depth", positive="down")),
+             "inclination": ("md", np.degrees(self.inc), var("degree", "inclination from vertical")),
+             "axial_force": (("load_case", "md"), stack(lambda r: r.force),
+                             var("N", "axial force in the string, tension positive")),
+             "torque": (("load_case", "md"), stack(lambda r: r.torque), var("N m", "torque in the string")),
+             "normal_force_per_length": (("load_case", "md"), np.stack([self.normal_per_length(n) for n in names]),
+                                         var("N/m", "wall contact (side) force per length of string")),
+             "sinusoidal_limit": ("md", self.sinusoidal_limit,
+                                  var("N", "compressive axial force at the onset of sinusoidal buckling")),
+             "helical_limit": ("md", self.helical_limit,
+                               var("N", "compressive axial force at the onset of helical buckling")),
+             "buckling": (("load_case", "md"), stack(lambda r: r.buckling).astype(np.int8),
+                          var(None, "buckling state of the string", **flags)),
+             "wob": ("load_case", col("wob_N"), var("N", "weight on bit")),
+             "tob": ("load_case", col("tob_N_m"), var("N m", "torque on bit")),
+             "hook_load": ("load_case", col("hook_load_N"), var("N", "hook load (axial force at surface)")),
+             "surface_torque": ("load_case", col("surface_torque_N_m"), var("N m", "torque at surface")),
+             "drag": ("load_case", col("drag_N"), var("N", "drag: axial friction force felt at the hook")),
+             "sinusoidal_buckled_length": ("load_case", col("sinusoidal_buckled_m"),
+                                           var("m", "length of string buckled sinusoidally or worse")),
+             "helical_buckled_length": ("load_case", col("helical_buckled_m"),
+                                        var("m", "length of string buckled helically")),
+             "lockup": ("load_case", np.array([bool(summ[n]["lockup"]) for n in names], np.int8),
+                        var(None, "lock-up: the string cannot be pushed in", flag_values=np.array([0, 1], np.int8),
+                            flag_meanings="free locked_up"))},
+            coords={"load_case": ("load_case", names, var(None, "load case")),
+                    "md": ("md", self.md, var("m", "measured depth of the station"))})
+        ds.attrs.update(global_attrs("soft-string torque and drag", "tnd", str(self.attrs.get("case", ""))))
+        ds.attrs.update(scalar_attrs(self.attrs, "tnd_"))
+        return ds
 
     def to_csv(self, path: str | Path) -> Path:
-        """Write the tidy table (one row per MD per load case; SI units in the column names).
+        """Write the tidy table (one row per MD per load case) from :meth:`to_dataset`.
 
-        The attributes (case, spacing, helical model, ...) go to a JSON file beside it
-        (``path`` with suffix ``.json``).
+        Headers ``name [unit]`` as in the Dataset (:data:`CSV_COLUMNS`), floats to 6
+        significant digits. The attributes (case, spacing, helical model, ...) go to a JSON
+        file beside it (``path`` with suffix ``.json``).
         """
+        from ..cf import dataset_csv
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
         path.with_suffix(".json").write_text(json.dumps(self.attrs, indent=1, default=str))
-        with path.open("w", newline="") as fh:
-            writer = csv.DictWriter(fh, fieldnames=CSV_COLUMNS)
-            writer.writeheader()
-            for row in self.rows():
-                writer.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in row.items()})
-        return path
+        return dataset_csv(self.to_dataset(), path, PROFILE_VARS, ("load_case", "md"))
 
     def summary_rows(self):
         """One row per load case: hook load, surface torque, drag, buckled length, lock-up."""
@@ -164,13 +207,6 @@ class TndResult:
                    "sinusoidal_buckled_m": float(sin), "helical_buckled_m": float(hel), "lockup": r.lockup}
 
     def summary_csv(self, path: str | Path) -> Path:
-        """Write :meth:`summary_rows` as CSV."""
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        rows = list(self.summary_rows())
-        with path.open("w", newline="") as fh:
-            writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
-            writer.writeheader()
-            for row in rows:
-                writer.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in row.items()})
-        return path
+        """Write the per-load-case summary (:data:`SUMMARY_VARS` of :meth:`to_dataset`) as CSV."""
+        from ..cf import dataset_csv
+        return dataset_csv(self.to_dataset(), path, SUMMARY_VARS, ("load_case",))
