@@ -59,12 +59,13 @@ class PlacedComponent:
         return self.spec.label()
 
 
-#: ComponentSpec fields and derived values read through a PlacedComponent (``length`` is the
-#: placed length, E/G/rho/linear_mass are the resolved material values defined on the class).
-DELEGATED = ("kind", "name", "catalogue", "od", "id", "nu", "eccentricity", "tool_joint_od",
-             "tool_joint_id", "tool_joint_length", "joint_length", "blade_od", "blade_length",
-             "bend_angle", "bend_position", "speed_ratio", "material", "contact_od", "area",
-             "inertia", "computed_linear_mass")
+#: What a PlacedComponent reads from its spec: every field and derived property of
+#: ComponentSpec (taken from the class, so a field added there is delegated too), except its own
+#: ``length`` (the placed length) and E/G/rho/linear_mass (resolved material values, above).
+_OWN = ("length", "E", "G", "rho", "linear_mass")
+DELEGATED = tuple(name for name in list(ComponentSpec.model_fields)
+                  + [k for k, v in vars(ComponentSpec).items() if isinstance(v, property)]
+                  if name not in _OWN)
 
 
 def _delegate(name: str) -> property:
