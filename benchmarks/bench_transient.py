@@ -94,6 +94,10 @@ def run_once(args, profile, verbose):
     print(f"cost per step {wall / steps * 1e3:.3f} ms; Newton iterations {nit:.0f} "
           f"({nit / steps:.2f} per step), cost per Newton iteration {wall / max(nit, 1) * 1e3:.3f} ms; "
           f"{summ['factorizations']:.0f} factorizations, {summ['rejected_substeps']:.0f} rejected substeps")
+    obs = summ.get("observer_wall_s")
+    if obs is not None:   # the observers (monitors, snapshots, profiles, ...) inside the stepping loop
+        print(f"observers: {obs / steps * 1e3:.3f} ms per step, "
+              f"{obs / (args.duration / summ['real_time_factor']) * 100:.1f} % of the stepping loop")
     print(f"model residuals: {pb.n_force} calls, {pb.t_force:.2f} s ({pb.t_force / wall * 100:.0f} %); "
           f"tangents: {pb.n_tangent} calls, {pb.t_tangent:.2f} s")
     if rss:

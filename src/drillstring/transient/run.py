@@ -13,9 +13,10 @@
    the rigid-body velocity of that motion, so it starts near its steady state.
 2. :func:`run_transient` integrates with fixed requested steps (the generalized-α solver
    subdivides a step it cannot converge and grows back), hands each accepted step to the
-   stateful terms (the RGD history), accumulates the profiles along MD every step, writes
-   monitor samples, snapshots and checkpoints at their intervals, and reports progress
-   (simulated time, real-time factor, Newton iterations per step) to a callback.
+   stateful terms (the RGD history) and then to the observers (:mod:`.observe`: monitors,
+   snapshots, profiles and any the caller adds), which write their own variables; it writes
+   checkpoints at their interval and reports progress (simulated time, real-time factor,
+   Newton iterations per step) to a callback.
 
 At a checkpoint the factorization cache is dropped (the next step refactorizes), both in a
 run that goes on and in one resumed from it, so a resumed run repeats the uninterrupted one.
@@ -31,7 +32,6 @@ from pathlib import Path
 from typing import Callable
 
 import numpy as np
-from numba import njit
 
 from .. import __version__
 from ..errors import CaseError, ConvergenceError
@@ -42,14 +42,15 @@ from .bitrock import RateIndependentBit, RGDBit, weakening
 from ..fem.build import sections_of, wall_contact_of
 from ..fem.model import FEModel
 from .build import TopBottom, mesh_of, monitor_nodes, point_masses_top, supports_of
-from .output import MONITOR, TIME_VARS, ResultWriter, checkpoint_path, load_checkpoint, save_checkpoint
+from .observe import Observer, Observers, default_observers
+from .observe import _end_forces  # noqa: F401 (tests/fem reach the sampler here)
+from .output import ResultWriter, checkpoint_path, load_checkpoint, save_checkpoint
 from .problem import FEProblem
 from .spec import SimulationSpec, simulation_spec
 from .static import solve_static
 from .topdrive import PITopDrive, ramp_motion
 
 log = logging.getLogger(__name__)
-G_ACC = 9.80665
 
 
 @dataclass
@@ -194,265 +195,6 @@ def prepare(case, spec: SimulationSpec | None = None, duration: float | None = N
     return Prepared(case, spec, mesh, model, st, problem, solver, bit, topdrive, mon, labels, q0, v0, info)
 
 
-# rows of :func:`_monitor_rows`, in order
-MONITOR_ROWS = tuple(MONITOR)
-
-
-@njit(cache=True)
-def _monitor_rows(qf, vf, af, mon, Fn, Ff, Tf, P, T, Mb, A, c, I, J):
-    """The monitor quantities (rows in MONITOR_ROWS order, one column per monitor node) in one pass.
-
-    Whirl from the lateral displacement (v, w); its direction relative to the spin's sense
-    (+1 forward, −1 backward, 0 below 0.1 rad/s); radial and tangential accelerations in the
-    whirl frame; von Mises stress at the outer fibre from tension, bending and torque.
-    """
-    out = np.empty((len(MONITOR_ROWS), mon.size))
-    for i in range(mon.size):
-        n = mon[i]
-        b = 6 * n
-        v, w = qf[b + 1], qf[b + 2]
-        r = np.hypot(v, w)
-        ang = np.arctan2(w, v)
-        wspeed = (v * vf[b + 2] - w * vf[b + 1]) / (r * r + 1e-12)
-        spin = vf[b + 3]
-        wsig = -wspeed if spin < 0.0 else wspeed
-        co, si = np.cos(ang), np.sin(ang)
-        sig = abs(P[i]) / A[i] + Mb[i] * c[i] / I[i]
-        tau = abs(T[i]) * c[i] / J[i]
-        out[0, i] = qf[b]
-        out[1, i] = v
-        out[2, i] = w
-        out[3, i] = r
-        out[4, i] = ang
-        out[5, i] = wspeed
-        out[6, i] = 0.0 if abs(wsig) < 0.1 else np.sign(wsig)
-        out[7, i] = spin
-        out[8, i] = (co * af[b + 1] + si * af[b + 2]) / G_ACC
-        out[9, i] = (-si * af[b + 1] + co * af[b + 2]) / G_ACC
-        out[10, i] = af[b] / G_ACC
-        out[11, i] = Fn[n]
-        out[12, i] = Ff[n]
-        out[13, i] = Tf[n]
-        out[14, i] = P[i]
-        out[15, i] = T[i]
-        out[16, i] = np.sqrt(sig * sig + 3.0 * tau * tau)
-    return out
-
-
-@njit(cache=True)
-def _end_forces(qf, dofs, T, K0, off, feq, P, Tq, Mb):
-    """Tension, torque (+ drive torque carried down-hole) and bending moment of a few elements:
-    rows 6, 9, 10, 11 of K₀ (T q_e + offset) − f_eq (see FEModel.end_force_operator)."""
-    d = np.empty(12)
-    for k in range(dofs.shape[0]):
-        for i in range(12):
-            s = off[k, i]
-            for j in range(12):
-                s += T[k, i, j] * qf[dofs[k, j]]
-            d[i] = s
-        r = np.empty(4)
-        for m, i in enumerate((6, 9, 10, 11)):
-            s = -feq[k, i]
-            for j in range(12):
-                s += K0[k, i, j] * d[j]
-            r[m] = s
-        P[k] = r[0]
-        Tq[k] = -r[1]
-        Mb[k] = np.hypot(r[2], r[3])
-
-
-@njit(cache=True)
-def _fill_row(row, t, qf, vf, af, mon, Fn, Ff, Tf, P, T, Mb, top, sel, A, c, I, J, axial_top, extra):
-    """A sample row in place: time, the series of :data:`~.output.SERIES` (their order), then the
-    monitor block (rows of :func:`_monitor_rows`, flattened row by row)."""
-    nn = qf.shape[0] // 6
-    bitu = 6 * (nn - 1)
-    h = 0.0
-    for j in range(12):
-        h += axial_top[j] * qf[j]
-    row[0] = t
-    row[1] = h                    # hook_load
-    row[2] = T[top]               # surface_torque
-    row[3] = extra[0]             # top_drive_torque
-    row[4] = extra[1]             # wob
-    row[5] = extra[2]             # tob
-    row[6] = vf[bitu + 3]         # bit_spin
-    row[7] = vf[3]                # top_spin
-    row[8] = vf[bitu]             # bit_axial_velocity
-    row[9] = qf[0]                # hook_position
-    row[10] = extra[3]            # newton_iterations
-    row[11] = extra[4]            # substeps
-    m = _monitor_rows(qf, vf, af, mon, Fn, Ff, Tf, P[sel], T[sel], Mb[sel], A, c, I, J)
-    o = 12
-    for i in range(m.shape[0]):
-        for k in range(m.shape[1]):
-            row[o] = m[i, k]
-            o += 1
-
-
-@njit(cache=True)
-def _scatter_contact(fc, fn, idx, has_radius, radius, Fn, Ff, Tf):
-    """F_n, |friction force| (axial and tangential parts) and friction torque at the contact nodes
-    (zero elsewhere)."""
-    Fn[:] = 0.0
-    Ff[:] = 0.0
-    Tf[:] = 0.0
-    for k in range(idx.size):
-        i = idx[k]
-        Fn[i] = fn[k]
-        Ff[i] = np.hypot(fc[k, 0], fc[k, 3] / radius[k] if has_radius[k] else 0.0)
-        Tf[i] = -fc[k, 3]
-
-
-@njit(cache=True)
-def _accumulate(Fn, Ff, Tf, sum_fn, max_fn, sum_ff, max_ff, sum_tf, max_tf, impacts, in_contact):
-    """Add one step to the profiles in place; a contact onset counts as an impact."""
-    for i in range(Fn.size):
-        on = Fn[i] > 0.0
-        if on and in_contact[i] == 0.0:
-            impacts[i] += 1.0
-        in_contact[i] = 1.0 if on else 0.0
-        sum_fn[i] += Fn[i]
-        sum_ff[i] += Ff[i]
-        sum_tf[i] += abs(Tf[i])
-        max_fn[i] = max(max_fn[i], Fn[i])
-        max_ff[i] = max(max_ff[i], Ff[i])
-        max_tf[i] = max(max_tf[i], abs(Tf[i]))
-
-
-@njit(cache=True)
-def _scatter_accumulate(fc, fn, idx, has_radius, radius, Fn, Ff, Tf, sum_fn, max_fn, sum_ff, max_ff, sum_tf, max_tf,
-                        impacts, in_contact):
-    """:func:`_scatter_contact` then :func:`_accumulate`."""
-    _scatter_contact(fc, fn, idx, has_radius, radius, Fn, Ff, Tf)
-    _accumulate(Fn, Ff, Tf, sum_fn, max_fn, sum_ff, max_ff, sum_tf, max_tf, impacts, in_contact)
-
-
-class Observer:
-    """Derived quantities from a full state: monitors, snapshots, profiles (compiled per-node loops).
-
-    Uses the FE model's public API only (``contact_node_forces``, ``element_end_forces``,
-    ``axial_row``, ``contact``) and the mesh's section properties. A sample is taken every step
-    by default, so it evaluates the monitored elements only.
-    """
-
-    def __init__(self, prep: Prepared):
-        m = prep.model
-        self.m = m
-        self.mesh = prep.mesh
-        self.mon = prep.monitors
-        nn = m.n_nodes
-        self.nn = nn
-        self.idx = m.contact_nodes
-        if m.contact is not None:
-            R = (np.asarray(m.contact.radius, float) * np.ones(nn))[self.idx]
-            self.has_radius, self.radius = R > 0, np.where(R > 0, R, 1.0)
-        # element above each node (element 0 for the top node)
-        self.elem_above = np.maximum(np.arange(nn) - 1, 0)
-        e = self.elem_above[self.mon]
-        el = prep.mesh.elem
-        # elements a sample needs: the monitors' and the top one (surface torque), once each
-        self.sample_elems, inv = np.unique(np.concatenate([[0], e]), return_inverse=True)
-        self.sample_top, self.sample_mon = inv[0], inv[1:]
-        # compiled end forces of the sampled elements (None with a bent housing among them)
-        self._ef = m.end_force_operator(self.sample_elems)
-        self._P, self._T, self._M = (np.empty(self.sample_elems.size) for _ in range(3))
-        self._axial_top = np.ascontiguousarray(m.axial_row[0], float)
-        self._row = np.empty(len(TIME_VARS) + len(MONITOR_ROWS) * self.mon.size)
-        self.mon_c = el.od[e] / 2
-        self.mon_A, self.mon_I, self.mon_J = el.area[e], el.inertia[e], el.polar[e]
-        self._contact = (np.zeros(nn), np.zeros(nn), np.zeros(nn))
-        self.prof_start = prep.spec.output.profile_start
-        self.reset_profiles()
-        md = prep.mesh.node_md
-        trib = np.zeros(nn)
-        trib[:-1] += 0.5 * np.diff(md)
-        trib[1:] += 0.5 * np.diff(md)
-        self.ltrib = trib
-
-    def reset_profiles(self):
-        nn = self.nn
-        self.p = {"sum_fn": np.zeros(nn), "max_fn": np.zeros(nn), "sum_ff": np.zeros(nn), "max_ff": np.zeros(nn),
-                  "sum_tf": np.zeros(nn), "max_tf": np.zeros(nn), "impacts": np.zeros(nn),
-                  "in_contact": np.zeros(nn), "n": np.zeros(1)}
-
-    def contact(self, qf, vf):
-        """F_n, |friction force|, resisting friction torque at every node (the observer's
-        buffers: valid until the next call)."""
-        Fn, Ff, Tf = self._contact
-        if self.idx.size == 0:
-            return Fn, Ff, Tf
-        fc, fn = self.m.contact_node_forces(qf, vf, copy=False)
-        _scatter_contact(fc, fn, self.idx, self.has_radius, self.radius, Fn, Ff, Tf)
-        return Fn, Ff, Tf
-
-    def _in_profiles(self, t):
-        return t >= self.prof_start - 1e-12
-
-    def update_profiles(self, t, contact):
-        if not self._in_profiles(t):
-            return
-        p = self.p
-        _accumulate(*contact, p["sum_fn"], p["max_fn"], p["sum_ff"], p["max_ff"], p["sum_tf"], p["max_tf"],
-                    p["impacts"], p["in_contact"])
-        p["n"] += 1
-
-    def observe(self, t, qf, vf):
-        """The contact at an accepted state, added to the profiles: :meth:`contact` then
-        :meth:`update_profiles`, in one compiled call."""
-        if self.idx.size == 0 or not self._in_profiles(t):
-            con = self.contact(qf, vf)
-            self.update_profiles(t, con)
-            return con
-        fc, fn = self.m.contact_node_forces(qf, vf, copy=False)
-        Fn, Ff, Tf = self._contact
-        p = self.p
-        _scatter_accumulate(fc, fn, self.idx, self.has_radius, self.radius, Fn, Ff, Tf, p["sum_fn"], p["max_fn"],
-                            p["sum_ff"], p["max_ff"], p["sum_tf"], p["max_tf"], p["impacts"], p["in_contact"])
-        p["n"] += 1
-        return Fn, Ff, Tf
-
-    def profiles(self):
-        p = self.p
-        n = max(p["n"][0], 1.0)
-        return {"contact_force_mean": p["sum_fn"] / n, "contact_force_max": p["max_fn"],
-                "friction_force_mean": p["sum_ff"] / n, "friction_force_max": p["max_ff"],
-                "friction_torque_mean": p["sum_tf"] / n, "friction_torque_max": p["max_tf"],
-                "impacts": p["impacts"], "impacts_per_m": p["impacts"] / self.ltrib}
-
-    def element_forces(self, qf, elems=None):
-        """Tension, torque and bending moment (N, N·m) of the elements (all by default).
-
-        Torque positive when the upper end leads (the string carries drive torque down-hole):
-        the element's end force at its lower node is −T about the chord axis.
-        """
-        s = self.m.element_end_forces(qf, elements=elems)
-        return s[:, 6], -s[:, 9], np.hypot(s[:, 10], s[:, 11])
-
-    def sample_row(self, t, qf, vf, af, contact, extra):
-        """One row of the results file's time group (layout :data:`~.output.TIME_VARS`, then the
-        monitor quantities in :data:`MONITOR_ROWS` order, one block of monitor nodes each).
-
-        ``extra``: (top-drive torque, WOB, TOB, Newton iterations, substeps) of the step.
-        """
-        Fn, Ff, Tf = contact
-        if self._ef is not None:
-            _end_forces(qf, *self._ef, self._P, self._T, self._M)
-            Pall, Tall, Mall = self._P, self._T, self._M
-        else:
-            Pall, Tall, Mall = self.element_forces(qf, self.sample_elems)
-        row = self._row
-        _fill_row(row, t, qf, vf, af, self.mon, Fn, Ff, Tf, Pall, Tall, Mall, self.sample_top, self.sample_mon,
-                  self.mon_A, self.mon_c, self.mon_I, self.mon_J, self._axial_top, np.asarray(extra, float))
-        return row
-
-    def snapshot(self, t, qf, vf, contact):
-        qn, vn = qf.reshape(-1, 6), vf.reshape(-1, 6)
-        P, T, _ = self.element_forces(qf, self.elem_above)
-        return {"snapshot_time": t, "snap_u": qn[:, 0], "snap_v": qn[:, 1], "snap_w": qn[:, 2],
-                "snap_spin": vn[:, 3], "snap_contact_force": contact[0], "snap_axial_force": P, "snap_torque": T}
-
-
 def _attrs(prep: Prepared) -> dict:
     case = prep.case
     return {"title": f"drillstring transient run: {case.name}",
@@ -466,34 +208,27 @@ def _attrs(prep: Prepared) -> dict:
             "source": case.source}
 
 
-def _intervals(spec: SimulationSpec):
-    dt = spec.dt
-    k_mon = max(1, int(round(spec.output.monitor_interval / dt)))
-    k_snap = max(1, int(round(spec.output.snapshot_interval / dt)))
-    k_ck = max(1, int(round(spec.output.checkpoint_interval / dt)))
-    return k_mon, k_snap, k_ck
-
-
 def run_transient(case, out, *, resume: bool = False, duration: float | None = None,
                   progress: Callable[[dict], None] | None = None, max_steps: int | None = None,
-                  prepared: Prepared | None = None) -> Path:
+                  prepared: Prepared | None = None, observers: list[Observer] | None = None) -> Path:
     """Run the transient simulation of ``case`` into the results file ``out`` (netCDF).
 
     ``resume``: continue from the checkpoint next to ``out``. ``duration`` overrides
     ``simulation.duration``. ``max_steps`` stops after that many steps in this call (the
     file and the checkpoint stay resumable; used by tests to interrupt a run). ``progress`` is
     called about twice a second with a dict: t, t_end, steps, rtf (simulated/wall time),
-    newton_per_step, rejected.
+    newton_per_step, rejected. ``observers``: more observers of the run
+    (:class:`~.observe.Observer`), after the standard ones (:func:`~.observe.default_observers`).
     """
     out = Path(out)
     prep = prepared if prepared is not None else prepare(case, duration=duration)
     spec = prep.spec
     dt = spec.dt
     n_steps = int(round(spec.duration / dt))
-    k_mon, k_snap, k_ck = _intervals(spec)
+    k_ck = max(1, int(round(spec.output.checkpoint_interval / dt)))
     model, solver, problem = prep.model, prep.solver, prep.problem
-    obs = Observer(prep)
-    stats = np.zeros(3)    # newton iterations, rejected substeps, factorizations
+    obs = Observers(prep, default_observers(prep) + list(observers or ()))
+    stats = np.zeros(4)    # newton iterations, rejected substeps, factorizations, observer wall time (s)
     if resume:
         if not checkpoint_path(out).exists() or not out.exists():
             raise CaseError("--resume", str(out), "no checkpoint next to the results file; run without --resume")
@@ -503,30 +238,27 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
         for term, key in ((prep.bit, "bit"), (prep.top_drive, "top_drive")):
             if term is not None and key in ck:
                 term.load_state(ck[key])
-        for k in obs.p:
-            obs.p[k] = np.asarray(ck["profiles"][k], float).reshape(obs.p[k].shape)
-        stats = np.asarray(ck["stats"], float)
-        writer = ResultWriter(out, resume_counts=(ck["n_time"], ck["n_snap"]), flush_every=spec.output.flush_every)
+        obs.load_state(ck.get("observers", {}))
+        stats[:len(ck["stats"])] = np.asarray(ck["stats"], float)
+        writer = ResultWriter(out, **obs.layout(), resume_counts=ck["counts"], flush_every=spec.output.flush_every)
         if isinstance(solver, CentralDifference):
             state = replace(state, h=solver.stable_step(problem, state.t, state.q, state.v))
         log.info("resuming at t = %.4f s (step %d)", state.t, k0)
     else:
         k0 = 0
         state = solver.init(problem, 0.0, prep.q0, prep.v0)
-        writer = ResultWriter(out, attrs=_attrs(prep), node_md=prep.mesh.node_md, monitor_nodes=prep.monitors,
-                              monitor_md=prep.mesh.node_md[prep.monitors], monitor_labels=prep.labels,
-                              flush_every=spec.output.flush_every)
+        layout = obs.layout()
+        layout["attrs"] = {**_attrs(prep), **layout["attrs"]}
+        writer = ResultWriter(out, **layout, flush_every=spec.output.flush_every)
         qf, vf, af = model.expand(state.q, state.t, state.v)
         af[model.free] = state.a
-        con = obs.contact(qf, vf)
-        writer.add_row(obs.sample_row(state.t, qf, vf, af, con, _extra(prep, 0, 1)))
-        writer.add_snapshot(obs.snapshot(state.t, qf, vf, con))
+        obs.start(writer, 0, state.t, qf, vf, af)
 
     def do_checkpoint(k, state):
-        writer.write_profiles(obs.profiles())
+        obs.write(writer)
         writer.flush()
-        data = {"step": k, "state": state.checkpoint(), "profiles": obs.p, "stats": stats,
-                "n_time": writer.n_time, "n_snap": writer.n_snap}
+        data = {"step": k, "state": state.checkpoint(), "observers": obs.state_dict(), "stats": stats,
+                "counts": dict(writer.counts)}
         for term, key in ((prep.bit, "bit"), (prep.top_drive, "top_drive")):
             if term is not None:
                 data[key] = term.state_dict()
@@ -546,16 +278,14 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
                 raise ConvergenceError(f"the state became non-finite at t = {state.t:.6g} s "
                                        f"({spec.integrator}; an explicit run needs a smaller dt)")
             k += 1
-            stats += (status.n_iter, status.n_rejected, status.n_factorizations)
+            stats[:3] += (status.n_iter, status.n_rejected, status.n_factorizations)
             qf, vf, af = problem.full_state(state.t, state.q, state.v, state.a)
             for term in prep.terms:
                 term.force_entries(state.t, qf, vf)   # its ``last`` (W, T; τ) at the accepted state
                 term.commit(state.t, qf, vf)
-            con = obs.observe(state.t, qf, vf)
-            if k % k_mon == 0:
-                writer.add_row(obs.sample_row(state.t, qf, vf, af, con, _extra(prep, status.n_iter, status.n_substeps)))
-            if k % k_snap == 0:
-                writer.add_snapshot(obs.snapshot(state.t, qf, vf, con))
+            t_obs = time.perf_counter()
+            obs.step(writer, k, state.t, qf, vf, af, status.n_iter, status.n_substeps)
+            stats[3] += time.perf_counter() - t_obs
             if k % k_ck == 0 or k == n_steps:
                 do_checkpoint(k, state)
                 state = replace(state, cache=None)
@@ -582,20 +312,15 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
     wall = time.perf_counter() - wall0
     summary = {"wall_time_s": wall, "steps": k, "newton_iterations": float(stats[0]),
                "rejected_substeps": float(stats[1]), "factorizations": float(stats[2]),
-               "real_time_factor": (state.t - t_start) / max(wall, 1e-9)}
-    writer.write_profiles(obs.profiles(), {"run_summary_json": json.dumps(summary)})
+               "real_time_factor": (state.t - t_start) / max(wall, 1e-9),
+               "observer_wall_s": float(stats[3])}
+    obs.write(writer)
+    writer.set_attrs({"run_summary_json": json.dumps(summary)})
     writer.close(complete=complete)
     log.info("run %s: t = %.3f s, %d steps, %.2f Newton/step, %.2fx real time",
              "complete" if complete else "interrupted", state.t, k, stats[0] / max(k, 1),
              summary["real_time_factor"])
     return out
-
-
-def _extra(prep: Prepared, n_iter, n_sub):
-    """(top-drive torque, WOB, TOB, Newton iterations, substeps) of a step, for a sample row."""
-    W, T = prep.bit.last if prep.bit is not None else (0.0, 0.0)
-    tau = prep.top_drive.last if prep.top_drive is not None else 0.0
-    return (tau, W, T, float(n_iter), float(n_sub))
 
 
 __all__ = ["prepare", "run_transient", "Prepared", "Observer"]

@@ -1,0 +1,586 @@
+"""Observers of a transient run: the protocol, the state they see, and the standard monitors.
+
+An observer declares the variables it owns (:class:`~.output.Variable`: name, dimensions,
+units), sees every accepted state, and writes its own output through the results writer;
+the run loop (:func:`~.run.run_transient`) knows none of them. It talks to one
+:class:`Observers` set, which computes the wall contact of the state once and hands every
+observer the same :class:`StepState`::
+
+    class Peak(Observer):
+        name = "peak"
+        def variables(self):
+            return [Variable("peak_contact_force", ("node",), "N", "largest wall contact force")]
+        def __init__(self, prep):
+            self.peak = np.zeros(prep.mesh.n_nodes)
+        def step(self, s, writer):
+            np.maximum(self.peak, s.contact_force, out=self.peak)
+        def write(self, writer):
+            writer.put("peak_contact_force", self.peak)
+        def state_dict(self):
+            return {"peak": self.peak}
+        def load_state(self, d):
+            self.peak[:] = d["peak"]
+
+    run_transient(case, "run.nc", observers=[Peak(prep)], prepared=prep)
+
+The standard set (:func:`default_observers`): :class:`Monitors` (the ``time`` group: the
+scalar series and the monitor-node quantities, one compiled call per sample),
+:class:`Snapshots` (the whole string at ``output.snapshot_interval``) and :class:`Profiles`
+(means, maxima and contact onsets along MD from ``output.profile_start``).
+
+Every observer that runs each step does its work in compiled loops over arrays it holds;
+the per-step Python cost is one method call and a few attribute reads.
+"""
+from __future__ import annotations
+
+import json
+import logging
+
+import numpy as np
+from numba import njit
+
+from .output import Variable
+
+log = logging.getLogger(__name__)
+G_ACC = 9.80665
+
+
+# ---- the state an observer sees --------------------------------------------------------------
+class StepState:
+    """One accepted state of the run (arrays are the run's buffers: read them, copy what you keep).
+
+    k: step number (0: the initial state); t: time (s); qf, vf, af: full displacement,
+    velocity, acceleration vectors (6 per node: u, v, w, θx, θy, θz; m, rad and their rates);
+    C (3, nn): wall normal force (N), friction force magnitude (N) and friction torque
+    resisting the spin (N·m) at every node (0 off the wall), also as ``contact_force``,
+    ``friction_force``, ``friction_torque``; n_iter, n_substeps: Newton iterations and
+    substeps of the step.
+    """
+
+    __slots__ = ("k", "t", "qf", "vf", "af", "C", "n_iter", "n_substeps")
+
+    def __init__(self, k, t, qf, vf, af, C, n_iter=0, n_substeps=1):
+        self.k, self.t, self.qf, self.vf, self.af, self.C = k, t, qf, vf, af, C
+        self.n_iter, self.n_substeps = n_iter, n_substeps
+
+    @property
+    def contact_force(self):
+        return self.C[0]
+
+    @property
+    def friction_force(self):
+        return self.C[1]
+
+    @property
+    def friction_torque(self):
+        return self.C[2]
+
+
+class Observer:
+    """Base class of the observer protocol (every method has a do-nothing default).
+
+    ``name``: the owner of its variables in the file (unique in a run). The writer calls:
+    :meth:`dimensions` and :meth:`variables` (and :meth:`coordinates`, :meth:`attributes`)
+    once, to create the file; :meth:`start` at the initial state of a fresh run; :meth:`step`
+    after every accepted step; :meth:`write` at every checkpoint and at the end (the
+    accumulated outputs, e.g. profiles along MD); :meth:`state_dict` / :meth:`load_state`
+    carry what it accumulated through a checkpoint, so a resumed run repeats the uninterrupted one.
+    """
+
+    name = "observer"
+
+    def dimensions(self) -> dict:
+        """Dimensions it needs: name -> size (None: unlimited, grows with the samples)."""
+        return {}
+
+    def variables(self) -> list[Variable]:
+        return []
+
+    def coordinates(self) -> list[tuple[Variable, np.ndarray]]:
+        """Variables written once when the file is created (e.g. MD of the monitor nodes)."""
+        return []
+
+    def attributes(self) -> dict:
+        return {}
+
+    def start(self, s: StepState, writer) -> None:
+        pass
+
+    def step(self, s: StepState, writer) -> None:
+        pass
+
+    def write(self, writer) -> None:
+        pass
+
+    def state_dict(self) -> dict:
+        return {}
+
+    def load_state(self, d: dict) -> None:
+        pass
+
+
+# ---- compiled helpers --------------------------------------------------------------------------
+@njit(cache=True)
+def _scatter_contact(fc, fn, idx, radius, C):
+    """C (3, nn): F_n, |friction force| (axial and tangential parts) and friction torque at the
+    contact nodes, zero elsewhere. radius (nc,): contact radius, 0 where none."""
+    C[:, :] = 0.0
+    for k in range(idx.size):
+        if fn[k] > 0.0:             # off the wall the kernel's forces are zero
+            i = idx[k]
+            C[0, i] = fn[k]
+            C[1, i] = np.hypot(fc[k, 0], fc[k, 3] / radius[k] if radius[k] > 0.0 else 0.0)
+            C[2, i] = -fc[k, 3]
+
+
+# rows of the profile accumulator (Profiles.acc)
+ACC_ROWS = ("sum_fn", "max_fn", "sum_ff", "max_ff", "sum_tf", "max_tf", "impacts", "in_contact")
+
+
+@njit(cache=True)
+def _accumulate(C, acc):
+    """Add one step of the contact C (3, nn) to the profiles acc (ACC_ROWS, nn) in place; a
+    contact onset counts as an impact."""
+    for i in range(C.shape[1]):
+        fn, ff, tf = C[0, i], C[1, i], abs(C[2, i])
+        on = fn > 0.0
+        if on and acc[7, i] == 0.0:
+            acc[6, i] += 1.0
+        acc[7, i] = 1.0 if on else 0.0
+        acc[0, i] += fn
+        acc[2, i] += ff
+        acc[4, i] += tf
+        acc[1, i] = max(acc[1, i], fn)
+        acc[3, i] = max(acc[3, i], ff)
+        acc[5, i] = max(acc[5, i], tf)
+
+
+@njit(cache=True)
+def _end_forces(qf, dofs, T, K0, off, feq, P, Tq, Mb):
+    """Tension, torque (+ drive torque carried down-hole) and bending moment of a few elements:
+    rows 6, 9, 10, 11 of K₀ (T q_e + offset) − f_eq (see FEModel.end_force_operator)."""
+    d = np.empty(12)
+    for k in range(dofs.shape[0]):
+        for i in range(12):
+            s = off[k, i]
+            for j in range(12):
+                s += T[k, i, j] * qf[dofs[k, j]]
+            d[i] = s
+        r = np.empty(4)
+        for m, i in enumerate((6, 9, 10, 11)):
+            s = -feq[k, i]
+            for j in range(12):
+                s += K0[k, i, j] * d[j]
+            r[m] = s
+        P[k] = r[0]
+        Tq[k] = -r[1]
+        Mb[k] = np.hypot(r[2], r[3])
+
+
+# ---- the monitors: scalar series and monitor-node quantities along ``time`` ---------------------
+# name: (units, long name)
+SERIES = {
+    "hook_load": ("N", "hook load (tension of the first element, seed 000 eq. 9)"),
+    "surface_torque": ("N m", "torque in the first element (+ drive torque carried down-hole)"),
+    "top_drive_torque": ("N m", "motor torque of the PI top drive (0 when the spin is imposed)"),
+    "wob": ("N", "weight on bit (compressive)"),
+    "tob": ("N m", "torque on bit (resisting)"),
+    "bit_spin": ("rad/s", "spin speed of the bit"),
+    "top_spin": ("rad/s", "spin speed of the top"),
+    "bit_axial_velocity": ("m/s", "axial velocity of the bit (+ down-hole)"),
+    "hook_position": ("m", "axial displacement of the top node (+ down-hole)"),
+    "newton_iterations": ("1", "Newton iterations of the step"),
+    "substeps": ("1", "substeps of the step (> 1 after a rejection)"),
+}
+MONITOR = {
+    "u": ("m", "axial displacement (+ down-hole)"),
+    "v": ("m", "lateral displacement towards the high side, relative to the hole axis"),
+    "w": ("m", "lateral displacement towards the right side, relative to the hole axis"),
+    "radial": ("m", "radial displacement from the hole axis"),
+    "whirl_angle": ("rad", "whirl angle, from the high side towards the right side"),
+    "whirl_speed": ("rad/s", "whirl speed (+ in the sense of the spin: forward whirl)"),
+    "whirl_direction": ("1", "+1 forward whirl, -1 backward whirl, 0 none (|whirl speed| < 0.1 rad/s)"),
+    "spin": ("rad/s", "spin speed"),
+    "acc_lateral_g": ("g", "radial (lateral) acceleration"),
+    "acc_tangential_g": ("g", "tangential (circumferential) acceleration"),
+    "acc_axial_g": ("g", "axial acceleration"),
+    "contact_force": ("N", "wall contact (normal) force"),
+    "friction_force": ("N", "wall friction force (magnitude)"),
+    "friction_torque": ("N m", "wall friction torque resisting the spin"),
+    "axial_force": ("N", "axial force of the element above the node (tension +)"),
+    "torque": ("N m", "torque of the element above the node (+ drive torque carried down-hole)"),
+    "stress_eq": ("Pa", "von Mises equivalent stress at the outer fibre of the element above"),
+}
+# a sample row: time, the SERIES scalars, then each MONITOR quantity over the monitor nodes
+TIME_VARS = ("time",) + tuple(SERIES)
+MONITOR_ROWS = tuple(MONITOR)
+
+
+@njit(cache=True)
+def _monitor_rows(qf, vf, af, mon, C, P, T, Mb, A, c, I, J):
+    """The monitor quantities (rows in MONITOR_ROWS order, one column per monitor node) in one pass.
+
+    Whirl from the lateral displacement (v, w); its direction relative to the spin's sense
+    (+1 forward, −1 backward, 0 below 0.1 rad/s); radial and tangential accelerations in the
+    whirl frame; von Mises stress at the outer fibre from tension, bending and torque.
+    """
+    out = np.empty((len(MONITOR_ROWS), mon.size))
+    for i in range(mon.size):
+        n = mon[i]
+        b = 6 * n
+        v, w = qf[b + 1], qf[b + 2]
+        r = np.hypot(v, w)
+        ang = np.arctan2(w, v)
+        wspeed = (v * vf[b + 2] - w * vf[b + 1]) / (r * r + 1e-12)
+        spin = vf[b + 3]
+        wsig = -wspeed if spin < 0.0 else wspeed
+        co, si = np.cos(ang), np.sin(ang)
+        sig = abs(P[i]) / A[i] + Mb[i] * c[i] / I[i]
+        tau = abs(T[i]) * c[i] / J[i]
+        out[0, i] = qf[b]
+        out[1, i] = v
+        out[2, i] = w
+        out[3, i] = r
+        out[4, i] = ang
+        out[5, i] = wspeed
+        out[6, i] = 0.0 if abs(wsig) < 0.1 else np.sign(wsig)
+        out[7, i] = spin
+        out[8, i] = (co * af[b + 1] + si * af[b + 2]) / G_ACC
+        out[9, i] = (-si * af[b + 1] + co * af[b + 2]) / G_ACC
+        out[10, i] = af[b] / G_ACC
+        out[11, i] = C[0, n]
+        out[12, i] = C[1, n]
+        out[13, i] = C[2, n]
+        out[14, i] = P[i]
+        out[15, i] = T[i]
+        out[16, i] = np.sqrt(sig * sig + 3.0 * tau * tau)
+    return out
+
+
+@njit(cache=True)
+def _fill_row(row, qf, vf, af, mon, C, sel, props, axial_top, extra, dofs, TK, OF, PTM):
+    """A sample row in place: time, the series of :data:`SERIES` (their order), then the
+    monitor block (rows of :func:`_monitor_rows`, flattened row by row).
+
+    sel: the sampled elements' rows for the top element, then each monitor's; props (4, nm):
+    area, outer radius, I, J of the monitors' elements; extra: (t, top-drive torque, WOB, TOB,
+    Newton iterations, substeps); dofs, TK = (T, K₀), OF = (offset, f_eq): the sampled
+    elements' end-force operator (:func:`_end_forces`), or no rows when PTM (3, k) already holds
+    their tension, torque and bending moment.
+    """
+    if dofs.shape[0] > 0:
+        _end_forces(qf, dofs, TK[0], TK[1], OF[0], OF[1], PTM[0], PTM[1], PTM[2])
+    nn = qf.shape[0] // 6
+    bitu = 6 * (nn - 1)
+    h = 0.0
+    for j in range(12):
+        h += axial_top[j] * qf[j]
+    row[0] = extra[0]             # time
+    row[1] = h                    # hook_load
+    row[2] = PTM[1, sel[0]]       # surface_torque
+    row[3] = extra[1]             # top_drive_torque
+    row[4] = extra[2]             # wob
+    row[5] = extra[3]             # tob
+    row[6] = vf[bitu + 3]         # bit_spin
+    row[7] = vf[3]                # top_spin
+    row[8] = vf[bitu]             # bit_axial_velocity
+    row[9] = qf[0]                # hook_position
+    row[10] = extra[4]            # newton_iterations
+    row[11] = extra[5]            # substeps
+    ms = sel[1:]
+    m = _monitor_rows(qf, vf, af, mon, C, PTM[0][ms], PTM[1][ms], PTM[2][ms], props[0], props[1], props[2],
+                      props[3])
+    o = 12
+    for i in range(m.shape[0]):
+        for k in range(m.shape[1]):
+            row[o] = m[i, k]
+            o += 1
+
+
+def element_forces(model, qf, elems=None):
+    """Tension, torque and bending moment (N, N·m) of the elements (all by default).
+
+    Torque positive when the upper end leads (the string carries drive torque down-hole):
+    the element's end force at its lower node is −T about the chord axis.
+    """
+    s = model.element_end_forces(qf, elements=elems)
+    return s[:, 6], -s[:, 9], np.hypot(s[:, 10], s[:, 11])
+
+
+class Monitors(Observer):
+    """The ``time`` group: the run's scalar series (:data:`SERIES`) and the monitor-node
+    quantities (:data:`MONITOR`), sampled every ``output.monitor_interval`` (every step by
+    default) by one compiled call on the monitored elements only."""
+
+    name = "monitors"
+
+    def __init__(self, prep):
+        m = self.m = prep.model
+        self.prep = prep
+        self.mon = prep.monitors
+        self.labels = list(prep.labels)
+        self.node_md = prep.mesh.node_md
+        self.every = max(1, int(round(prep.spec.output.monitor_interval / prep.spec.dt)))
+        nn = m.n_nodes
+        # element above each monitor node (element 0 for the top node)
+        e = np.maximum(self.mon - 1, 0)
+        el = prep.mesh.elem
+        # elements a sample needs: the monitors' and the top one (surface torque), once each
+        self.sample_elems, inv = np.unique(np.concatenate([[0], e]), return_inverse=True)
+        self.sample_top, self.sample_mon = int(inv[0]), inv[1:]
+        self.sel = np.ascontiguousarray(np.concatenate([[inv[0]], inv[1:]]), np.int64)
+        # compiled end forces of the sampled elements (None with a bent housing among them)
+        ef = m.end_force_operator(self.sample_elems)
+        if ef is not None:
+            dofs, T, K0, off, feq = ef
+            self._ef = (np.ascontiguousarray(dofs, np.int64), np.ascontiguousarray(np.stack([T, K0])),
+                        np.ascontiguousarray(np.stack([off, feq])))
+        else:
+            self._ef = None
+        self._none = (np.zeros((0, 12), np.int64), np.zeros((2, 0, 12, 12)), np.zeros((2, 0, 12)))
+        self._PTM = np.zeros((3, self.sample_elems.size))
+        self._axial_top = np.ascontiguousarray(m.axial_row[0], float)
+        self._row = np.empty(len(TIME_VARS) + len(MONITOR_ROWS) * self.mon.size)
+        self._extra = np.zeros(6)
+        self.props = np.ascontiguousarray(np.stack([el.area[e], el.od[e] / 2, el.inertia[e], el.polar[e]]), float)
+        self.nn = nn
+
+    def dimensions(self):
+        return {"time": None, "monitor": int(self.mon.size), "node": int(self.nn)}
+
+    def variables(self):
+        out = [Variable("time", ("time",), "s", "simulated time")]
+        out += [Variable(k, ("time",), u, ln) for k, (u, ln) in SERIES.items()]
+        out += [Variable(k, ("time", "monitor"), u, ln) for k, (u, ln) in MONITOR.items()]
+        return out
+
+    def coordinates(self):
+        return [(Variable("node_md", ("node",), "m", "measured depth of the node"), self.node_md),
+                (Variable("monitor_node", ("monitor",), "", "node number (0 = top)"), self.mon.astype(np.int64)),
+                (Variable("monitor_md", ("monitor",), "m", "measured depth of the monitor node"),
+                 self.node_md[self.mon])]
+
+    def attributes(self):
+        return {"monitor_labels": json.dumps(self.labels)}
+
+    def row(self, s: StepState) -> np.ndarray:
+        """One row of the ``time`` group (:data:`TIME_VARS`, then the :data:`MONITOR` blocks)."""
+        prep, x = self.prep, self._extra
+        x[0] = s.t
+        x[1] = prep.top_drive.last if prep.top_drive is not None else 0.0
+        x[2], x[3] = prep.bit.last if prep.bit is not None else (0.0, 0.0)
+        x[4], x[5] = s.n_iter, s.n_substeps
+        ef = self._ef
+        if ef is None:      # a bent housing among the sampled elements: the general path
+            self._PTM[:] = element_forces(self.m, s.qf, self.sample_elems)
+            ef = self._none
+        _fill_row(self._row, s.qf, s.vf, s.af, self.mon, s.C, self.sel, self.props, self._axial_top, x, *ef,
+                  self._PTM)
+        return self._row
+
+    def start(self, s, writer):
+        writer.append(self.name, "time", self.row(s))
+
+    def step(self, s, writer):
+        if s.k % self.every == 0:
+            writer.append(self.name, "time", self.row(s))
+
+
+SNAPSHOT = {
+    "snap_u": ("m", "axial displacement"),
+    "snap_v": ("m", "lateral displacement, high side"),
+    "snap_w": ("m", "lateral displacement, right side"),
+    "snap_spin": ("rad/s", "spin speed"),
+    "snap_contact_force": ("N", "wall contact force"),
+    "snap_axial_force": ("N", "axial force (element above, tension +)"),
+    "snap_torque": ("N m", "torque (element above)"),
+}
+
+
+class Snapshots(Observer):
+    """The whole string every ``output.snapshot_interval`` (``snapshot`` group)."""
+
+    name = "snapshots"
+
+    def __init__(self, prep):
+        self.m = prep.model
+        self.nn = prep.model.n_nodes
+        self.every = max(1, int(round(prep.spec.output.snapshot_interval / prep.spec.dt)))
+        self.elem_above = np.maximum(np.arange(self.nn) - 1, 0)
+
+    def dimensions(self):
+        return {"snapshot": None, "node": int(self.nn)}
+
+    def variables(self):
+        return [Variable("snapshot_time", ("snapshot",), "s", "time of the whole-string snapshot")] + [
+            Variable(k, ("snapshot", "node"), u, ln) for k, (u, ln) in SNAPSHOT.items()]
+
+    def sample(self, s: StepState) -> dict:
+        qn, vn = s.qf.reshape(-1, 6), s.vf.reshape(-1, 6)
+        P, T, _ = element_forces(self.m, s.qf, self.elem_above)
+        return {"snapshot_time": s.t, "snap_u": qn[:, 0], "snap_v": qn[:, 1], "snap_w": qn[:, 2],
+                "snap_spin": vn[:, 3], "snap_contact_force": s.contact_force, "snap_axial_force": P, "snap_torque": T}
+
+    def start(self, s, writer):
+        writer.append(self.name, "snapshot", self.sample(s))
+
+    def step(self, s, writer):
+        if s.k % self.every == 0:
+            writer.append(self.name, "snapshot", self.sample(s))
+
+
+PROFILE = {
+    "contact_force_mean": ("N", "mean wall contact force"),
+    "contact_force_max": ("N", "maximum wall contact force"),
+    "friction_force_mean": ("N", "mean wall friction force"),
+    "friction_force_max": ("N", "maximum wall friction force"),
+    "friction_torque_mean": ("N m", "mean wall friction torque"),
+    "friction_torque_max": ("N m", "maximum wall friction torque"),
+    "impacts": ("1", "number of contact onsets"),
+    "impacts_per_m": ("1/m", "contact onsets per metre of string"),
+}
+
+
+def tributary_length(node_md: np.ndarray) -> np.ndarray:
+    """Length of string each node stands for (m): half of each adjacent element."""
+    md = np.asarray(node_md, float)
+    trib = np.zeros(md.size)
+    trib[:-1] += 0.5 * np.diff(md)
+    trib[1:] += 0.5 * np.diff(md)
+    return trib
+
+
+class Profiles(Observer):
+    """Means, maxima and contact onsets of the wall forces along MD, accumulated every step from
+    ``output.profile_start`` on (one compiled pass over the nodes)."""
+
+    name = "profiles"
+
+    def __init__(self, prep):
+        self.nn = prep.model.n_nodes
+        self.start_time = prep.spec.output.profile_start
+        self.ltrib = tributary_length(prep.mesh.node_md)
+        self.reset()
+
+    def reset(self):
+        self.acc = np.zeros((len(ACC_ROWS), self.nn))
+        self.n = 0
+
+    def dimensions(self):
+        return {"node": int(self.nn)}
+
+    def variables(self):
+        return [Variable(k, ("node",), u, ln) for k, (u, ln) in PROFILE.items()]
+
+    def step(self, s, writer):
+        if s.t < self.start_time - 1e-12:
+            return
+        _accumulate(s.C, self.acc)
+        self.n += 1
+
+    def profiles(self) -> dict:
+        a = dict(zip(ACC_ROWS, self.acc))
+        n = max(self.n, 1)
+        return {"contact_force_mean": a["sum_fn"] / n, "contact_force_max": a["max_fn"].copy(),
+                "friction_force_mean": a["sum_ff"] / n, "friction_force_max": a["max_ff"].copy(),
+                "friction_torque_mean": a["sum_tf"] / n, "friction_torque_max": a["max_tf"].copy(),
+                "impacts": a["impacts"].copy(), "impacts_per_m": a["impacts"] / self.ltrib}
+
+    def write(self, writer):
+        for k, v in self.profiles().items():
+            writer.put(k, v)
+
+    def state_dict(self):
+        return {"acc": self.acc, "n": self.n}
+
+    def load_state(self, d):
+        self.acc[...] = np.asarray(d["acc"], float).reshape(self.acc.shape)
+        self.n = int(d["n"])
+
+
+def default_observers(prep) -> list[Observer]:
+    """The observers of every run: monitors, snapshots, profiles."""
+    return [Monitors(prep), Snapshots(prep), Profiles(prep)]
+
+
+# ---- the set the run loop talks to ----------------------------------------------------------------
+class Observers:
+    """The observers of one run: the writer's layout from their declarations, the contact of each
+    state computed once, every observer called in turn.
+
+    The contact forces come from the FE model's public API (``contact_node_forces``: at an
+    accepted step, the very forces its last residual computed).
+    """
+
+    def __init__(self, prep, observers):
+        self.list = list(observers)
+        names = [o.name for o in self.list]
+        if len(set(names)) != len(names):
+            raise ValueError(f"observer names must be unique: {names}")
+        m = self.m = prep.model
+        nn = m.n_nodes
+        self.idx = np.ascontiguousarray(m.contact_nodes, np.int64)
+        self.radius = np.zeros(self.idx.size)
+        if m.contact is not None:
+            self.radius = np.ascontiguousarray((np.asarray(m.contact.radius, float) * np.ones(nn))[self.idx])
+        self.C = np.zeros((3, nn))
+        self._s = StepState(0, 0.0, None, None, None, self.C)
+
+    # what the writer needs to create the file
+    def layout(self) -> dict:
+        """dims, variables ((owner, Variable) pairs), constants and attrs for :class:`~.output.ResultWriter`."""
+        dims, variables, constants, attrs, seen = {}, [], [], {}, {}
+        for o in self.list:
+            for d, n in o.dimensions().items():
+                if d in dims and dims[d] != n:
+                    raise ValueError(f"observer {o.name!r}: dimension {d!r} = {n}, another said {dims[d]}")
+                dims[d] = n
+            for v in o.variables():
+                if v.name in seen:
+                    raise ValueError(f"variable {v.name!r} declared by {seen[v.name]!r} and {o.name!r}")
+                seen[v.name] = o.name
+                variables.append((o.name, v))
+            constants += o.coordinates()
+            attrs.update(o.attributes())
+        return {"dims": dims, "variables": variables, "constants": constants, "attrs": attrs}
+
+    def state(self, k, t, qf, vf, af, n_iter=0, n_substeps=1) -> StepState:
+        if self.idx.size:
+            fc, fn = self.m.contact_node_forces(qf, vf, copy=False)
+            _scatter_contact(fc, fn, self.idx, self.radius, self.C)
+        s = self._s     # one state object for the run, refilled (observers must not keep it)
+        s.k, s.t, s.qf, s.vf, s.af, s.n_iter, s.n_substeps = k, t, qf, vf, af, n_iter, n_substeps
+        return s
+
+    def start(self, writer, k, t, qf, vf, af):
+        s = self.state(k, t, qf, vf, af)
+        for o in self.list:
+            o.start(s, writer)
+
+    def step(self, writer, k, t, qf, vf, af, n_iter, n_substeps):
+        s = self.state(k, t, qf, vf, af, n_iter, n_substeps)
+        for o in self.list:
+            o.step(s, writer)
+
+    def write(self, writer):
+        for o in self.list:
+            o.write(writer)
+
+    def state_dict(self) -> dict:
+        return {o.name: o.state_dict() for o in self.list}
+
+    def load_state(self, d: dict):
+        for o in self.list:
+            if o.name in d:
+                o.load_state(d[o.name])
+
+    def __getitem__(self, name):
+        for o in self.list:
+            if o.name == name:
+                return o
+        raise KeyError(name)
+
+
+__all__ = ["Observer", "Observers", "StepState", "Monitors", "Snapshots", "Profiles", "default_observers",
+           "Variable", "SERIES", "MONITOR", "SNAPSHOT", "PROFILE", "TIME_VARS", "tributary_length",
+           "element_forces"]
