@@ -5,6 +5,28 @@ the value found and what is allowed, so the CLI can print one clear line and exi
 """
 from __future__ import annotations
 
+#: Longest rendering of a user's value in a message (a 50 MB description or a 400-digit number
+#: is shown by its start and its length, not echoed whole).
+MAX_VALUE_CHARS = 80
+
+
+class _Missing:
+    """The value of a required field that is not there (the message names only the field)."""
+
+    def __repr__(self) -> str:
+        return "(missing)"
+
+
+MISSING = _Missing()
+
+
+def show_value(value: object) -> str:
+    """``repr(value)``, shortened to :data:`MAX_VALUE_CHARS` with the full length said."""
+    text = repr(value)
+    if len(text) > MAX_VALUE_CHARS:
+        text = f"{text[:MAX_VALUE_CHARS - 20]}… ({len(text)} characters)"
+    return text
+
 
 class DrillstringError(Exception):
     """Base class of every error this package raises on purpose."""
@@ -34,11 +56,13 @@ class CaseError(DrillstringError, ValueError):
 
     def _message(self) -> str:
         where = f"{self.file}: " if self.file else ""
-        return f"{where}{self.field} = {self.value!r}: {self.allowed}"
+        if self.value is MISSING:
+            return f"{where}{self.field}: {self.allowed}"
+        return f"{where}{self.field} = {show_value(self.value)}: {self.allowed}"
 
     def with_file(self, file: str) -> "CaseError":
         """Return a copy that names the file the case was read from."""
-        return CaseError(self.field, self.value, self.allowed, file=file)
+        return type(self)(self.field, self.value, self.allowed, file=file)
 
 
 class UnitError(CaseError):

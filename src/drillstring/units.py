@@ -76,6 +76,78 @@ def _preprocess(text: str) -> str:
     return text
 
 
+#: Longest quantity string accepted (characters). A case-file quantity is a number and a short
+#: unit ("3.9668344 deg/30 m" is 18); the bound keeps pint's parser (recursive, and a Python
+#: evaluator underneath) away from megabyte expressions and thousands of nested parentheses.
+MAX_TEXT = 120
+#: Deepest parenthesis nesting accepted in a unit expression ("kg/(m*s)" is 1).
+MAX_DEPTH = 3
+#: Largest exponent magnitude in a unit expression (m**3, 1/s**2; nothing physical needs more).
+MAX_EXPONENT = 6
+#: Most digits in one number ("1" * 400 would be an exact 400-digit integer to pint).
+MAX_DIGITS = 25
+
+_TOKEN = re.compile(r"\s*(?:(?P<num>(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)|(?P<name>[A-Za-z_µμ][A-Za-z_0-9µμ]*)"
+                    r"|(?P<op>\*\*|[-+*/()]))")
+
+
+def _guard(text: str, original: str, field: str, description: str) -> None:
+    """Refuse what pint must not see: long or odd text, deep nesting, big exponents or numbers.
+
+    ``text`` is the preprocessed expression, ``original`` what the user wrote (for the message).
+    """
+    def bad(why: str):
+        raise UnitError(field, original, f"{why}; expected {description}")
+
+    if len(original) > MAX_TEXT or len(text) > 2 * MAX_TEXT:
+        bad(f"a quantity is at most {MAX_TEXT} characters")
+    if re.match(r"\s*[-+]?\s*(nan|inf)", text, re.IGNORECASE):
+        bad("the number must be finite")
+    if not re.match(r"\s*[-+]?\(*\s*(\d|\.\d)", text):
+        bad("a quantity starts with a number")
+    pos, depth, prev_op = 0, 0, None
+    while pos < len(text):
+        if text[pos:].strip() == "":
+            break
+        m = _TOKEN.match(text, pos)
+        if m is None or m.end() == pos:
+            ch = text[pos:].lstrip()[:1]
+            bad(f"unexpected character {ch!r} (code {ord(ch)})" if ch else "unexpected end")
+        pos = m.end()
+        num, name, op = m.group("num"), m.group("name"), m.group("op")
+        if num is not None:
+            mantissa = re.split(r"[eE]", num)[0]
+            if sum(c.isdigit() for c in mantissa) > MAX_DIGITS:
+                bad(f"a number has more than {MAX_DIGITS} digits")
+            if not math.isfinite(float(num)):
+                bad("the number is out of range (not finite)")
+            if prev_op == "**" and abs(float(num)) > MAX_EXPONENT:
+                bad(f"exponents are limited to ±{MAX_EXPONENT}")
+        elif name is not None and name.lower() in ("nan", "inf", "infinity"):
+            bad("the number must be finite")
+        elif op == "(":
+            depth += 1
+            if depth > MAX_DEPTH:
+                bad(f"at most {MAX_DEPTH} nested parentheses")
+        elif op == ")":
+            depth -= 1
+        elif op == "**":
+            if prev_op == "**exp":
+                bad("chained exponents (a**b**c) are not allowed")
+        if prev_op == "**" and num is None and op not in ("-", "+"):
+            bad("an exponent must be a plain number")
+        if op == "**":
+            prev_op = "**"
+        elif prev_op == "**" and op in ("-", "+"):
+            prev_op = "**"      # a signed exponent: the number follows
+        elif prev_op == "**" and num is not None:
+            prev_op = "**exp"
+        elif prev_op == "**exp" and op != "**":
+            prev_op = op
+        else:
+            prev_op = op
+
+
 def parse_quantity(value: object, kind: str, field: str = "value") -> float:
     """Convert ``value`` to an SI float of the given physical ``kind``.
 
@@ -96,7 +168,9 @@ def parse_quantity(value: object, kind: str, field: str = "value") -> float:
     Raises
     ------
     UnitError
-        If the unit is unknown or has the wrong dimension.
+        If the unit is unknown or has the wrong dimension, the value is not finite (``"nan m"``,
+        ``"1e999 mm"``, ``"1/0 mm"``), or the text is too long, too deeply nested or carries
+        exponents or numbers beyond the bounds above (checked before pint parses it).
     """
     if kind not in DIMENSIONS:
         raise KeyError(f"unknown quantity kind {kind!r}")
@@ -109,12 +183,16 @@ def parse_quantity(value: object, kind: str, field: str = "value") -> float:
         return float(value)
     if not isinstance(value, str):
         raise UnitError(field, value, f"expected {description}")
+    text = _preprocess(value)
+    _guard(text, value, field, description)
     try:
-        q = ureg.Quantity(_preprocess(value))
-    except (pint.errors.UndefinedUnitError, pint.errors.DefinitionSyntaxError, AttributeError,
-            TypeError, ValueError, SyntaxError, AssertionError) as exc:
-        raise UnitError(field, value, f"unknown unit or bad number ({exc}); expected {description}") from None
+        q = ureg.Quantity(text)
+    except Exception as exc:   # user text: pint raises many kinds (undefined unit, syntax, zero division …)
+        why = str(exc).splitlines()[0][:120] if str(exc) else type(exc).__name__
+        raise UnitError(field, value, f"unknown unit or bad number ({why}); expected {description}") from None
     if not isinstance(q, pint.Quantity):  # a plain number in a string
+        if not math.isfinite(float(q)):
+            raise UnitError(field, value, f"expected a finite number ({description})")
         return float(q)
     expected = ureg.Quantity(1, "radian").dimensionality if kind == "angle" else None
     if kind in ("angle", "dimensionless"):
@@ -123,10 +201,13 @@ def parse_quantity(value: object, kind: str, field: str = "value") -> float:
         ok = q.check(dim)
     if not ok:
         raise UnitError(field, value, f"unit has dimension {q.dimensionality}, expected {description}")
-    si = q.to_base_units()
-    if kind == "angle":
-        return float(q.to("radian").magnitude)
-    return float(si.magnitude)
+    try:
+        si = float(q.to("radian").magnitude) if kind == "angle" else float(q.to_base_units().magnitude)
+    except (OverflowError, ZeroDivisionError, TypeError, ValueError) as exc:
+        raise UnitError(field, value, f"cannot be converted ({exc}); expected {description}") from None
+    if not math.isfinite(si):
+        raise UnitError(field, value, f"expected a finite value ({description})")
+    return si
 
 
 def to_si(value: object, kind: str, field: str = "value") -> float:

@@ -6,10 +6,14 @@ from pathlib import Path
 from pydantic import ValidationError
 
 from ..errors import CaseError
+from ..files import read_regular_file
 from .pydantic_errors import from_validation_error as _from_validation_error
 from .schema import Case
 
 __all__ = ["load_case", "case_from_dict"]
+
+#: Largest case file read (bytes): a case is a few kB; a long survey belongs in a survey file.
+MAX_CASE_BYTES = 64 * 2 ** 20
 
 
 def case_from_dict(data: dict, base_dir: str | Path = ".", file: str | None = None) -> Case:
@@ -30,12 +34,11 @@ def load_case(path: str | Path) -> Case:
     Raises :class:`CaseError` naming the file, the field, the value and what is allowed.
     """
     path = Path(path)
-    try:
-        raw = path.read_bytes()
-    except OSError as exc:
-        raise CaseError("case file", str(path), f"cannot be read ({exc.strerror})") from None
+    raw = read_regular_file(path, "case file", MAX_CASE_BYTES)
     try:
         data = tomllib.loads(raw.decode("utf-8"))
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise CaseError("toml", str(path), f"is not valid TOML ({exc})", file=str(path)) from None
+        raise CaseError("toml", str(path), f"is not valid TOML ({str(exc)[:200]})", file=str(path)) from None
+    except RecursionError:
+        raise CaseError("toml", str(path), "is nested too deeply to be a case file", file=str(path)) from None
     return case_from_dict(data, base_dir=path.parent, file=str(path))

@@ -4,11 +4,13 @@ Shared by :func:`drillstring.case.load_case` and :meth:`drillstring.case.Case.re
 """
 from __future__ import annotations
 
+import re
 from typing import Any
 
 from pydantic import ValidationError
 
-from ..errors import CaseError
+from ..errors import MISSING, CaseError
+from .limits import in_user_units
 
 __all__ = ["from_validation_error"]
 
@@ -32,6 +34,15 @@ def _lookup(data: Any, loc: tuple) -> Any:
     return data
 
 
+def _parse_loc(field: str) -> tuple:
+    """``"hole[0].diameter"`` → ``("hole", 0, "diameter")`` (the TOML keys)."""
+    out: list = []
+    for part in field.split("."):
+        for m in re.finditer(r"([^\[\]]+)|\[(\d+)\]", part):
+            out.append(m.group(1) if m.group(1) is not None else int(m.group(2)))
+    return tuple(out)
+
+
 def from_validation_error(exc: ValidationError, data: dict, file: str | None) -> CaseError:
     err = exc.errors(include_url=False)[0]
     ctx_err = (err.get("ctx") or {}).get("error")
@@ -44,7 +55,9 @@ def from_validation_error(exc: ValidationError, data: dict, file: str | None) ->
         # raised inside a validator: a field's unit error carries the bare field name (the
         # location gives the full path); a whole-case check carries its own full path
         if not loc:
-            field = ctx_err.field
+            # a whole-case check; a limit (case.limits) is restated with the value as written
+            return in_user_units(ctx_err.with_file(file) if file else ctx_err,
+                                 _lookup(data, _parse_loc(ctx_err.field)))
         elif str(loc[-1]) != ctx_err.field:
             field = f"{field}.{ctx_err.field}"
         return CaseError(field, ctx_err.value, ctx_err.allowed, file=file)
@@ -54,6 +67,6 @@ def from_validation_error(exc: ValidationError, data: dict, file: str | None) ->
     if err["type"] == "extra_forbidden":
         msg = "unknown field (check the spelling; see the case-file reference in README.md)"
     elif err["type"] == "missing":
-        msg = "required field is missing"
-        value = None
+        # name the field only: pydantic's input here is the whole enclosing table
+        return CaseError(field, MISSING, "required field is missing", file=file)
     return CaseError(field, value if value is not None else err.get("input"), msg, file=file)

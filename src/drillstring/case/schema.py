@@ -15,6 +15,7 @@ from typing import Annotated, Literal, Optional
 from pydantic import ValidationError, AfterValidator, ConfigDict, Field, PrivateAttr, ValidationInfo, field_validator, model_validator
 
 from ..errors import CaseError
+from .limits import check_derived, check_limits
 from .pydantic_errors import from_validation_error
 from ..string.components import ComponentSpec, FlowRate
 from ..string.motor import check_motors
@@ -229,9 +230,11 @@ class Case(FrozenModel):
     def _consistent(self, info: ValidationInfo):
         if info.context and "base_dir" in info.context:
             self._base_dir = Path(info.context["base_dir"])
+        check_limits(self)      # plausibility of every numeric field (case.limits)
         # build the derived objects now so that inconsistent input fails at load time
         self.drillstring()
         check_motors(self)
+        check_derived(self)     # survey depths, dogleg severity, eccentricity within the clearance
         return self
 
     def replace(self, **changes) -> "Case":

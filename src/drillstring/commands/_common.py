@@ -6,6 +6,7 @@ from pathlib import Path
 from typing import Sequence
 
 from rich.console import Console
+from rich.markup import escape
 from rich.table import Table
 
 from ..errors import CaseError
@@ -17,11 +18,11 @@ def print_table(title: str, rows: Sequence[dict], floatfmt: str = "{:.2f}") -> N
     """Print dict rows as a rich table (floats formatted with ``floatfmt``)."""
     if not rows:
         return
-    table = Table(title=title, show_lines=False)
+    table = Table(title=escape(title), show_lines=False)   # titles carry case names: not markup
     for key in rows[0]:
         table.add_column(str(key), justify="right")
     for r in rows:
-        table.add_row(*[floatfmt.format(v) if isinstance(v, float) else str(v) for v in r.values()])
+        table.add_row(*[floatfmt.format(v) if isinstance(v, float) else escape(str(v)) for v in r.values()])
     console.print(table)
 
 

@@ -5,6 +5,7 @@ from pathlib import Path
 
 import numpy as np
 import typer
+from rich.markup import escape
 
 from ..case import load_case
 from ..lumped.from_case import lumped_from_case
@@ -19,7 +20,7 @@ def check(case_file: Path = typer.Argument(..., help="Case file (TOML).")) -> No
     case = load_case(case_file)
     traj, hole, ds = case.trajectory(), case.hole(), case.drillstring()
     mesh = build_mesh(case)
-    console.print(f"[bold]{case.name}[/]  ({case.source})")
+    console.print(f"[bold]{escape(case.name)}[/]  ({escape(case.source)})")
     console.print(f"well: TD {traj.td:.1f} m MD, {traj.tvd[-1]:.1f} m TVD, max inclination "
                   f"{np.degrees(traj.inc.max()):.2f}°, max DLS {traj.dls_deg_per_30m.max():.2f}°/30 m")
     print_table("hole", [{"kind": s.kind, "md_top_m": s.md_top, "md_bottom_m": s.md_bottom,
@@ -37,7 +38,12 @@ def check(case_file: Path = typer.Argument(..., help="Case file (TOML).")) -> No
     elif case.model == "torsion":
         torsion_spec(case)
     elif case.simulation is not None:
-        simulation_spec(case)
+        spec = simulation_spec(case)
+        from ..transient.build import mesh_of, monitor_nodes
+        monitor_nodes(mesh_of(case), spec)          # node numbers inside the transient mesh
+        if spec.integrator == "central_difference":  # its stability limit needs the model: build it
+            from ..transient import prepare
+            prepare(case, spec)
     console.print(f"[green]case is valid[/] (model {case.model})")
 
 

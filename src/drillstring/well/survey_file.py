@@ -15,7 +15,13 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import CaseError
+from ..files import read_regular_file
 from ..units import parse_quantity
+
+#: Largest survey file read (bytes): 100 000 stations are about 3 MB.
+MAX_SURVEY_BYTES = 256 * 2 ** 20
+#: Deepest plausible MD (m): the longest wells drilled are ~15 km.
+MAX_MD = 20_000.0
 
 __all__ = ["read_survey_csv"]
 
@@ -43,10 +49,11 @@ def read_survey_csv(path: str | Path, md_unit: str = "m", angle_unit: str = "deg
     ``md_unit`` and ``angle_unit`` apply to columns whose header names no unit.
     """
     path = Path(path)
+    raw = read_regular_file(path, "well.survey_file", MAX_SURVEY_BYTES)   # no FIFO, device or directory
     try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise CaseError("well.survey_file", str(path), f"cannot be read ({exc.strerror})") from None
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise CaseError("well.survey_file", str(path), f"is not UTF-8 text ({exc.reason} at byte {exc.start})") from None
     lines = [ln for ln in text.splitlines() if ln.strip() and not ln.lstrip().startswith("#")]
     if len(lines) < 3:
         raise CaseError("well.survey_file", str(path), "needs a header line and at least two stations")
@@ -63,17 +70,30 @@ def read_survey_csv(path: str | Path, md_unit: str = "m", angle_unit: str = "deg
     if missing:
         raise CaseError("well.survey_file", str(path),
                         f"header {header} lacks column(s) {', '.join(missing)} (md, inc, azi)")
-    scale = {
-        "md": parse_quantity(f"1 {units['md']}", "length", f"{path.name}: md unit"),
-        "inc": parse_quantity(f"1 {units['inc']}", "angle", f"{path.name}: inc unit"),
-        "azi": parse_quantity(f"1 {units['azi']}", "angle", f"{path.name}: azi unit"),
-    }
+    scale = {}
+    for n, kind in (("md", "length"), ("inc", "angle"), ("azi", "angle")):
+        try:
+            scale[n] = parse_quantity(f"1 {units[n]}", kind, f"{path.name}: {n} unit")
+        except CaseError as exc:   # name the column as written (the unit alone may be a fragment)
+            raise CaseError(f"{path.name}: column {header[index[n]].strip()!r}", units[n], exc.allowed) from None
     cols = {n: [] for n in index}
     for row_no, row in enumerate(reader, start=2):
         for n, j in index.items():
             try:
-                cols[n].append(float(row[j]))
+                x = float(row[j])
+                if not np.isfinite(x):
+                    raise ValueError
+                cols[n].append(x)
             except (ValueError, IndexError):
                 raise CaseError(f"{path.name}: line {row_no}, column {header[j].strip()!r}",
-                                row[j] if j < len(row) else "", "expected a number") from None
-    return tuple(np.asarray(cols[n]) * scale[n] for n in ("md", "inc", "azi"))
+                                row[j] if j < len(row) else "", "expected a finite number") from None
+    md, inc, azi = (np.asarray(cols[n]) * scale[n] for n in ("md", "inc", "azi"))
+    # plausibility (case.limits has the same bounds for inline stations): the value in the file's unit
+    for n, arr, lo, hi, what in (("md", md, 0.0, MAX_MD, f"0–{MAX_MD:g} m"),
+                                 ("azi", azi, -4 * np.pi, 4 * np.pi, "within ±720°")):
+        bad = np.flatnonzero((arr < lo) | (arr > hi))
+        if bad.size:
+            k = int(bad[0])
+            raise CaseError(f"{path.name}: line {k + 2}, column {header[index[n]].strip()!r}",
+                            cols[n][k], f"outside the plausible range {what}")
+    return md, inc, azi

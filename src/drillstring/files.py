@@ -1,0 +1,48 @@
+"""Reading the files a user names (case, survey): regular files only, of bounded size."""
+from __future__ import annotations
+
+import os
+import stat
+from pathlib import Path
+
+from .errors import CaseError
+
+__all__ = ["read_regular_file"]
+
+
+def read_regular_file(path: Path, what: str, max_bytes: int) -> bytes:
+    """The bytes of ``path`` if it is a regular file of at most ``max_bytes``.
+
+    A directory, a FIFO (which would block the read forever), a device such as /dev/zero
+    (endless) or an oversized file is refused with a :class:`CaseError` naming ``what``.
+    The file is opened non-blocking and checked with fstat on the open descriptor, so a path
+    swapped between the check and the read cannot slip through.
+    """
+    try:
+        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK)
+    except OSError as exc:
+        raise CaseError(what, str(path), f"cannot be read ({exc.strerror})") from None
+    try:
+        st = os.fstat(fd)
+        if stat.S_ISDIR(st.st_mode):
+            raise CaseError(what, str(path), "is a directory, not a file")
+        if not stat.S_ISREG(st.st_mode):
+            kind = "a FIFO (named pipe)" if stat.S_ISFIFO(st.st_mode) else "a device or special file"
+            raise CaseError(what, str(path), f"is {kind}, not a regular file")
+        if st.st_size > max_bytes:
+            raise CaseError(what, str(path), f"is {st.st_size / 2 ** 20:.0f} MiB; at most "
+                                             f"{max_bytes / 2 ** 20:.0f} MiB is read")
+        chunks, size = [], 0
+        while True:
+            chunk = os.read(fd, 1 << 20)
+            if not chunk:
+                break
+            size += len(chunk)
+            if size > max_bytes:   # grew while being read
+                raise CaseError(what, str(path), f"is larger than {max_bytes / 2 ** 20:.0f} MiB")
+            chunks.append(chunk)
+        return b"".join(chunks)
+    except OSError as exc:
+        raise CaseError(what, str(path), f"cannot be read ({exc.strerror})") from None
+    finally:
+        os.close(fd)
