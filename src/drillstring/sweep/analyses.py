@@ -1,0 +1,151 @@
+"""The analyses a sweep can run on each case: a registry of name → :class:`Analysis`.
+
+An analysis runs one case, writes the case's full result file and returns its metrics (the
+record of :mod:`drillstring.sweep.summaries`). Built in: ``tnd`` (soft-string torque and drag,
+result: the T&D Dataset in netCDF), ``static`` (FE statics, netCDF), ``modal`` (modes and critical
+speeds, netCDF), ``run`` (transient of an FE case, the netCDF of ``drillstring run``).
+
+``stability`` and ``steer`` come from post-processing packages (:mod:`drillstring.post.stability`,
+:mod:`drillstring.post.steering`). They are registered by name and resolved when used: the
+module must provide ``sweep_analysis() -> Analysis``; when it does not exist (or lacks that
+hook) :func:`get_analysis` raises :class:`AnalysisUnavailable` naming what is missing. Other
+packages add their own with :func:`register_analysis`.
+"""
+from __future__ import annotations
+
+import importlib
+import importlib.util
+import logging
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+from ..errors import CaseError
+from . import summaries
+
+log = logging.getLogger(__name__)
+
+__all__ = ["Analysis", "AnalysisUnavailable", "register_analysis", "get_analysis", "analysis_names",
+           "PLUGINS"]
+
+RPM = 2 * 3.141592653589793 / 60
+
+
+class AnalysisUnavailable(CaseError):
+    """An analysis named for a sweep whose implementing module is not installed (or incomplete)."""
+
+
+@dataclass(frozen=True)
+class Analysis:
+    """One per-case analysis.
+
+    ``run(case, path, options) -> metrics``: run ``case``, write its full result to ``path``
+    (whose suffix is ``suffix``) and return ``{metric: float}`` with exactly the keys of
+    ``metrics`` (name → (unit, meaning)). ``options``: keyword options of this analysis
+    (e.g. ``duration`` for ``run``), plain JSON values, part of each record's key.
+    """
+
+    name: str
+    run: Callable[..., dict]
+    metrics: dict[str, tuple[str, str]]
+    suffix: str = ".nc"
+    options: tuple[str, ...] = field(default_factory=tuple)
+    description: str = ""
+
+
+_REGISTRY: dict[str, Analysis] = {}
+
+#: Analyses provided by other packages, resolved on first use: name → module.
+PLUGINS = {"stability": "drillstring.post.stability", "steer": "drillstring.post.steering"}
+
+
+def register_analysis(analysis: Analysis) -> None:
+    """Add (or replace) an analysis by its name."""
+    _REGISTRY[analysis.name] = analysis
+
+
+def analysis_names() -> tuple[str, ...]:
+    return tuple(_REGISTRY) + tuple(k for k in PLUGINS if k not in _REGISTRY)
+
+
+def get_analysis(name: str) -> Analysis:
+    """The analysis called ``name`` (raises :class:`AnalysisUnavailable` / :class:`CaseError`)."""
+    if name in _REGISTRY:
+        return _REGISTRY[name]
+    if name in PLUGINS:
+        module = PLUGINS[name]
+        try:
+            found = importlib.util.find_spec(module) is not None
+        except ModuleNotFoundError:   # a parent package is missing
+            found = False
+        if not found:
+            raise AnalysisUnavailable("--analysis", name, f"needs the module {module}, which is not installed "
+                                      "in this version of drillstring")
+        mod = importlib.import_module(module)
+        hook = getattr(mod, "sweep_analysis", None)
+        if hook is None:
+            raise AnalysisUnavailable("--analysis", name, f"{module} has no sweep_analysis() hook returning "
+                                      "a drillstring.sweep.Analysis")
+        analysis = hook()
+        register_analysis(analysis)
+        return analysis
+    raise CaseError("--analysis", name, f"one of {', '.join(analysis_names())}")
+
+
+def check_options(analysis: Analysis, options: dict) -> dict:
+    unknown = sorted(set(options) - set(analysis.options))
+    if unknown:
+        raise CaseError("sweep option", unknown[0],
+                        f"not an option of the {analysis.name} analysis (its options: {', '.join(analysis.options) or 'none'})")
+    return dict(options)
+
+
+# ------------------------------------------------------------------------ built-in analyses
+def _tnd(case, path: Path, options: dict) -> dict:
+    from ..tnd import evaluate_case
+    res = evaluate_case(case, spacing=float(options.get("spacing", 1.0)))
+    res.to_dataset().to_netcdf(path, engine="h5netcdf")   # the tnd CLI's CSV content, 50x faster to write
+    return summaries.tnd_metrics(res)
+
+
+def _static(case, path: Path, options: dict) -> dict:
+    from ..fem.analysis import static_analysis
+    res = static_analysis(case)
+    res.save(path)
+    return summaries.static_metrics(res)
+
+
+def _modal(case, path: Path, options: dict) -> dict:
+    from ..fem.analysis import modal_analysis
+    res = modal_analysis(case, n_modes=int(options.get("modes", 10)))
+    res.save(path)
+    rpm = case.operation.rpm / RPM
+    return summaries.modal_metrics(res, rpm)
+
+
+def _run(case, path: Path, options: dict) -> dict:
+    if case.model != "fem":
+        raise CaseError("model", case.model, "a sweep's 'run' analysis runs the FE transient (model = 'fem')")
+    import xarray as xr
+
+    from ..transient import run_transient
+    from ..transient.output import checkpoint_path
+    duration = options.get("duration")
+    out = run_transient(case, path, duration=None if duration is None else float(duration))
+    ck = checkpoint_path(out)
+    if ck.exists():   # the run is complete; its checkpoint is not needed by a sweep
+        ck.unlink()
+    with xr.open_dataset(out, engine="h5netcdf") as ds:
+        t_end = float(ds["time"].values[-1]) if ds.sizes.get("time", 0) else 0.0
+        discard = float(options.get("discard", 0.2))
+        return summaries.run_metrics(ds.load(), t_from=discard * t_end)
+
+
+register_analysis(Analysis("tnd", _tnd, summaries.TND_METRICS, ".nc", ("spacing",),
+                           "soft-string torque and drag, six load cases"))
+register_analysis(Analysis("static", _static, summaries.STATIC_METRICS, ".nc", (),
+                           "FE static equilibrium with wall contact, six load cases"))
+register_analysis(Analysis("modal", _modal, summaries.MODAL_METRICS, ".nc", ("modes",),
+                           "natural frequencies and critical speeds"))
+register_analysis(Analysis("run", _run, summaries.RUN_METRICS, ".nc", ("duration", "discard"),
+                           "FE transient: stick-slip, whirl, lateral acceleration, impacts, stress"))
