@@ -1,32 +1,62 @@
-"""Results of a transient run, written to disk while the run goes.
+"""Results of a transient run, written to disk while the run goes, so that nothing is lost.
 
-One netCDF-4 (HDF5) file through h5netcdf, readable with ``xarray.open_dataset``:
+Two forms, both read with xarray (:func:`open_results`):
 
-* dimensions ``time`` and ``snapshot`` are unlimited and grow as samples are flushed (every
-  ``output.flush_every`` samples), so memory does not grow with simulated time and a run that
-  is killed keeps everything flushed before;
-* ``monitor`` (monitor nodes) and ``node`` (all nodes) are fixed;
-* the variables are declared by the run's observers (:mod:`.observe`): each owns its
-  variables and appends its own samples (:meth:`ResultWriter.append`) or writes them whole
-  (:meth:`ResultWriter.put`); the writer knows no drilling quantity;
-* global attributes: ``case_json`` (the case, as validated, in JSON), ``simulation_json``
-  (the validated ``[simulation]`` table), ``drillstring_version``, ``units_convention``,
-  ``frame_convention``; every variable has ``units`` and ``long_name``.
+* **the store** ``<out>.store/`` while the run goes: ``header.nc`` (the fixed coordinates),
+  then one netCDF-4 *segment* ``seg-NNNNNN.nc`` per flush holding the rows appended since the
+  previous one (and the current whole variables, e.g. the profiles), and ``manifest.json``
+  listing the segments with their row counts and SHA-256. A segment is written under a
+  temporary name, fsynced and renamed; then the manifest is rewritten the same way. A run
+  killed at any instant (SIGKILL included) leaves every segment the manifest names complete
+  and checked: everything up to the last flush is readable. A damaged segment is detected by
+  its checksum (and HDF5's Fletcher-32 of each chunk), never read as zeros.
+* **the results file** ``<out>`` (one netCDF-4 file, ``xarray.open_dataset(out)``), written from
+  the store (temporary name, fsync, rename) whenever the run ends: complete, stopped by
+  SIGTERM/SIGINT, by ``max_steps`` or by a typed error. A complete run removes its store.
+  ``drillstring export OUT --to netcdf`` writes it from the store of a killed run.
 
-Checkpoints go to a separate ``<results>.ckpt.npz`` written atomically (temporary file +
-rename), so a kill during a checkpoint leaves the previous one intact.
+Why segments rather than one growing HDF5 file or Zarr: HDF5 updates its metadata in place, so a
+kill during a write leaves a file that does not open (the bug this replaces); Zarr writes each
+chunk as its own object but updates each array's shape separately, so a kill between two arrays
+leaves variables of different lengths, and its checksums are an optional codec. Closed segments
+renamed into place are atomic per flush with the libraries already used (h5netcdf), every
+segment is a plain netCDF file, and the manifest's checksums cover the bytes.
+
+Dimensions ``time`` and ``snapshot`` (and any an observer declares with size None) are
+unlimited; variables are declared by the run's observers (:mod:`.observe`), each appending its
+own rows (:meth:`ResultWriter.append`) or writing whole variables (:meth:`ResultWriter.put`).
+Global attributes: ``case_json``, ``simulation_json``, ``drillstring_version``, ``run_id``,
+``units_convention``, ``frame_convention``, ``complete``; every variable has ``units`` and
+``long_name``.
+
+Checkpoints (``<out>.ckpt.npz``) are written to a temporary name, fsynced and renamed; zip's
+CRC-32 of each member detects a damaged one.
 """
 from __future__ import annotations
 
+import hashlib
+import json
 import logging
 import os
+import shutil
+import zipfile
 from dataclasses import dataclass
 from pathlib import Path
 
 import h5netcdf
 import numpy as np
 
+from ..errors import CaseError
+from ..output_guard import STORE_MARKER, lock_output
+
 log = logging.getLogger(__name__)
+
+MANIFEST = STORE_MARKER          # the store's manifest is also its marker (output_guard)
+FORMAT = "drillstring-segments-1"
+
+
+class StoreError(CaseError):
+    """A results store or checkpoint that is damaged or does not belong to the run."""
 
 
 @dataclass(frozen=True)
@@ -43,26 +73,91 @@ class Variable:
     long_name: str
 
 
+# ---------------------------------------------------------------------------- file helpers
+def store_path(results: Path) -> Path:
+    """The store folder of the results file ``results``."""
+    results = Path(results)
+    return results.with_name(results.name + ".store")
+
+
+def _fsync_dir(path: Path) -> None:
+    try:
+        fd = os.open(path, os.O_RDONLY)
+    except OSError:
+        return
+    try:
+        os.fsync(fd)
+    except OSError:
+        pass
+    finally:
+        os.close(fd)
+
+
+def _sha256(path: Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def _commit(tmp: Path, final: Path) -> None:
+    """fsync ``tmp``, rename it to ``final`` and fsync the folder (atomic replacement)."""
+    fd = os.open(tmp, os.O_RDONLY)
+    try:
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+    os.replace(tmp, final)
+    _fsync_dir(final.parent)
+
+
+def _write_json(path: Path, data: dict) -> None:
+    tmp = path.with_name(path.name + ".tmp")
+    with open(tmp, "w", encoding="utf-8") as f:
+        json.dump(data, f)
+    _commit(tmp, path)
+
+
+def _checked(values) -> dict:
+    """HDF5's Fletcher-32 checksum per chunk for an array that can be chunked (not a scalar or
+    an empty one): a damaged chunk then fails to read instead of reading as garbage."""
+    return {"fletcher32": True} if np.ndim(values) and np.size(values) else {}
+
+
+def _json_attr(v):
+    """An attribute value as JSON (numpy scalars and arrays to Python)."""
+    if isinstance(v, np.ndarray):
+        return v.tolist()
+    if isinstance(v, np.generic):
+        return v.item()
+    return v
+
+
+# ---------------------------------------------------------------------------- the writer
 class ResultWriter:
-    """Streams the observers' samples into the results file (see the module docstring).
+    """Streams the observers' samples into the results store (see the module docstring).
 
     ``dims``: name -> size (None: unlimited). ``variables``: (owner, Variable) pairs, in file
     order; the variables an owner has along one unlimited dimension form its *group*, appended
     one flat row at a time (:meth:`append`: the variables' values, each flattened, in the order
     declared). Groups along the same unlimited dimension must be appended at the same samples.
     ``constants``: (Variable, values) written once when the file is created (coordinates).
-    ``resume_counts``: dimension -> samples kept, to reopen a file at a checkpoint.
+    ``resume_counts``: dimension -> samples kept, to reopen a store at a checkpoint (the segments
+    after it are dropped). ``run_id`` names the run (kept in the manifest and the attributes).
+    The writer holds the output's lock (:func:`~drillstring.output_guard.lock_output`) until
+    :meth:`close`.
     """
 
     def __init__(self, path, *, dims=None, variables=(), constants=(), attrs=None, flush_every=1000,
-                 resume_counts=None):
+                 resume_counts=None, run_id=None):
         self.path = Path(path)
+        self.store = store_path(self.path)
         self.flush_every = int(flush_every)
         variables = list(variables)
         self._unlimited = [d for d, n in (dims or {}).items() if n is None]
-        # groups: (owner, dim) -> [names], widths; buffers filled in place and written in chunks
         self._groups: dict[tuple, list] = {}
-        shapes = {d: n for d, n in (dims or {}).items()}
+        shapes = self._shapes = {d: n for d, n in (dims or {}).items()}
         for owner, v in variables:
             if v.dims and v.dims[0] in self._unlimited:
                 self._groups.setdefault((owner, v.dims[0]), []).append(v)
@@ -78,35 +173,81 @@ class ResultWriter:
             self._layout[key] = (cols, o, cap)
         self._rows = {key: None for key in self._groups}
         self._k = {key: 0 for key in self._groups}
-        if resume_counts is None:
-            self.path.parent.mkdir(parents=True, exist_ok=True)
-            f = h5netcdf.File(self.path, "w")
-            f.dimensions = dict(dims or {})
-            for owner, v in variables:
-                grows = v.dims[0] in self._unlimited if v.dims else False
-                var = self._var(f, v, shapes, grows)
-                if not grows:
-                    var[...] = 0.0
+        self._lock = lock_output(self.path)
+        self._lock.__enter__()
+        try:
+            if resume_counts is None:
+                self._create(dims or {}, variables, constants, attrs or {}, run_id)
+            else:
+                self._reopen(resume_counts, run_id)
+        except BaseException:
+            self._lock.__exit__(None, None, None)
+            raise
+        self._closed = False
+
+    # -- creation and reopening
+    def _create(self, dims, variables, constants, attrs, run_id):
+        if self.store.exists():      # an earlier run's store on this output (the lock is ours)
+            shutil.rmtree(self.store)
+        self.store.mkdir(parents=True)
+        hdr_tmp = self.store / "header.nc.tmp"
+        with h5netcdf.File(hdr_tmp, "w") as f:
+            f.dimensions = {d: n for d, n in dims.items() if n is not None}
             for v, values in constants:
                 values = np.asarray(values)
-                var = f.create_variable(v.name, v.dims, values.dtype)
-                var[...] = values
+                var = f.create_variable(v.name, v.dims, values.dtype, data=values, **_checked(values))
                 var.attrs.update(long_name=v.long_name, **({"units": v.units} if v.units else {}))
-            for k, val in (attrs or {}).items():
-                f.attrs[k] = val
-            f.attrs["complete"] = 0
-            self.counts = {d: 0 for d in self._unlimited}
-        else:
-            f = h5netcdf.File(self.path, "r+")
-            self.counts = {d: int(resume_counts.get(d, 0)) for d in self._unlimited}
-            for d, n in self.counts.items():
-                if f.dimensions[d].size > n:
-                    f.resize_dimension(d, n)
-            f.attrs["complete"] = 0
-        self.f = f
-        self._vars = {}     # name -> the h5py dataset behind the variable
-        self._along = {}    # unlimited dimension -> the h5py datasets that grow with it
-        f.flush()
+        _commit(hdr_tmp, self.store / "header.nc")
+        self.manifest = {
+            "format": FORMAT, "run_id": run_id, "dims": dims,
+            "variables": [{"owner": o, "name": v.name, "dims": list(v.dims), "units": v.units,
+                           "long_name": v.long_name} for o, v in variables],
+            "constants": [v.name for v, _ in constants],
+            "header_sha256": _sha256(self.store / "header.nc"),
+            "attrs": {k: _json_attr(val) for k, val in {**attrs, "run_id": run_id or ""}.items()},
+            "segments": [],
+        }
+        self.counts = {d: 0 for d in self._unlimited}
+        self._puts: dict[str, np.ndarray] = {}
+        self._dirty = True
+        for o, v in variables:      # whole variables start at 0 (as the single file did)
+            if not (v.dims and v.dims[0] in self._unlimited):
+                self._puts[v.name] = np.zeros(tuple(self._shapes[d] for d in v.dims))
+        _write_json(self.store / MANIFEST, self.manifest)
+
+    def _reopen(self, resume_counts, run_id):
+        self.manifest = read_manifest(self.store)
+        if run_id is not None and self.manifest.get("run_id") != run_id:
+            raise StoreError("--resume", str(self.path),
+                             "the checkpoint belongs to another run than the results store "
+                             f"(run {run_id[:8]} vs {str(self.manifest.get('run_id'))[:8]}); run without --resume")
+        want = {d: int(resume_counts.get(d, 0)) for d in self._unlimited}
+        kept, counts = [], {d: 0 for d in self._unlimited}
+        for seg in self.manifest["segments"]:
+            if counts == want:
+                break
+            kept.append(seg)
+            for d, n in seg["rows"].items():
+                counts[d] = counts.get(d, 0) + n
+        if counts != want:
+            raise StoreError("--resume", str(self.path),
+                             f"the results store holds {counts} samples at its segment boundaries, the "
+                             f"checkpoint {want}: they do not belong together; run without --resume")
+        for seg in kept:
+            verify_segment(self.store, seg)
+        for seg in self.manifest["segments"][len(kept):]:   # written after the checkpoint: repeated now
+            (self.store / seg["file"]).unlink(missing_ok=True)
+        self.manifest["segments"] = kept
+        self.counts = counts
+        self._puts = {}
+        last = _last_puts(self.store, kept)
+        self._puts.update(last)
+        for v in self.manifest["variables"]:
+            if v["name"] not in self._puts and not (v["dims"] and v["dims"][0] in self._unlimited):
+                self._puts[v["name"]] = np.zeros(tuple(self._shapes[d] for d in v["dims"]))
+        self.manifest["attrs"]["complete"] = 0
+        self._dirty = True
+        _write_json(self.store / MANIFEST, self.manifest)
 
     @property
     def n_time(self) -> int:
@@ -116,17 +257,7 @@ class ResultWriter:
     def n_snap(self) -> int:
         return self.counts.get("snapshot", 0)
 
-    @staticmethod
-    def _var(f, v: Variable, shapes, grows):
-        kw = {}
-        if grows:
-            rest = int(np.prod([shapes[d] for d in v.dims[1:]])) if len(v.dims) > 1 else 1
-            rows = 1024 if rest == 1 else max(1, min(256, 4096 // rest))
-            kw["chunks"] = (rows,) + tuple(shapes[d] for d in v.dims[1:])
-        var = f.create_variable(v.name, v.dims, float, fillvalue=np.nan if grows else None, **kw)
-        var.attrs.update(units=v.units, long_name=v.long_name)
-        return var
-
+    # -- the observers' interface
     def append(self, owner: str, dim: str, row):
         """Buffer one sample of ``owner``'s group along ``dim``: a flat row (its variables in the
         order declared, each flattened) or a dict name -> value."""
@@ -146,70 +277,200 @@ class ResultWriter:
             self.flush()
 
     def put(self, name: str, values):
-        """Write a variable without an unlimited dimension whole (e.g. a profile along MD)."""
-        self.f.variables[name][...] = values
+        """Write a variable without an unlimited dimension whole (e.g. a profile along MD); it
+        goes to disk with the next flush."""
+        self._puts[name] = np.array(values, dtype=float)
+        self._dirty = True
 
     def set_attrs(self, attrs: dict):
-        for k, val in attrs.items():
-            self.f.attrs[k] = val
+        self.manifest["attrs"].update({k: _json_attr(v) for k, v in attrs.items()})
+        self._dirty = True
 
-    def _h5_datasets(self, dim):
-        """The h5py datasets that grow with ``dim`` (its scale, then each variable along it).
-
-        Resizing them directly is ~4× faster than h5netcdf's ``resize_dimension`` (which walks
-        every variable in Python on each call), but ``_h5ds`` is h5netcdf's private handle:
-        when a version lacks it, [] makes the writer use the public API instead.
-        """
-        try:
-            return [self.f.dimensions[dim]._h5ds] + [
-                v._h5ds for name, v in self.f.variables.items() if name != dim and v.dimensions[:1] == (dim,)]
-        except AttributeError:
-            return []
-
-    def _resize(self, dim, n):
-        along = self._along.get(dim)
-        if along is None:   # what h5netcdf's resize_dimension resizes (its scale, then each variable), found once
-            along = self._along[dim] = self._h5_datasets(dim)
-        if along:
-            for ds in along:
-                ds.resize(n, axis=0)
-        else:
-            self.f.resize_dimension(dim, n)
-
+    # -- writing
     def flush(self):
+        """Write what is buffered as one new segment (temporary name, fsync, rename), then the
+        manifest naming it (the same way)."""
+        rows = {}
         for dim in self._unlimited:
             keys = [key for key in self._groups if key[1] == dim and self._k[key] > 0]
-            if not keys:
-                continue
-            n0 = self.counts[dim]
-            k = max(self._k[key] for key in keys)
-            self._resize(dim, n0 + k)
+            if keys:
+                rows[dim] = (keys, max(self._k[key] for key in keys))
+        if not rows and not self._dirty:
+            return
+        n = len(self.manifest["segments"]) + 1
+        name = f"seg-{n:06d}.nc"
+        tmp = self.store / (name + ".tmp")
+        with h5netcdf.File(tmp, "w") as f:
+            f.dimensions = {**{d: k for d, (_, k) in rows.items()},
+                            **{d: s for d, s in self._shapes.items() if s is not None}}
+            for dim, (keys, k) in rows.items():
+                for key in keys:
+                    cols, _, _ = self._layout[key]
+                    buf, kk = self._rows[key], self._k[key]
+                    for vname, a, b, shape in cols:
+                        v = self._var_meta(vname)
+                        data = np.full((k,) + shape, np.nan)
+                        data[:kk] = buf[:kk, a:b].reshape((kk,) + shape)
+                        var = f.create_variable(vname, tuple(v["dims"]), float, data=data, **_checked(data))
+                        var.attrs.update(units=v["units"], long_name=v["long_name"])
+            for vname, values in self._puts.items():
+                v = self._var_meta(vname)
+                var = f.create_variable(vname, tuple(v["dims"]), float, data=values, **_checked(values))
+                var.attrs.update(units=v["units"], long_name=v["long_name"])
+        _commit(tmp, self.store / name)
+        seg = {"file": name, "sha256": _sha256(self.store / name),
+               "rows": {d: k for d, (_, k) in rows.items()}, "puts": sorted(self._puts)}
+        self.manifest["segments"].append(seg)
+        _write_json(self.store / MANIFEST, self.manifest)
+        for dim, (keys, k) in rows.items():
             for key in keys:
-                cols, _, _ = self._layout[key]
-                rows, kk = self._rows[key], self._k[key]
-                for name, a, b, shape in cols:
-                    ds = self._vars.get(name)
-                    if ds is None:
-                        v = self.f.variables[name]
-                        ds = self._vars[name] = getattr(v, "_h5ds", v)
-                    ds[n0:n0 + kk, ...] = rows[:kk, a:b].reshape((kk,) + shape)
                 self._k[key] = 0
-            self.counts[dim] = n0 + k
-        self.f.flush()
+            self.counts[dim] += k
+        self._dirty = False
+
+    def _var_meta(self, name):
+        for v in self.manifest["variables"]:
+            if v["name"] == name:
+                return v
+        raise KeyError(f"variable {name!r} was not declared")
 
     def close(self, complete=False):
-        self.flush()
-        self.f.attrs["complete"] = int(bool(complete))
-        self.f.close()
+        """Flush, write the results file from the store (atomically) and release the lock; a
+        complete run's store is removed (its results file holds everything)."""
+        if self._closed:
+            return
+        try:
+            self.manifest["attrs"]["complete"] = int(bool(complete))
+            self._dirty = True
+            self.flush()
+            consolidate(self.store, self.path)
+            if complete:
+                shutil.rmtree(self.store, ignore_errors=True)
+        finally:
+            self._closed = True
+            self._lock.__exit__(None, None, None)
 
 
+# ---------------------------------------------------------------------------- reading
+def read_manifest(store: Path) -> dict:
+    """The manifest of a store (a :class:`StoreError` if missing or unreadable)."""
+    path = Path(store) / MANIFEST
+    try:
+        m = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError) as exc:
+        raise StoreError("results", str(store), f"has no readable manifest ({exc})") from None
+    if m.get("format") != FORMAT:
+        raise StoreError("results", str(store), f"is not a results store of this version (format {m.get('format')!r})")
+    return m
+
+
+def verify_segment(store: Path, seg: dict) -> None:
+    path = Path(store) / seg["file"]
+    if not path.is_file():
+        raise StoreError("results", str(path), "segment named by the manifest is missing")
+    if _sha256(path) != seg["sha256"]:
+        raise StoreError("results", str(path), "segment is damaged (SHA-256 differs from the manifest's)")
+
+
+def _read_nc(path: Path) -> dict:
+    """name -> array of a segment (h5netcdf; Fletcher-32 checked on every chunk)."""
+    out = {}
+    try:
+        with h5netcdf.File(path, "r") as f:
+            for name, v in f.variables.items():
+                out[name] = v[...]
+    except OSError as exc:
+        raise StoreError("results", str(path), f"cannot be read ({exc})") from None
+    return out
+
+
+def _last_puts(store: Path, segments: list) -> dict:
+    """The whole variables as of the last segment (each segment carries their current values)."""
+    if not segments:
+        return {}
+    seg = segments[-1]
+    data = _read_nc(Path(store) / seg["file"])
+    return {k: np.asarray(data[k], float) for k in seg["puts"] if k in data}
+
+
+def store_dataset(store: Path):
+    """The store's content as an :class:`xarray.Dataset` (every segment checked)."""
+    import xarray as xr
+    store = Path(store)
+    m = read_manifest(store)
+    if _sha256(store / "header.nc") != m["header_sha256"]:
+        raise StoreError("results", str(store / "header.nc"), "is damaged (SHA-256 differs from the manifest's)")
+    unlimited = [d for d, n in m["dims"].items() if n is None]
+    parts: dict[str, list] = {}
+    for seg in m["segments"]:
+        verify_segment(store, seg)
+    for seg in m["segments"]:
+        data = _read_nc(store / seg["file"])
+        for v in m["variables"]:
+            if v["dims"] and v["dims"][0] in unlimited and v["dims"][0] in seg["rows"]:
+                parts.setdefault(v["name"], []).append(data[v["name"]])
+    puts = _last_puts(store, m["segments"])
+    header = _read_nc(store / "header.nc")
+    with h5netcdf.File(store / "header.nc", "r") as f:
+        const_meta = {n: (tuple(v.dimensions), dict(v.attrs)) for n, v in f.variables.items()}
+    counts = {d: sum(s["rows"].get(d, 0) for s in m["segments"]) for d in unlimited}
+    shapes = {d: (counts[d] if n is None else n) for d, n in m["dims"].items()}
+    variables = {}
+    for v in m["variables"]:
+        dims = tuple(v["dims"])
+        shape = tuple(shapes[d] for d in dims)
+        if dims and dims[0] in unlimited:
+            values = np.concatenate(parts[v["name"]]) if v["name"] in parts else np.full(shape, np.nan)
+        else:
+            values = puts.get(v["name"], np.zeros(shape))
+        variables[v["name"]] = xr.Variable(dims, values, {"units": v["units"], "long_name": v["long_name"]})
+    for name, (dims, attrs) in const_meta.items():
+        variables[name] = xr.Variable(dims, header[name], attrs)
+    attrs = dict(m["attrs"])
+    attrs = {k: (json.dumps(v) if isinstance(v, (list, dict)) else ("" if v is None else v)) for k, v in attrs.items()}
+    return xr.Dataset(variables, attrs=attrs)
+
+
+def consolidate(store: Path, out: Path) -> Path:
+    """Write the store as one netCDF-4 file ``out`` (temporary name, fsync, rename), every
+    variable with Fletcher-32 checksums so a damaged chunk raises instead of reading zeros."""
+    ds = store_dataset(store)
+    out = Path(out)
+    tmp = out.with_name(out.name + ".tmp")
+    enc = {name: {"fletcher32": True} for name, v in ds.variables.items() if v.ndim and v.size}
+    ds.to_netcdf(tmp, engine="h5netcdf", encoding=enc)
+    _commit(tmp, out)
+    return out
+
+
+def open_results(path):
+    """The results of a run as an :class:`xarray.Dataset`: from its store while one exists (a
+    run that goes on or was killed), else from the results file."""
+    import xarray as xr
+    path = Path(path)
+    store = store_path(path)
+    if (store / MANIFEST).is_file():
+        return store_dataset(store)
+    if path.is_dir() and (path / MANIFEST).is_file():
+        return store_dataset(path)
+    if not path.exists():
+        raise CaseError("results", str(path), "does not exist (no results file and no results store)")
+    try:
+        return xr.open_dataset(path, engine="h5netcdf").load()
+    except OSError as exc:
+        raise StoreError("results", str(path), f"cannot be read ({exc})") from None
+
+
+# ---------------------------------------------------------------------------- checkpoints
 def checkpoint_path(results: Path) -> Path:
     results = Path(results)
     return results.with_name(results.name + ".ckpt.npz")
 
 
 def save_checkpoint(results: Path, data: dict) -> Path:
-    """Atomically write the checkpoint of ``results``; nested dicts are flattened with '/'."""
+    """Write the checkpoint of ``results`` to a temporary name, fsync it and rename it (a kill at
+    any instant leaves the previous checkpoint or the new one, whole); nested dicts are
+    flattened with '/', strings kept as 0-d unicode arrays."""
     flat = {}
 
     def put(prefix, d):
@@ -221,24 +482,30 @@ def save_checkpoint(results: Path, data: dict) -> Path:
 
     put("", data)
     path = checkpoint_path(results)
-    tmp = path.with_name(path.name + ".tmp.npz")
-    np.savez(tmp, **flat)
-    os.replace(tmp, path)
+    tmp = path.with_name(path.name + ".tmp")
+    with open(tmp, "wb") as f:
+        np.savez(f, **flat)
+    _commit(tmp, path)
     return path
 
 
 def load_checkpoint(results: Path) -> dict:
+    """The checkpoint of ``results`` (a :class:`StoreError` if it is damaged: zip's CRC-32)."""
     path = checkpoint_path(results)
     out: dict = {}
-    with np.load(path, allow_pickle=False) as z:
-        for k in z.files:
-            parts = k.split("/")
-            d = out
-            for p in parts[:-1]:
-                d = d.setdefault(p, {})
-            val = z[k]
-            d[parts[-1]] = val.item() if val.ndim == 0 else val
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            for k in z.files:
+                parts = k.split("/")
+                d = out
+                for p in parts[:-1]:
+                    d = d.setdefault(p, {})
+                val = z[k]
+                d[parts[-1]] = val.item() if val.ndim == 0 else val
+    except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile) as exc:
+        raise StoreError("--resume", str(path), f"the checkpoint is damaged ({exc}); run without --resume") from None
     return out
 
 
-__all__ = ["Variable", "ResultWriter", "save_checkpoint", "load_checkpoint", "checkpoint_path"]
+__all__ = ["Variable", "ResultWriter", "save_checkpoint", "load_checkpoint", "checkpoint_path", "store_path",
+           "open_results", "consolidate", "store_dataset", "read_manifest", "StoreError"]
