@@ -71,6 +71,8 @@ def test_a_plugged_in_observer_writes_its_variables_and_resumes(tmp_path):
         # resumed = uninterrupted (same arithmetic: the checkpoint restores the observer's state)
         np.testing.assert_allclose(b["test_peak_force"].values, a["test_peak_force"].values, rtol=1e-9)
         np.testing.assert_array_equal(b["test_nodes_on_wall"].values, a["test_nodes_on_wall"].values)
+        for name in ("collision_count", "collision_force_max", "collision_duration_mean", "collision_histogram"):
+            np.testing.assert_allclose(b[name].values, a[name].values, rtol=1e-9, err_msg=name)
         # the standard variables are still there under their names
         for name in ("hook_load", "contact_force", "snap_u", "impacts_per_m", "node_md", "monitor_md"):
             assert name in a.variables

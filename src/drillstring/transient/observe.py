@@ -26,7 +26,8 @@ observer the same :class:`StepState`::
 The standard set (:func:`default_observers`): :class:`Monitors` (the ``time`` group: the
 scalar series and the monitor-node quantities, one compiled call per sample),
 :class:`Snapshots` (the whole string at ``output.snapshot_interval``) and :class:`Profiles`
-(means, maxima and contact onsets along MD from ``output.profile_start``).
+(means, maxima and contact onsets along MD from ``output.profile_start``) and
+:class:`CollisionObserver` (collision events with a hysteresis, seed 002).
 
 Every observer that runs each step does its work in compiled loops over arrays it holds;
 the per-step Python cost is one method call and a few attribute reads.
@@ -39,6 +40,7 @@ import logging
 import numpy as np
 from numba import njit
 
+from ..post import collisions as col
 from .output import Variable
 
 log = logging.getLogger(__name__)
@@ -498,9 +500,91 @@ class Profiles(Observer):
         self.n = int(d["n"])
 
 
+COLLISIONS = {
+    "collision_count": ("1", "collisions (contact episodes, counted with the hysteresis)"),
+    "collisions_per_m": ("1/m", "collisions per metre of string"),
+    "collisions_per_s": ("1/s", "collisions per second of the observed window"),
+    "collision_force_max": ("N", "largest peak wall force of a collision at the node"),
+    "collision_force_mean": ("N", "mean peak wall force of the node's collisions"),
+    "collision_force_max_per_m": ("N/m", "largest peak wall force per metre of string"),
+    "collision_duration_mean": ("s", "mean duration of a collision (± one step)"),
+    "collision_duration_max": ("s", "longest collision (± one step)"),
+    "contact_time_fraction": ("1", "fraction of the observed window on the wall"),
+}
+
+
+class CollisionObserver(Observer):
+    """Collision events at every contact node (:mod:`drillstring.post.collisions`), from
+    ``output.profile_start`` on: one compiled call per step; statistics written at checkpoints
+    and at the end (variables :data:`COLLISIONS`, ``collision_histogram`` over ``force_bin``,
+    ``collision_window``; attribute ``collision_hysteresis_m``)."""
+
+    name = "collisions"
+
+    def __init__(self, prep, hysteresis: float = col.DEFAULT_HYSTERESIS):
+        m = prep.model
+        self.nn = m.n_nodes
+        self.idx = np.ascontiguousarray(m.contact_nodes, np.int64)
+        self.clearance = np.ascontiguousarray(m.contact_clearance, float)
+        self.h = float(hysteresis)
+        self.start_time = prep.spec.output.profile_start
+        self.ltrib = tributary_length(prep.mesh.node_md)
+        self.edges = col.FORCE_BIN_EDGES
+        self.st = col.new_state(self.idx.size)
+        self.hist = np.zeros((self.idx.size, self.edges.size - 1))
+        self.clock = np.array([np.nan, 0.0, 0.0])     # previous time, window (s), last step (s)
+        self._d, self._f = np.zeros(self.idx.size), np.zeros(self.idx.size)
+
+    def dimensions(self):
+        nb = self.edges.size - 1
+        return {"node": int(self.nn), "force_bin": nb, "force_bin_edge": nb + 1}
+
+    def variables(self):
+        return ([Variable(k, ("node",), u, ln) for k, (u, ln) in COLLISIONS.items()]
+                + [Variable("collision_histogram", ("node", "force_bin"), "1",
+                            "collisions by peak wall force (bins: force_bin_edges)"),
+                   Variable("collision_window", (), "s", "time over which collisions were counted")])
+
+    def coordinates(self):
+        return [(Variable("force_bin_edges", ("force_bin_edge",), "N", "edges of the peak-force bins"), self.edges)]
+
+    def attributes(self):
+        return {"collision_hysteresis_m": self.h}
+
+    def start(self, s, writer):
+        self.clock[0] = s.t
+
+    def step(self, s, writer):
+        c = self.clock
+        dt = s.t - c[0]
+        c[0] = s.t
+        if s.t < self.start_time - 1e-12 or not self.idx.size:
+            return
+        c[1] += dt
+        c[2] = dt
+        col.collision_step_nodes(s.t, dt, s.qf, self.idx, self.clearance, s.C, self.h, self.st, self.hist,
+                                 self.edges, self._d, self._f)
+
+    def write(self, writer):
+        out = col.summary(self.st, self.hist, self.clock[1], self.ltrib[self.idx], self.clock[2], self.edges)
+        for k, v in out.items():
+            full = np.zeros((self.nn,) + v.shape[1:])
+            full[self.idx] = v
+            writer.put(k, full)
+        writer.put("collision_window", self.clock[1])
+
+    def state_dict(self):
+        return {"st": self.st, "hist": self.hist, "clock": self.clock}
+
+    def load_state(self, d):
+        self.st[...] = np.asarray(d["st"], float).reshape(self.st.shape)
+        self.hist[...] = np.asarray(d["hist"], float).reshape(self.hist.shape)
+        self.clock[...] = np.asarray(d["clock"], float)
+
+
 def default_observers(prep) -> list[Observer]:
-    """The observers of every run: monitors, snapshots, profiles."""
-    return [Monitors(prep), Snapshots(prep), Profiles(prep)]
+    """The observers of every run: monitors, snapshots, profiles, collision statistics."""
+    return [Monitors(prep), Snapshots(prep), Profiles(prep), CollisionObserver(prep)]
 
 
 # ---- the set the run loop talks to ----------------------------------------------------------------
@@ -581,6 +665,7 @@ class Observers:
         raise KeyError(name)
 
 
-__all__ = ["Observer", "Observers", "StepState", "Monitors", "Snapshots", "Profiles", "default_observers",
+__all__ = ["Observer", "Observers", "StepState", "Monitors", "Snapshots", "Profiles", "CollisionObserver",
+           "default_observers", "COLLISIONS",
            "Variable", "SERIES", "MONITOR", "SNAPSHOT", "PROFILE", "TIME_VARS", "tributary_length",
            "element_forces"]
