@@ -2,23 +2,26 @@
 
 Modes are linearized about the rotating static equilibrium (its axial force and the contact
 points as springs). Prints the first modes and the critical speeds, writes into ``--out``:
-``modal.nc`` (:class:`~drillstring.fem.results.ModalResult`), ``modes.csv``,
+``modal.nc`` (:class:`~drillstring.fem.results.ModalResult`), ``modes.csv`` (tidy over mode and rpm),
 ``critical_speeds.csv``, ``campbell.png`` and ``mode_shapes.png``.
 """
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Optional
 
 import typer
 
 from ..case import load_case
 from ..fem.analysis import modal_analysis
 from ..fem.figures import modal_figures
-from ._common import console, parse_floats, print_table, write_csv
+from ._common import console, parse_floats, print_table
+from ._files import claim, default_out
 
 
 def modal(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
-          out: Path = typer.Option(Path("out/modal"), "--out", "-o", help="Folder for results and figures."),
+          out: Optional[Path] = typer.Option(None, "--out", "-o",
+                                             help="Folder for results and figures (default out/<case>/modal)."),
           modes: int = typer.Option(20, help="Number of modes."),
           rpm: str = typer.Option("", help="Spin speeds of the Campbell diagram (rpm, comma-separated); "
                                            "default 0 to twice the case's rpm."),
@@ -29,20 +32,40 @@ def modal(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
     case = load_case(case_file)
     speeds = parse_floats(rpm, "--rpm") if rpm else None
     res = modal_analysis(case, n_modes=modes, rpm=speeds, orders=parse_floats(orders, "--orders"), about=about)
+    bha = res.bha_energy if res.bha_energy is not None else [float("nan")] * res.frequency.shape[1]
     rows = [{"mode": j + 1, "frequency Hz": float(res.frequency[0, j]), "kind": str(res.kind[0, j]),
-             f"Hz at {res.rpm[-1]:g} rpm": float(res.frequency[-1, j]), "whirl": str(res.whirl[-1, j])}
+             f"Hz at {res.rpm[-1]:g} rpm": float(res.frequency[-1, j]), "whirl": str(res.whirl[-1, j]),
+             "BHA energy %": 100 * float(bha[j])}
             for j in range(res.frequency.shape[1])]
-    print_table(f"{case.name}: natural frequencies at {res.rpm[0]:g} rpm ({about})", rows, "{:.4f}")
+    physical = res.physical
+    title = f"{case.name}: natural frequencies at {res.rpm[0]:g} rpm ({about})"
+    if not physical:
+        title += " — NOT PHYSICAL (state past buckling)"
+    print_table(title, rows, "{:.4f}")
     crit = [{"order": c["order"], "rpm": c["rpm"], "frequency Hz": c["frequency_hz"], "mode": c["mode"] + 1,
              "kind": c["kind"], "whirl": c["whirl"]} for c in res.critical]
-    if crit:
+    if not physical:
+        console.print(f"[bold red]warning:[/] the static state is past buckling "
+                      f"({res.attrs.get('unstable_modes', 0)} mode(s) with ω² < 0): the modes about it are not "
+                      "physical and no critical speed is given; try --about unloaded, or a smaller WOB")
+    elif crit:
         print_table("critical speeds (order × spin = natural frequency)", crit, "{:.3f}")
     else:
         console.print(f"no critical speed between {res.rpm[0]:g} and {res.rpm[-1]:g} rpm")
-    out.mkdir(parents=True, exist_ok=True)
-    written = [res.save(out / "modal.nc"), write_csv(out / "modes.csv", rows)]
+    if out is None:
+        out = default_out(case, "modal")
+    else:
+        claim(out, case)
+    ds = res.to_dataset()
+    written = [res.save(out / "modal.nc")]
+    # CSVs straight from the Dataset: its names and units (name [unit]), tidy over (mode, rpm)
+    from ..cf import dataset_csv
+    keep = [v for v in ("frequency", "kind", "whirl", "mac", "bha_energy_fraction") if v in ds]
+    written.append(dataset_csv(ds, out / "modes.csv", keep, ("mode", "rpm")))
     if crit:
-        written.append(write_csv(out / "critical_speeds.csv", crit))
+        written.append(dataset_csv(ds, out / "critical_speeds.csv",
+                                   ("critical_order", "critical_rpm", "critical_frequency", "critical_mode",
+                                    "critical_kind", "critical_whirl"), ("critical",)))
     written += modal_figures(res, out, title=case.name)
     console.print("wrote " + ", ".join(str(p) for p in written))
 

@@ -18,11 +18,13 @@ from ..errors import CaseError
 from ..fem.analysis import static_analysis
 from ..fem.build import FEOptions
 from ..fem.figures import static_figures
-from ._common import console, print_table, write_csv
+from ._common import console, print_table
+from ._files import claim, default_out, write_csv
 
 
 def static(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
-           out: Path = typer.Option(Path("out/static"), "--out", "-o", help="Folder for results and figures."),
+           out: Optional[Path] = typer.Option(None, "--out", "-o",
+                                              help="Folder for results and figures (default out/<case>/static)."),
            element_length: Optional[float] = typer.Option(None, help="Override the default element length (m)."),
            soft_string: bool = typer.Option(True, help="Compare with the soft-string model."),
            toolface: float = typer.Option(0.0, help="Toolface of a bent housing (deg from the high side)."),
@@ -41,21 +43,34 @@ def static(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
     if soft_string:
         from ..tnd import evaluate_case
         soft = evaluate_case(case)
-    rows = []
+    rows, csv_rows = [], []
+    q = res.contact_per_length()
     for i, name in enumerate(res.load_cases):
         row = {"load case": name, "hook load kN": res.hook_load[i] / 1e3,
                "surface torque kN·m": res.surface_torque[i] / 1e3}
+        # the CSV: the Dataset's names and units (name [unit]), SI
+        crow = {"load_case": name, "hook_load [N]": float(res.hook_load[i]),
+                "surface_torque [N m]": float(res.surface_torque[i])}
         if soft is not None and name in soft.cases:
             row["soft-string hook kN"] = soft[name].hook_load / 1e3
             row["soft-string torque kN·m"] = soft[name].surface_torque / 1e3
-        row["max contact kN"] = float(res.node["contact_force"][i].max() / 1e3)
+            crow["soft_string_hook_load [N]"] = soft[name].hook_load
+            crow["soft_string_surface_torque [N m]"] = soft[name].surface_torque
+        row["max contact kN/m"] = float(q[i].max() / 1e3)
         row["max von Mises MPa"] = float(res.elem["von_mises"][i].max() / 1e6)
         row["Newton its"] = int(res.iterations[i])
+        crow["max_contact_force_per_length [N/m]"] = float(q[i].max())
+        crow["max_von_mises [Pa]"] = float(res.elem["von_mises"][i].max())
+        crow["iterations"] = int(res.iterations[i])
         rows.append(row)
+        csv_rows.append(crow)
     print_table(f"{case.name}: FE static equilibrium ({res.attrs['nodes']} nodes, "
                 f"{res.attrs['solve_seconds']:.1f} s)", rows)
-    out.mkdir(parents=True, exist_ok=True)
-    written = [res.save(out / "static.nc"), write_csv(out / "static_summary.csv", rows)]
+    if out is None:
+        out = default_out(case, "static")
+    else:
+        claim(out, case)
+    written = [res.save(out / "static.nc"), write_csv(out / "static_summary.csv", csv_rows)]
     written += static_figures(res, out, soft, title=case.name)
     console.print("wrote " + ", ".join(str(p) for p in written))
 

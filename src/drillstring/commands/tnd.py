@@ -1,8 +1,10 @@
 """``drillstring tnd CASE``: soft-string torque and drag, buckling limits and a broomstick chart.
 
-Prints hook loads and surface torques per load case (rich table) and writes into ``--out``:
-``tnd.csv`` (tidy: one row per MD per load case), ``tnd_summary.csv``, ``broomstick.csv`` and the
-figures ``force_torque.png``, ``side_force.png``, ``broomstick.png``.
+Prints hook loads and surface torques per load case (rich table) and writes into ``--out``
+(default ``out/<case>/tnd/``): ``tnd.nc`` (the CF Dataset of :meth:`TndResult.to_dataset`),
+``tnd.csv`` (tidy: one row per MD per load case, headers ``name [unit]`` as in the Dataset),
+``tnd_summary.csv``, ``broomstick.csv`` / ``broomstick.nc`` and the figures ``force_torque.png``,
+``side_force.png``, ``broomstick.png``.
 """
 from __future__ import annotations
 
@@ -15,11 +17,13 @@ from rich.table import Table
 from ..case import load_case
 from ..tnd import HelicalModel, broomstick_case, evaluate_case, save_all
 from ._common import console, parse_floats
+from ._files import claim, default_out
 
 
 
 def tnd(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
-        out: Path = typer.Option(Path("out/tnd"), "--out", "-o", help="Folder for the CSV files and figures."),
+        out: Optional[Path] = typer.Option(None, "--out", "-o",
+                                           help="Folder for the CSV files and figures (default out/<case>/tnd)."),
         spacing: float = typer.Option(1.0, help="Station spacing (m)."),
         friction: Optional[float] = typer.Option(None, help="Override the friction coefficient everywhere."),
         helical: HelicalModel = typer.Option(HelicalModel.CHEN, help="Helical buckling criterion."),
@@ -42,8 +46,12 @@ def tnd(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
                       f"{row['sinusoidal_buckled_m']:.0f}", f"{row['helical_buckled_m']:.0f}",
                       "yes" if row["lockup"] else "")
     console.print(table)
-    out.mkdir(parents=True, exist_ok=True)
-    written = [res.to_csv(out / "tnd.csv"), res.summary_csv(out / "tnd_summary.csv")]
+    if out is None:
+        out = default_out(case, "tnd")
+    else:
+        claim(out, case)
+    res.to_dataset().to_netcdf(out / "tnd.nc", engine="h5netcdf")
+    written = [out / "tnd.nc", res.to_csv(out / "tnd.csv"), res.summary_csv(out / "tnd_summary.csv")]
     broom = None
     if not case.string.reaches_surface:
         console.print("the string does not reach surface (BHA-only case): 'hook load' is the force at its top; "
@@ -52,6 +60,8 @@ def tnd(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
         broom = broomstick_case(case, frictions=parse_floats(frictions, "--frictions"), n_depths=depths,
                                 helical_model=helical, helical_contact=helical_contact)
         written.append(broom.to_csv(out / "broomstick.csv"))
+        broom.to_dataset().to_netcdf(out / "broomstick.nc", engine="h5netcdf")
+        written.append(out / "broomstick.nc")
     written += save_all(res, out, broom, title=case.name)
     console.print("wrote " + ", ".join(str(p) for p in written))
 

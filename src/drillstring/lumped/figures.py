@@ -13,12 +13,10 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
-import matplotlib
+import numpy as np
+import xarray as xr
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import xarray as xr  # noqa: E402
+from ..plots.style import RPM, equal_extent, plain_ticks, plt
 
 __all__ = ["plot_lumped", "plot_study"]
 
@@ -27,35 +25,46 @@ _GAP = {1: "clearance_string", 2: "clearance_bha"}
 
 
 def _panels(fig, axes, ds: xr.Dataset, i: int, label: str | None, color=None) -> None:
+    """Six panels of body ``i`` in the units of the FE figures (mm, rpm); orbit looking down-hole
+    with the right side across and the high side up, like the FE orbits."""
     t = ds["time"].values
-    s = float(ds.attrs[_GAP[i]])
+    s = float(ds.attrs[_GAP[i]]) * 1e3
     ax = axes[0]
-    ax.plot(ds[f"x{i}"], ds[f"y{i}"], lw=0.5, color=color, label=label)
+    ax.plot(ds[f"y{i}"] * 1e3, ds[f"x{i}"] * 1e3, lw=0.5, color=color, label=label)
     circ = np.linspace(0, 2 * np.pi, 361)
     ax.plot(s * np.cos(circ), s * np.sin(circ), "k--", lw=0.8)
-    ax.set_aspect("equal")
-    ax.set_xlabel("x (m, + high side)")
-    ax.set_ylabel("y (m, + right side)")
-    ax.set_title("(a) orbit")
-    axes[1].plot(t, ds[f"r{i}"], lw=0.5, color=color, label=label)
+    equal_extent(ax, [-s, s], [-s, s], 1.1 * s, pad=0.0)
+    ax.set_xlabel("right side y (mm)")
+    ax.set_ylabel("high side x (mm)")
+    ax.set_title("(a) orbit, wall dashed")
+    axes[1].plot(t, ds[f"r{i}"] * 1e3, lw=0.5, color=color, label=label)
     axes[1].axhline(s, color="k", ls="--", lw=0.8)
-    axes[1].set_ylabel("radial displacement (m)")
-    axes[1].set_title("(b) radial displacement")
-    axes[2].plot(t, ds[f"z{i}"], lw=0.5, color=color, label=label)
-    axes[2].set_ylabel("axial displacement (m, + down-hole)")
+    axes[1].set_ylabel("radial displacement (mm)")
+    axes[1].set_title("(b) radial displacement (wall dashed)")
+    axes[2].plot(t, ds[f"z{i}"] * 1e3, lw=0.5, color=color, label=label)
+    axes[2].set_ylabel("axial displacement (mm, + down-hole)")
     axes[2].set_title("(c) axial displacement")
-    axes[3].plot(t, ds[f"whirl_velocity{i}"], lw=0.5, color=color, label=label)
-    axes[3].set_ylabel("whirl velocity (rad/s)")
-    axes[3].set_title("(d) whirl velocity (+ forward)")
+    axes[3].plot(t, ds[f"whirl_velocity{i}"] * RPM, lw=0.5, color=color, label=label)
+    axes[3].set_ylabel("whirl speed (rpm)")
+    axes[3].set_title("(d) whirl speed (+ forward)")
     axes[4].plot(t, ds[f"theta{i}"] / (2 * np.pi), lw=0.5, color=color, label=label)
     axes[4].set_ylabel("whirl angle (rev)")
     axes[4].set_title("(e) whirl angle")
-    axes[5].plot(t, ds[f"phidot{i}"], lw=0.5, color=color, label=label)
-    axes[5].axhline(float(ds.attrs["top_drive_speed"]), color="k", ls="--", lw=0.8)
-    axes[5].set_ylabel("rotation speed (rad/s)")
-    axes[5].set_title("(f) rotation speed")
+    axes[5].plot(t, ds[f"phidot{i}"] * RPM, lw=0.5, color=color, label=label)
+    axes[5].axhline(float(ds.attrs["top_drive_speed"]) * RPM, color="k", ls="--", lw=0.8)
+    axes[5].set_ylabel("rotation speed (rpm)")
+    axes[5].set_title("(f) rotation speed (top drive dashed)")
     for ax in axes[1:]:
         ax.set_xlabel("time (s)")
+        ax.grid(alpha=0.3)
+        plain_ticks(ax)
+        if t.size > 1:
+            ax.set_xlim(t[0], t[-1])
+
+
+def _name(ds) -> str:
+    n = ds.attrs.get("case_name", "")
+    return f"{n}: " if n else ""
 
 
 def plot_lumped(ds: xr.Dataset, outdir: str | Path, prefix: str = "lumped") -> list[Path]:
@@ -66,9 +75,9 @@ def plot_lumped(ds: xr.Dataset, outdir: str | Path, prefix: str = "lumped") -> l
     for i, tag in ((1, "string"), (2, "bha")):
         fig, axes = plt.subplots(2, 3, figsize=(14, 8), layout="constrained")
         _panels(fig, axes.ravel(), ds, i, None)
-        fig.suptitle(f"{_BODY[i]}: WOB {ds.attrs['wob'] / 1e3:g} kN, "
+        fig.suptitle(f"{_name(ds)}{_BODY[i]}: WOB {ds.attrs['wob'] / 1e3:g} kN, "
                      f"inclination {np.degrees(ds.attrs['inclination']):g} deg, "
-                     f"{ds.attrs['top_drive_speed'] * 30 / np.pi:g} rpm")
+                     f"{ds.attrs['top_drive_speed'] * RPM:.3g} rpm")
         path = outdir / f"{prefix}_{tag}.png"
         fig.savefig(path, dpi=110)
         plt.close(fig)
@@ -88,7 +97,7 @@ def plot_study(results: Sequence[xr.Dataset], labels: Sequence[str], outdir: str
         for k, (ds, lab) in enumerate(zip(results, labels)):
             _panels(fig, axes.ravel(), ds, i, lab, color=colors[k % len(colors)])
         axes[0, 0].legend(loc="upper right", fontsize=8)
-        fig.suptitle(f"{_BODY[i]}: {name}")
+        fig.suptitle(f"{_name(results[0]) if results else ''}{_BODY[i]}: {name}")
         path = outdir / f"{name}_{tag}.png"
         fig.savefig(path, dpi=110)
         plt.close(fig)
