@@ -222,6 +222,8 @@ class Case(FrozenModel):
     lumped: Optional[dict] = None  # validated by drillstring.lumped.params (model = "lumped")
     simulation: Optional[dict] = None  # validated by drillstring.transient.spec (model = "fem")
     torsion: Optional[dict] = None  # validated by drillstring.torsion.spec (model = "torsion")
+    sea: Optional[dict] = None  # validated by drillstring.sea.spec (riser in the sea, seed 003)
+    riser: Optional[dict] = None  # validated by drillstring.riser.spec
 
     _base_dir: Path = PrivateAttr(default_factory=Path.cwd)
     _cache: dict = PrivateAttr(default_factory=dict)

@@ -1,0 +1,38 @@
+"""The [riser] and [sea] tables of the bundled deep-water case, and their typed errors."""
+from pathlib import Path
+
+import pytest
+
+from drillstring.case import load_case
+from drillstring.errors import CaseError
+from drillstring.riser.spec import riser_setup
+
+CASE = Path(__file__).resolve().parents[2] / "examples" / "deepwater_riser" / "case.toml"
+
+
+def test_example_tables_follow_the_riser_hole_section():
+    case = load_case(CASE)
+    riser, sea = riser_setup(case)
+    assert riser.length == pytest.approx(300.0) and riser.id == pytest.approx(0.48)   # Table 1, from [[hole]]
+    assert sea.loads == "paper" and sea.wave.period == pytest.approx(3.0)
+
+
+@pytest.mark.parametrize("field,value,match", [
+    ("sea.water_depth", "400 m", "sea.water_depth"),                  # deeper than the riser reaches
+    ("riser.top_tension_factor", -0.5, "riser.top_tension_factor"),
+    ("riser.id", "470 mm", "riser.id"),                               # not the bore the string sees
+    ("riser.bottom_joint", "hinged", "riser.bottom_joint"),
+    ("sea.wave.model", "cnoidal", "sea.wave.model"),
+])
+def test_bad_riser_and_sea_input_is_a_case_error(field, value, match):
+    case = load_case(CASE)
+    table, *path = field.split(".")
+    data = dict(getattr(case, table))
+    d = data
+    for p in path[:-1]:
+        d[p] = dict(d[p])
+        d = d[p]
+    d[path[-1]] = value
+    case = case.replace(**{table: data})
+    with pytest.raises(CaseError, match=match):
+        riser_setup(case)
