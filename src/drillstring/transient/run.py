@@ -44,7 +44,9 @@ from ..fem.model import FEModel
 from .build import TopBottom, mesh_of, monitor_nodes, point_masses_top, supports_of
 from .observe import Observer, Observers, default_observers
 from .observe import _end_forces  # noqa: F401 (tests/fem reach the sampler here)
-from .output import ResultWriter, checkpoint_path, load_checkpoint, save_checkpoint
+from .output import (ResultWriter, StoreError, checkpoint_path, load_checkpoint, read_manifest, save_checkpoint,
+                     store_path)
+from .resume import RunInterrupted, StateLimitError, StopSignals, check_in_hole, check_same_run, identity
 from .problem import FEProblem
 from .spec import SimulationSpec, simulation_spec
 from .static import solve_static
@@ -112,7 +114,8 @@ def prepare(case, spec: SimulationSpec | None = None, duration: float | None = N
 
     sec = sections_of(case, mesh, spec.unbalance)
     contact = wall_contact_of(mesh, v_reg=spec.friction_v_reg, delta_s=None,  # sharp onset
-                              static_ratio=spec.friction_static_ratio, stribeck_speed=spec.friction_stribeck_speed)
+                              static_ratio=spec.friction_static_ratio, stribeck_speed=spec.friction_stribeck_speed,
+                              laws=[h.contact_law for h in case.hole_sections])
     b = spec.bit
     bit = None
     tob0 = 0.0
@@ -229,10 +232,24 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
     model, solver, problem = prep.model, prep.solver, prep.problem
     obs = Observers(prep, default_observers(prep) + list(observers or ()))
     stats = np.zeros(4)    # newton iterations, rejected substeps, factorizations, observer wall time (s)
+    ident = identity(prep)
+    if resume and not checkpoint_path(out).exists():
+        if out.exists() and not store_path(out).exists():
+            raise CaseError("--resume", str(out), "the run in this results file is complete (or was never "
+                                                  "checkpointed): nothing to resume; run without --resume to start again")
+        log.warning("no checkpoint next to %s yet: the run starts from t = 0", out)
+        resume = False
     if resume:
-        if not checkpoint_path(out).exists() or not out.exists():
-            raise CaseError("--resume", str(out), "no checkpoint next to the results file; run without --resume")
         ck = load_checkpoint(out)
+        if not store_path(out).is_dir():
+            raise StoreError("--resume", str(out), "the checkpoint has no results store next to it; run without --resume")
+        manifest = read_manifest(store_path(out))
+        try:
+            saved = json.loads(ck.get("identity_json", "{}"))
+        except ValueError:
+            saved = {}
+        check_same_run(saved, ident, manifest["attrs"].get("case_json"), case, manifest.get("run_id"), str(out))
+        ident = identity(prep, saved["run_id"])
         k0 = int(ck["step"])
         state = IntegratorState.from_checkpoint(ck["state"])
         for term, key in ((prep.bit, "bit"), (prep.top_drive, "top_drive")):
@@ -240,7 +257,8 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
                 term.load_state(ck[key])
         obs.load_state(ck.get("observers", {}))
         stats[:len(ck["stats"])] = np.asarray(ck["stats"], float)
-        writer = ResultWriter(out, **obs.layout(), resume_counts=ck["counts"], flush_every=spec.output.flush_every)
+        writer = ResultWriter(out, **obs.layout(), resume_counts=ck["counts"], flush_every=spec.output.flush_every,
+                              run_id=ident["run_id"])
         if isinstance(solver, CentralDifference):
             state = replace(state, h=solver.stable_step(problem, state.t, state.q, state.v))
         log.info("resuming at t = %.4f s (step %d)", state.t, k0)
@@ -248,8 +266,9 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
         k0 = 0
         state = solver.init(problem, 0.0, prep.q0, prep.v0)
         layout = obs.layout()
-        layout["attrs"] = {**_attrs(prep), **layout["attrs"]}
-        writer = ResultWriter(out, **layout, flush_every=spec.output.flush_every)
+        layout["attrs"] = {**_attrs(prep), **layout["attrs"], "run_id": ident["run_id"],
+                           "identity_json": json.dumps(ident)}
+        writer = ResultWriter(out, **layout, flush_every=spec.output.flush_every, run_id=ident["run_id"])
         qf, vf, af = model.expand(state.q, state.t, state.v)
         af[model.free] = state.a
         obs.start(writer, 0, state.t, qf, vf, af)
@@ -258,7 +277,7 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
         obs.write(writer)
         writer.flush()
         data = {"step": k, "state": state.checkpoint(), "observers": obs.state_dict(), "stats": stats,
-                "counts": dict(writer.counts)}
+                "counts": dict(writer.counts), "identity_json": json.dumps(ident)}
         for term, key in ((prep.bit, "bit"), (prep.top_drive, "top_drive")):
             if term is not None:
                 data[key] = term.state_dict()
@@ -269,6 +288,7 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
     t_start = state.t
     k = k0
     complete = False
+    stop = StopSignals().__enter__()   # SIGTERM / SIGINT: stop after the step, flush, checkpoint
     try:
         while k < n_steps:
             if max_steps is not None and k - k0 >= max_steps:
@@ -280,6 +300,7 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
             k += 1
             stats[:3] += (status.n_iter, status.n_rejected, status.n_factorizations)
             qf, vf, af = problem.full_state(state.t, state.q, state.v, state.a)
+            check_in_hole(model, qf, state.t, prep.mesh.node_md)   # a state outside the hole is not accepted
             for term in prep.terms:
                 term.force_entries(state.t, qf, vf)   # its ``last`` (W, T; τ) at the accepted state
                 term.commit(state.t, qf, vf)
@@ -289,6 +310,10 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
             if k % k_ck == 0 or k == n_steps:
                 do_checkpoint(k, state)
                 state = replace(state, cache=None)
+            elif stop.signum:
+                do_checkpoint(k, state)
+            if stop.signum:
+                break
             now = time.perf_counter()
             if progress is not None and (now - last_report > 0.5 or k == n_steps):
                 last_report = now
@@ -299,12 +324,17 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
                           "wall": now - wall0, "steps_this_call": done})
         complete = k >= n_steps
     except ConvergenceError as exc:
+        stop.__exit__()
         writer.close(complete=False)
-        raise ConvergenceError(
-            f"run stopped at t = {state.t:.4f} s: {exc}. The results so far are kept in {out}; "
-            f"to continue from its last checkpoint (e.g. after reducing simulation.dt), run "
-            f"`drillstring run CASE --out {out} --resume`") from exc
+        hint = (f"; to continue from its last checkpoint (e.g. after reducing simulation.dt), run "
+                f"`drillstring run CASE --out {out} --resume`" if checkpoint_path(out).exists() else
+                " (no checkpoint was written yet: a rerun starts from t = 0)")
+        msg = f"run stopped at t = {state.t:.4f} s: {exc}. The results so far are kept in {out}{hint}"
+        if isinstance(exc, StateLimitError):
+            raise StateLimitError(msg, exc.limit, exc.node, exc.md) from exc
+        raise ConvergenceError(msg) from exc
     except KeyboardInterrupt:
+        stop.__exit__()
         writer.close(complete=False)  # keep what was computed; the checkpoint makes it resumable
         log.warning("run interrupted at t = %.4f s; continue with `drillstring run CASE --out %s --resume`",
                     state.t, out)
@@ -314,9 +344,16 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
                "rejected_substeps": float(stats[1]), "factorizations": float(stats[2]),
                "real_time_factor": (state.t - t_start) / max(wall, 1e-9),
                "observer_wall_s": float(stats[3])}
+    stop.__exit__()
     obs.write(writer)
     writer.set_attrs({"run_summary_json": json.dumps(summary)})
     writer.close(complete=complete)
+    if complete:    # the results file holds everything; the store is gone, so is its checkpoint
+        checkpoint_path(out).unlink(missing_ok=True)
+    elif stop.signum:
+        raise RunInterrupted(f"run stopped by signal {stop.signum} at t = {state.t:.4f} s (step {k}); the results "
+                             f"so far are in {out} and checkpointed: continue with "
+                             f"`drillstring run CASE --out {out} --resume`", stop.signum)
     log.info("run %s: t = %.3f s, %d steps, %.2f Newton/step, %.2fx real time",
              "complete" if complete else "interrupted", state.t, k, stats[0] / max(k, 1),
              summary["real_time_factor"])
