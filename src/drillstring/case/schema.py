@@ -25,9 +25,9 @@ from ..well.plan import Segment, WellPlan
 from ..well.survey_file import read_survey_csv
 from ..well.trajectory import Trajectory
 from ..quantities import (Angle, AngularVelocity, Curvature, Density, Force, FrozenModel, Length,
-                         Number, Stiffness, Torque, Velocity)
+                         Number, Pressure, Stiffness, Torque, Velocity)
 
-__all__ = ["Case", "WellSpec", "SurveyStation", "PlanSpec", "SegmentSpec", "TieIn", "HoleSpec",
+__all__ = ["Case", "WellSpec", "SurveyStation", "PlanSpec", "SegmentSpec", "TieIn", "HoleSpec", "RockSpec",
            "MudSpec", "StringSpec", "OperationSpec", "MeshSpec", "MeshZone"]
 
 log = logging.getLogger(__name__)
@@ -96,6 +96,37 @@ class WellSpec(FrozenModel):
         return self
 
 
+class RockSpec(FrozenModel):
+    """The rock of a hole section's wall, for the wellbore-stability analysis (seed 002 §2.2)."""
+
+    lithology: str = ""
+    strength: Pressure  # [σ] of eq. 7
+    clay_thickness: Length = 0.0  # δ of eq. 10 (the string's reach into the wall's soft layer)
+    # eq. 7's factors for 0, 100 and 10 000 collisions: F_N = factor × [σ] × S
+    fatigue_factors: tuple[Number, Number, Number] = (0.855, 0.85 * 0.8625, 0.85 * 0.75)
+
+    @field_validator("strength")
+    @classmethod
+    def _strength(cls, v):
+        if not 0 < v <= 1e9:
+            raise ValueError(f"strength = {v / 1e6!r} MPa: rock strength must be within 0–1000 MPa")
+        return v
+
+    @field_validator("clay_thickness")
+    @classmethod
+    def _clay(cls, v):
+        if not 0 <= v <= 0.05:
+            raise ValueError(f"clay_thickness = {v * 1e3!r} mm: must be within 0–50 mm")
+        return v
+
+    @field_validator("fatigue_factors")
+    @classmethod
+    def _fatigue(cls, v):
+        if not all(0 < f <= 1 for f in v) or not v[0] >= v[1] >= v[2]:
+            raise ValueError(f"fatigue_factors = {list(v)!r}: each in (0, 1], not increasing with the collisions")
+        return v
+
+
 class HoleSpec(FrozenModel):
     kind: Literal["riser", "casing", "liner", "open_hole"] = "open_hole"
     name: str = ""
@@ -105,6 +136,10 @@ class HoleSpec(FrozenModel):
     friction: Optional[Friction] = None  # default: operation.friction
     contact_stiffness: Stiffness = 1.0e7
     restitution: Number = 0.5
+    # wall law (fem.contact): "smooth" (C¹ onset, the wall cannot pull) or "seed002" (eq. 1 as
+    # written: a linear spring-dashpot from first touch, restitution exact)
+    contact_law: Literal["smooth", "seed002"] = "smooth"
+    rock: Optional[RockSpec] = None  # for `drillstring stability`
 
     @field_validator("diameter")
     @classmethod

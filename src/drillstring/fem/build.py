@@ -94,12 +94,15 @@ def sections_of(case, mesh, eccentricity: float | None = None) -> Sections:
 
 
 def wall_contact_of(mesh, v_reg: float = 1e-3, delta_s: float | None = 3e-4, static_ratio: float = 1.0,
-                    stribeck_speed: float = 0.1) -> WallContact:
+                    stribeck_speed: float = 0.1, laws=None) -> WallContact:
     """Wall contact at every node but the top and the bit (held on the hole axis).
 
     ``delta_s`` (m): contact-onset smoothing, capped at a tenth of each node's clearance;
     None for the contact law's own (sharp) default. ``static_ratio`` μ_s/μ and
     ``stribeck_speed`` (m/s): the static coefficient and the Stribeck fall to the hole's μ.
+    ``laws``: the ``contact_law`` of each hole section (``[h.contact_law for h in
+    case.hole_sections]``); where it is "seed002" the law is seed 002's eq. 1 as written
+    (sharp onset, the dashpot may pull: ``delta_s`` 0, ``pull``).
     """
     h = mesh.node_hole
     clearance = (h.diameter - mesh.node_contact_od) / 2.0
@@ -111,6 +114,10 @@ def wall_contact_of(mesh, v_reg: float = 1e-3, delta_s: float | None = 3e-4, sta
         raise CaseError("string.contact_od", float(mesh.node_contact_od[i]),
                         f"not larger than the hole ({h.diameter[i]:.4f} m at MD {mesh.node_md[i]:.1f} m)")
     smooth = {} if delta_s is None else {"delta_s": np.minimum(delta_s, np.maximum(0.1 * clearance, 1e-6))}
+    if laws is not None and "seed002" in laws:
+        paper = np.array([laws[j] == "seed002" for j in h.section])
+        ds = np.broadcast_to(np.asarray(smooth.get("delta_s", WallContact.delta_s), float), paper.shape)
+        smooth = {"delta_s": np.where(paper, 0.0, ds), "pull": paper}
     return WallContact(clearance, mesh.node_contact_od / 2.0, h.contact_stiffness, h.restitution,
                        h.friction, active=active, v_reg=v_reg, static_ratio=static_ratio,
                        stribeck_speed=stribeck_speed, **smooth)
@@ -121,7 +128,8 @@ def fe_model(case, mesh=None, ec: EndConditions | None = None, options: FEOption
     mesh = build_mesh(case, element_length=options.element_length) if mesh is None else mesh
     check_mesh(case, mesh)
     sec = sections_of(case, mesh)
-    contact = wall_contact_of(mesh, options.v_reg, options.delta_s)
+    contact = wall_contact_of(mesh, options.v_reg, options.delta_s,
+                              laws=[h.contact_law for h in case.hole_sections])
     op = case.operation
     if ec is None:
         ec = EndConditions(bit_axial="force" if op.wob > 0 else "free", wob=op.wob,

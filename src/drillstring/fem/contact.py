@@ -45,18 +45,20 @@ def damping_ratio(restitution):
 
 
 @njit(cache=True)
-def contact_kernel(x, xd, clearance, radius, k, cd, mu, v_reg, delta_s, mu_s, v_s):
+def contact_kernel(x, xd, clearance, radius, k, cd, mu, v_reg, delta_s, mu_s, v_s, pull=None):
     """Contact and friction forces on the string at each node.
 
     x, xd: (n,4) positions and velocities (u, v, w, θx) in node frames (m, rad, m/s, rad/s).
     clearance, radius, k, cd, mu, v_reg, delta_s, mu_s, v_s: (n,) radial clearance (m), contact
     radius (m), wall stiffness (N/m), damping (N·s/m), kinetic friction coefficient,
-    regularization speed (m/s), smoothing depth (m), static friction coefficient, Stribeck
-    speed (m/s).
+    regularization speed (m/s), smoothing depth (m, 0: sharp onset), static friction
+    coefficient, Stribeck speed (m/s), pull (1: the dashpot may pull while δ > 0, eq. 1 as
+    written; 0: F_n ≥ 0).
     Returns f (n,4) [axial friction N, lateral force N (2), friction torque N·m], dfdx and
     dfdxd (n,4,4), and the normal force F_n (n,).
     """
     n = x.shape[0]
+    pl = np.zeros(n) if pull is None else pull
     f = np.zeros((n, 4))
     Jq = np.zeros((n, 4, 4))
     Jv = np.zeros((n, 4, 4))
@@ -64,7 +66,7 @@ def contact_kernel(x, xd, clearance, radius, k, cd, mu, v_reg, delta_s, mu_s, v_
     for i in range(n):
         Fn_out[i] = contact_node(x[i, 1], x[i, 2], xd[i, 0], xd[i, 1], xd[i, 2], xd[i, 3],
                                  clearance[i], radius[i], k[i], cd[i], mu[i], v_reg[i], delta_s[i],
-                                 mu_s[i], v_s[i], f[i], Jq[i], Jv[i], True)
+                                 mu_s[i], v_s[i], pl[i], f[i], Jq[i], Jv[i], True)
     return f, Jq, Jv, Fn_out
 
 
@@ -73,7 +75,8 @@ def contact_pass(qf, vf, cidx, cpar, fc, Fn, f):
     """The law of :func:`contact_node` at the nodes ``cidx`` without Jacobians, for residuals:
     fc (nc,4) and Fn (nc,) receive the force on the string and the normal force (zero off the
     wall), and f (full) has −fc subtracted on (u, v, w, θx) of each node (f −= force on the string
-    is how the residual takes it). cpar (nc,9): clearance, radius, k, c_d, μ, v_reg, δ_s, μ_s, v_s.
+    is how the residual takes it). cpar (nc,10): clearance, radius, k, c_d, μ, v_reg, δ_s, μ_s, v_s,
+    pull (the arguments of :func:`contact_node`).
 
     Written without branches per node (selects instead), in structure-of-arrays sweeps and with
     numpy's error model (no division checks: every denominator is kept positive), so the
@@ -81,6 +84,7 @@ def contact_pass(qf, vf, cidx, cpar, fc, Fn, f):
     branchy per-node form spent most of its time on mispredicted branches (3–4× slower).
     """
     nc = cidx.shape[0]
+    has_pull = cpar.shape[1] > 9     # a 9-column cpar: the wall cannot pull
     x = np.empty((6, nc))          # v, w, u̇, v̇, ẇ, θ̇x of the contact nodes
     for m in range(nc):
         o = 6 * cidx[m]
@@ -103,10 +107,12 @@ def contact_pass(qf, vf, cidx, cpar, fc, Fn, f):
         n1 = p1 / rho
         n2 = p2 / rho
         F = Fe + cd * s * (n1 * v1 + n2 * v2)
-        F = F if (delta > 0.0 and F > 0.0) else 0.0
+        pull = has_pull and cpar[m, min(9, cpar.shape[1] - 1)] != 0.0
+        F = F if (delta > 0.0 and (F > 0.0 or pull)) else 0.0
+        Fp = max(F, 0.0)            # friction from the pressing part only
         Vp = -n2 * v1 + n1 * v2 + R * om          # circumferential sliding speed, e = (−n2, n1)
         S = max(np.sqrt(va * va + Vp * Vp + vreg * vreg), 1e-300)   # > 0 off the wall at rest too
-        y[0, m], y[1, m], y[2, m], y[3, m], y[4, m], y[5, m] = F, n1, n2, Vp, -F / S, mu
+        y[0, m], y[1, m], y[2, m], y[3, m], y[4, m], y[5, m] = F, n1, n2, Vp, -Fp / S, mu
         x[1, m] = S                 # row 1 (w) is read for this node: it keeps S for the Stribeck sweep
     stribeck = False
     for m in range(nc):
@@ -130,9 +136,14 @@ def contact_pass(qf, vf, cidx, cpar, fc, Fn, f):
 
 
 @njit(cache=True)
-def contact_node(x1, x2, xd0, xd1, xd2, xd3, clearance, radius, k, cd, mu, v_reg, delta_s, mu_s, v_s, f, Jq, Jv,
-                 jac):
+def contact_node(x1, x2, xd0, xd1, xd2, xd3, clearance, radius, k, cd, mu, v_reg, delta_s, mu_s, v_s, pull, f, Jq,
+                 Jv, jac):
     """One node of :func:`contact_kernel`: F_n (0 when not in contact: f, Jq, Jv untouched).
+
+    The one implementation of the wall law (the residual sweep :func:`contact_pass` is tested
+    against it in every regime). ``delta_s`` 0: sharp onset; ``pull`` ≠ 0: F_n may be negative
+    while δ > 0 (the dashpot pulls on a separating string, seed 002 eq. 1 as written); friction
+    then acts on the pressing part max(F_n, 0) only.
 
     In contact f (4,) is overwritten with the force and, if ``jac``, Jq and Jv (4,4) with its
     Jacobians (the residual alone needs no Jacobians).
@@ -163,7 +174,7 @@ def contact_node(x1, x2, xd0, xd1, xd2, xd3, clearance, radius, k, cd, mu, v_reg
         dsd = 1.0 / ds
     ddot = n1 * V1 + n2 * V2
     Fn = Fe + cd * s * ddot
-    if Fn <= 0.0:
+    if Fn <= 0.0 and pull == 0.0:
         return 0.0
     # normal force −Fn n
     f[0] = 0.0
@@ -187,9 +198,10 @@ def contact_node(x1, x2, xd0, xd1, xd2, xd3, clearance, radius, k, cd, mu, v_reg
         ez = np.exp(-z * z)
         m = mu + (mu_s - mu) * ez
         dm = -2.0 * (mu_s - mu) * z / v_s * ez
-    fa = -m * Fn * ga
-    fp = -m * Fn * gp
-    if mu > 0.0 or mu_s > 0.0:
+    fric = Fn > 0.0 and (mu > 0.0 or mu_s > 0.0)    # a pulling dashpot (Fn < 0) gives no friction
+    fa = -m * Fn * ga if fric else 0.0
+    fp = -m * Fn * gp if fric else 0.0
+    if fric:
         f[0] += fa
         f[1] += fp * e1
         f[2] += fp * e2
@@ -218,7 +230,7 @@ def contact_node(x1, x2, xd0, xd1, xd2, xd3, clearance, radius, k, cd, mu, v_reg
     Jv[1, 2] += -n1 * dFv2
     Jv[2, 1] += -n2 * dFv1
     Jv[2, 2] += -n2 * dFv2
-    if mu <= 0.0 and mu_s <= 0.0:
+    if not fric:
         return Fn
     # ∂e/∂x = Rot P, Rot = [[0,−1],[1,0]]
     de11 = -P12

@@ -13,9 +13,9 @@ the reduced CSR data array (the trash slot nnz for entries on fixed DOFs), see
 :class:`~drillstring.fem.assembly.Assembler`.
 
 Node terms (wall contact and friction, unbalance, fluid drag, springs, point masses) come from
-the per-node laws of :mod:`.contact` and :mod:`.loads`; ``cpar`` (nc,9) holds the contact
+the per-node laws of :mod:`.contact` and :mod:`.loads`; ``cpar`` (nc,10) holds the contact
 parameters (clearance, radius, stiffness, damping, friction, v_reg, delta_s, static friction,
-Stribeck speed) of the nodes
+Stribeck speed, pull: :func:`.contact.contact_node`; 9 columns: no pull) of the nodes
 ``cidx``. Zero-length arrays switch a term off (``me``, ``dcoef``, ``af``).
 """
 from __future__ import annotations
@@ -538,7 +538,7 @@ def tangent_kernel(qf, vf, dyn, scale, geo, Pfix, Tb, dmis, EAL, rp, col, ev, gr
         o = 6 * nd
         Fn = contact_node(qf[o + 1], qf[o + 2], vf[o], vf[o + 1], vf[o + 2], vf[o + 3], cpar[m, 0], cpar[m, 1],
                           cpar[m, 2], cpar[m, 3], cpar[m, 4], cpar[m, 5], cpar[m, 6], cpar[m, 7], cpar[m, 8],
-                          fq, jq, jv, True)
+                          cpar[m, 9] if cpar.shape[1] > 9 else 0.0, fq, jq, jv, True)
         if Fn > 0.0:
             for i in range(4):
                 for j in range(4):

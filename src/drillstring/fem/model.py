@@ -115,7 +115,9 @@ class WallContact:
     contact node), restitution e ∈ (0, 1], friction μ ≥ 0 (kinetic), active: where contact is
     checked. v_reg (m/s) regularizes the friction direction, delta_s (m, scalar or per node)
     smooths contact onset. static_ratio μ_s/μ ≥ 1 and stribeck_speed v_s (m/s) give the static
-    coefficient and the Stribeck fall to μ (:mod:`.contact`); 1 is Coulomb friction.
+    coefficient and the Stribeck fall to μ (:mod:`.contact`); 1 is Coulomb friction. pull
+    (bool, scalar or per node): the dashpot may pull while the node is in the wall (seed 002
+    eq. 1 as written, with delta_s 0: the "seed002" law of :func:`.build.wall_contact_of`).
     """
 
     clearance: np.ndarray
@@ -128,6 +130,7 @@ class WallContact:
     delta_s: float | np.ndarray = 2e-5
     static_ratio: float = 1.0
     stribeck_speed: float = 0.1
+    pull: bool | np.ndarray = False
 
     def __post_init__(self):
         if not (np.isfinite(self.v_reg) and self.v_reg > 0):
@@ -136,8 +139,8 @@ class WallContact:
             raise CaseError("friction_static_ratio", self.static_ratio, ">= 1 (static over kinetic friction)")
         if not (np.isfinite(self.stribeck_speed) and self.stribeck_speed > 0):
             raise CaseError("friction_stribeck_speed", self.stribeck_speed, "> 0 m/s")
-        if np.any(~(np.asarray(self.delta_s, float) > 0)):
-            raise CaseError("contact.delta_s", self.delta_s, "> 0 m (smoothing depth of the contact onset)")
+        if np.any(~(np.asarray(self.delta_s, float) >= 0)):
+            raise CaseError("contact.delta_s", self.delta_s, ">= 0 m (smoothing depth of the contact onset; 0: sharp)")
         k = np.asarray(self.stiffness, float)
         if np.any(~(k > 0)):
             raise CaseError("hole.contact_stiffness", float(k[~(k > 0)][0]), "> 0 N/m")
@@ -356,11 +359,12 @@ class FEModel:
             mu = np.ascontiguousarray(np.asarray(c.friction, float)[self._cidx])
             nc = self._cidx.size
             ds = np.ascontiguousarray(np.broadcast_to(np.asarray(c.delta_s, float), (nn,))[self._cidx])
-            self._c_args += [cd, mu, np.full(nc, c.v_reg), ds, c.static_ratio * mu, np.full(nc, c.stribeck_speed)]
+            pull = np.ascontiguousarray(np.broadcast_to(np.asarray(c.pull, float), (nn,))[self._cidx])
+            self._c_args += [cd, mu, np.full(nc, c.v_reg), ds, c.static_ratio * mu, np.full(nc, c.stribeck_speed), pull]
             self._cpar = np.ascontiguousarray(np.stack(self._c_args, axis=1))
         else:
             self._cidx = np.zeros(0, np.int64)
-            self._cpar = np.zeros((0, 9))
+            self._cpar = np.zeros((0, 10))
         self._Pfix = np.ascontiguousarray(self.axial_force if geometric == "fixed" else np.zeros(nn - 1), dtype=float)
         self._geo = {"none": 0, "state": 1, "fixed": 2}[geometric]
         self._kernel_args = None
