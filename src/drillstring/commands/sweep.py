@@ -29,12 +29,11 @@ HEADLINE = {
     "static": ("hook_load_pick_up_N", "surface_torque_rotary_drilling_N_m", "contact_force_max_N"),
     "modal": ("frequency_1_Hz", "critical_speed_min_rpm", "critical_speed_margin"),
     "run": ("stick_slip_severity", "lateral_acc_max_g", "impact_force_max_N", "whirl_direction"),
+    "steer": ("steering_resultant_N", "steering_direction_deg", "build_resultant_N"),
 }
 
 
-def _options(analysis: str, duration: Optional[float], discard: Optional[float], spacing: Optional[float],
-             modes: Optional[int]) -> dict:
-    given = {"duration": duration, "discard": discard, "spacing": spacing, "modes": modes}
+def _options(analysis: str, **given) -> dict:
     allowed = get_analysis(analysis).options
     out = {}
     for k, v in given.items():
@@ -64,6 +63,8 @@ def sweep(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
                                                   "start-up from the time statistics (default 0.2)."),
           spacing: Optional[float] = typer.Option(None, "--spacing", help="tnd: station spacing (m)."),
           modes: Optional[int] = typer.Option(None, "--modes", help="modal: number of modes (default 10)."),
+          toolfaces: Optional[int] = typer.Option(None, "--toolfaces", help="steer: toolfaces over one revolution "
+                                                  "(default 12)."),
           ) -> None:
     """Run ANALYSIS on every case of a grid of CASE's fields, in parallel; one summary Dataset."""
     if analysis not in analysis_names():
@@ -76,7 +77,8 @@ def sweep(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
     if logging.getLogger().getEffectiveLevel() > logging.INFO:   # dask's own INFO chatter only with -v
         logging.getLogger("distributed").setLevel(logging.ERROR)
     case = load_case(case_file)
-    options = _options(analysis, duration, discard, spacing, modes)
+    options = _options(analysis, duration=duration, discard=discard, spacing=spacing, modes=modes,
+                       toolfaces=toolfaces)
     grid = Grid.build(case, vary, zip=zip_)
     out = Path("out") / Path(case_file).resolve().parent.name / f"sweep_{analysis}" if out is None else out
     console.print(f"{case.name}: {len(grid)} cases ({' × '.join(f'{len(a)} {a.label}' for a in grid.axes)}"

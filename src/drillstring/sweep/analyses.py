@@ -82,11 +82,14 @@ def get_analysis(name: str) -> Analysis:
             raise AnalysisUnavailable("--analysis", name, f"needs the module {module}, which is not installed "
                                       "in this version of drillstring")
         mod = importlib.import_module(module)
+        adapter = _ADAPTERS.get(name)
+        analysis = adapter(mod) if adapter is not None else None
         hook = getattr(mod, "sweep_analysis", None)
-        if hook is None:
-            raise AnalysisUnavailable("--analysis", name, f"{module} has no sweep_analysis() hook returning "
-                                      "a drillstring.sweep.Analysis")
-        analysis = hook()
+        if analysis is None and hook is not None:
+            analysis = hook()
+        if analysis is None:
+            raise AnalysisUnavailable("--analysis", name, f"{module} has neither the functions this sweep "
+                                      "adapter uses nor a sweep_analysis() hook returning a drillstring.sweep.Analysis")
         register_analysis(analysis)
         return analysis
     raise CaseError("--analysis", name, f"one of {', '.join(analysis_names())}")
@@ -129,12 +132,8 @@ def _run(case, path: Path, options: dict) -> dict:
     import xarray as xr
 
     from ..transient import run_transient
-    from ..transient.output import checkpoint_path
     duration = options.get("duration")
     out = run_transient(case, path, duration=None if duration is None else float(duration))
-    ck = checkpoint_path(out)
-    if ck.exists():   # the run is complete; its checkpoint is not needed by a sweep
-        ck.unlink()
     with xr.open_dataset(out, engine="h5netcdf") as ds:
         t_end = float(ds["time"].values[-1]) if ds.sizes.get("time", 0) else 0.0
         discard = float(options.get("discard", 0.2))
@@ -149,3 +148,45 @@ register_analysis(Analysis("modal", _modal, summaries.MODAL_METRICS, ".nc", ("mo
                            "natural frequencies and critical speeds"))
 register_analysis(Analysis("run", _run, summaries.RUN_METRICS, ".nc", ("duration", "discard"),
                            "FE transient: stick-slip, whirl, lateral acceleration, impacts, stress"))
+
+
+# ------------------------------------------------------------------------ adapters of the plugins
+STEER_METRICS = {
+    "steering_resultant_N": ("N", "resultant steering force over one revolution (seed 004 eq. 13)"),
+    "steering_direction_deg": ("deg", "direction of the resultant from the high side (eq. 14)"),
+    "build_resultant_N": ("N", "mean build (+) or drop (-) force over the revolution"),
+    "walk_resultant_N": ("N", "mean walk force (+ right) over the revolution"),
+    "build_mean_N": ("N", "mean build-up force (eq. 12)"),
+    "drop_mean_N": ("N", "mean drop-off force (eq. 12)"),
+    "side_force_max_N": ("N", "largest bit side force over the revolution"),
+}
+
+
+def _steer(case, path: Path, options: dict) -> dict:
+    import math
+
+    import numpy as np
+    import xarray as xr
+
+    from ..post import steering
+    forces = steering.static_sweep(case, n=int(options.get("toolfaces", 12)))
+    s = steering.summarize(forces)
+    ds = xr.Dataset(coords={"toolface": ("toolface", np.degrees(forces.toolface), {"units": "deg"})})
+    ds["build_force"] = ("toolface", forces.build, {"units": "N", "long_name": "bit force on the formation, high side"})
+    ds["walk_force"] = ("toolface", forces.walk, {"units": "N", "long_name": "bit force on the formation, right side"})
+    ds["side_force"] = ("toolface", forces.side_force, {"units": "N"})
+    ds.to_netcdf(path, engine="h5netcdf")
+    return {"steering_resultant_N": s.resultant, "steering_direction_deg": math.degrees(s.direction),
+            "build_resultant_N": s.build_resultant, "walk_resultant_N": s.walk_resultant,
+            "build_mean_N": s.build_mean, "drop_mean_N": s.drop_mean, "side_force_max_N": s.side_max}
+
+
+def _steer_adapter(mod):
+    if not all(hasattr(mod, f) for f in ("static_sweep", "summarize")):
+        return None
+    return Analysis("steer", _steer, STEER_METRICS, ".nc", ("toolfaces",),
+                    "steering force of a bent-housing BHA over one revolution (static FE at N toolfaces)")
+
+
+#: name → function(module) -> Analysis | None, for plugins whose public API the sweep knows.
+_ADAPTERS: dict[str, Callable] = {"steer": _steer_adapter}

@@ -76,21 +76,31 @@ def run_case(case, analysis: Analysis | str, options: dict, sweep_dir: str, key:
             raise RuntimeError(f"analysis {analysis} returned metrics {sorted(set(metrics) ^ set(an.metrics))} "
                                "outside its declared set")
         atomic_rename(tmp, final)
+        _remove_siblings(tmp)
         rec.update(status="ok", error="", error_type="", metrics={k: float(v) for k, v in metrics.items()},
                    result_file=f"{CASES_DIR}/{final.name}")
     except Exception as exc:   # the record carries the error; the sweep goes on
         log.warning("case %s failed (attempt %d): %s: %s", key, attempt, type(exc).__name__, exc)
-        for p in (tmp, tmp.with_name(tmp.name + ".ckpt.npz")):
-            try:
-                p.unlink()
-            except OSError:
-                pass
+        _remove_siblings(tmp)
+        try:
+            tmp.unlink()
+        except OSError:
+            pass
         rec.update(status="failed", error=str(exc), error_type=type(exc).__name__,
                    traceback=traceback.format_exc(limit=8), metrics={k: float("nan") for k in an.metrics},
                    result_file="")
     rec["wall_time_s"] = time.perf_counter() - t0
     rec["finished_at"] = datetime.now(timezone.utc).isoformat(timespec="seconds")
     return rec
+
+
+def _remove_siblings(tmp: Path) -> None:
+    """What a run leaves beside its temporary result (checkpoint, lock file): not needed by a sweep."""
+    for p in tmp.parent.glob(tmp.name + ".*"):
+        try:
+            p.unlink()
+        except OSError:
+            pass
 
 
 def local_client(workers: int | None = None):

@@ -29,6 +29,8 @@ import math
 
 import numpy as np
 
+from ..transient.postprocess import stick_slip_severity
+
 __all__ = ["TND_METRICS", "STATIC_METRICS", "MODAL_METRICS", "RUN_METRICS", "tnd_metrics",
            "static_metrics", "modal_metrics", "run_metrics", "LOAD_CASES"]
 
@@ -132,14 +134,6 @@ def modal_metrics(res, case_rpm: float) -> dict[str, float]:
     return out
 
 
-def _severity(spin: np.ndarray) -> float:
-    spin = np.asarray(spin, float)
-    spin = spin[np.isfinite(spin)]
-    if spin.size == 0 or abs(spin.mean()) < 1e-12:
-        return float("nan")
-    return float((spin.max() - spin.min()) / (2.0 * abs(spin.mean())))
-
-
 def run_metrics(ds, t_from: float = 0.0) -> dict[str, float]:
     """Metrics of a transient results dataset (``xarray.Dataset`` of ``drillstring run``).
 
@@ -154,7 +148,8 @@ def run_metrics(ds, t_from: float = 0.0) -> dict[str, float]:
     d = ds.isel(time=keep)
     has = lambda k: k in d.variables  # noqa: E731
     if has("bit_spin"):
-        out["stick_slip_severity"] = _severity(d["bit_spin"].values)
+        spin = d["bit_spin"].values
+        out["stick_slip_severity"] = stick_slip_severity(spin[np.isfinite(spin)]) if np.isfinite(spin).any() else math.nan
     if has("monitor_md") and d.sizes.get("monitor", 0):
         j = int(np.argmax(ds["monitor_md"].values))   # the monitor nearest the bit
         if has("whirl_direction"):
