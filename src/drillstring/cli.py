@@ -14,6 +14,7 @@ import sys
 
 import typer
 from rich.console import Console
+from rich.markup import escape
 
 from .errors import DrillstringError
 
@@ -23,7 +24,8 @@ err_console = Console(stderr=True)
 
 # Each command module registers its commands on `app`. Missing optional modules are skipped
 # so a partial install still gives the commands that exist.
-COMMAND_MODULES = ("check", "well", "tnd", "static", "modal", "run", "plot", "report", "steer", "sweep", "map", "riser")
+COMMAND_MODULES = ("check", "well", "tnd", "static", "modal", "run", "plot", "report", "steer", "sweep", "map", "riser",
+                   "export")
 
 for _name in COMMAND_MODULES:
     try:
@@ -49,9 +51,20 @@ def main() -> None:
     """
     try:
         app()
-    except DrillstringError as exc:
-        err_console.print(f"[bold red]error:[/] {exc}", highlight=False, soft_wrap=True)
-        sys.exit(2)
+    except DrillstringError as exc:   # a run stopped by a signal exits 128 + signal, as a shell expects
+        _error_line(str(exc), getattr(exc, "exit_code", 2))
+    except OSError as exc:   # an output folder that is a file, a folder that cannot be written …
+        where = f": {exc.filename}" if exc.filename else ""
+        _error_line(f"cannot write or read{where} ({exc.strerror or exc})")
+
+
+def _error_line(message: str, code: int = 2) -> None:
+    """One line on stderr, exit code 2. The message is user text (file names, case names,
+    units): escaped so rich prints ``[length]`` or ``[/x]`` as written instead of reading them
+    as markup (which drops the first and raises on the second); control characters shown."""
+    text = " ".join(message.replace("\x1b", "\\x1b").split())
+    err_console.print(f"[bold red]error:[/] {escape(text)}", highlight=False, soft_wrap=True)
+    sys.exit(code)
 
 
 if __name__ == "__main__":
