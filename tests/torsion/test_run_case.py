@@ -19,7 +19,7 @@ def test_case_run_reproduces_the_breakoff_torque(tmp_path):
     ds = xr.open_dataset(path, engine="h5netcdf")
     a = ds.attrs
     assert a["model"] == "torsion" and a["drillstring_version"] and "Well B" in a["case_json"]
-    assert ds["surface_torque"].attrs["units"] == "N*m"
+    assert ds["surface_torque"].attrs["units"] == "N m"   # UDUNITS (CF), one spelling everywhere
     # validation README §6: break-off torque within 5 % of τ_m = ∫ μ g sin α ρ A r_o dx
     assert a["breakoff_torque_N_m"] == pytest.approx(a["tau_m_estimate_N_m"], rel=0.05)
     assert 19.5e3 < a["tau_m_estimate_N_m"] < 20.2e3  # 20.08 kN·m from the data (19.5 published, averaged BHA)

@@ -20,6 +20,7 @@ from pathlib import Path
 import xarray as xr
 
 from .. import __version__
+from ..cf import global_attrs, var
 from .derive import derive
 from .equations import FORCE_NAMES, pack, forces
 from .params import LumpedParameters
@@ -34,6 +35,14 @@ _COORDS = ("z1", "x1", "y1", "phi1", "z2", "x2", "y2", "phi2")
 _RATES = ("zdot1", "xdot1", "ydot1", "phidot1", "zdot2", "xdot2", "ydot2", "phidot2")
 _UNITS = {"z": "m", "x": "m", "y": "m", "phi": "rad", "zdot": "m/s", "xdot": "m/s", "ydot": "m/s",
           "phidot": "rad/s"}
+_LONG = {"z": "axial displacement (+ down-hole)", "x": "lateral displacement towards the high side",
+         "y": "lateral displacement towards the right side", "phi": "rotation angle"}
+_BODIES = {"1": "the drill string below the neutral point (body 1)", "2": "the BHA (body 2)"}
+_FORCE_LONG = {"normal_force1": "wall normal force on body 1", "normal_force2": "wall normal force on body 2",
+               "friction_torque1": "wall friction torque on body 1", "friction_torque2": "wall friction torque on body 2",
+               "bit_force": "axial force of the rock on the bit", "bit_torque": "torque on bit",
+               "top_drive_torque": "top-drive torque", "slip_velocity1": "wall slip velocity of body 1",
+               "slip_velocity2": "wall slip velocity of body 2"}
 _FORCE_UNITS = {"normal_force1": "N", "normal_force2": "N", "friction_torque1": "N m",
                 "friction_torque2": "N m", "bit_force": "N", "bit_torque": "N m",
                 "top_drive_torque": "N m", "slip_velocity1": "m/s", "slip_velocity2": "m/s"}
@@ -61,18 +70,22 @@ def run_lumped(params: LumpedParameters, t_end: float = 20.0, dt_out: float = 1e
     Y = sol.y
     data = {}
     for k, name in enumerate(_COORDS):
-        data[name] = ("time", Y[:, k], {"units": _UNITS[name.rstrip("12")]})
+        base, body = name.rstrip("12"), name[-1]
+        data[name] = ("time", Y[:, k], var(_UNITS[base], f"{_LONG[base]} of {_BODIES[body]}"))
     for k, name in enumerate(_RATES):
-        data[name] = ("time", Y[:, 8 + k], {"units": _UNITS[name.rstrip("12")]})
+        base, body = name.rstrip("12"), name[-1]
+        data[name] = ("time", Y[:, 8 + k], var(_UNITS[base], f"rate of the {_LONG[base[:-3]]} of {_BODIES[body]}"))
     for i, (ix, iy) in ((1, (1, 2)), (2, (5, 6))):
         x, y, xd, yd = Y[:, ix], Y[:, iy], Y[:, 8 + ix], Y[:, 8 + iy]
-        data[f"r{i}"] = ("time", radial(x, y), {"units": "m", "long_name": f"radial displacement of body {i}"})
-        data[f"theta{i}"] = ("time", whirl_angle(x, y), {"units": "rad", "long_name": "whirl angle, 0 = high side"})
-        data[f"whirl_velocity{i}"] = ("time", whirl_velocity(x, y, xd, yd), {"units": "rad/s"})
+        data[f"r{i}"] = ("time", radial(x, y), var("m", f"radial displacement of {_BODIES[str(i)]}"))
+        data[f"theta{i}"] = ("time", whirl_angle(x, y), var("rad", f"whirl angle of {_BODIES[str(i)]}, 0 = high side"))
+        data[f"whirl_velocity{i}"] = ("time", whirl_velocity(x, y, xd, yd),
+                                      var("rad/s", f"whirl velocity of {_BODIES[str(i)]} (+ forward)"))
     F = forces(sol.t, Y, pv)
     for k, name in enumerate(FORCE_NAMES):
-        data[name] = ("time", F[:, k], {"units": _FORCE_UNITS[name]})
+        data[name] = ("time", F[:, k], var(_FORCE_UNITS[name], _FORCE_LONG.get(name, name.replace("_", " "))))
     attrs: dict[str, object] = {
+        **global_attrs("lumped 8-DOF drill string / BHA model below the neutral point (seed 001)", "lumped"),
         "model": "lumped",
         "title": "lumped 8-DOF drill string / BHA model below the neutral point (seed 001)",
         "drillstring_version": __version__,
@@ -83,7 +96,8 @@ def run_lumped(params: LumpedParameters, t_end: float = 20.0, dt_out: float = 1e
     }
     attrs.update({k: float(v) for k, v in params.model_dump().items()})
     attrs.update({f"derived_{k}": float(v) for k, v in d.as_dict().items()})
-    ds = xr.Dataset(data, coords={"time": ("time", sol.t, {"units": "s"})}, attrs=attrs)
+    ds = xr.Dataset(data, coords={"time": ("time", sol.t, var("s", "simulated time", "time", axis="T"))},
+                    attrs=attrs)
     return ds
 
 

@@ -5,9 +5,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..plots.style import plt, save
+from ..plots.style import RPM, depth_axis, plain_ticks, plt, save, unique_legend
 
-__all__ = ["plot_torsion"]
+__all__ = ["plot_torsion", "plot_speed_profile"]
 
 
 def plot_torsion(ds, outdir: Path) -> list[Path]:
@@ -28,13 +28,40 @@ def plot_torsion(ds, outdir: Path) -> list[Path]:
     a2.set_xlabel("time (s)")
     a2.legend()
     a1.set_title(ds.attrs.get("case_name", "torsional run"))
+    for a in (a1, a2):
+        a.grid(alpha=0.3)
+        plain_ticks(a)
+    if t.size > 1:
+        a2.set_xlim(t[0], t[-1])
     paths = [save(fig, outdir / "torque_speed.png")]
-    fig, ax = plt.subplots(figsize=(8, 4))
-    pt = ds["profile_time"].values
-    im = ax.pcolormesh(pt, ds["node_md"].values, ds["speed"].values.T * 30 / np.pi, shading="auto", cmap="viridis")
-    ax.invert_yaxis()
-    ax.set_xlabel("time (s)")
-    ax.set_ylabel("MD (m)")
-    fig.colorbar(im, ax=ax, label="speed (rpm)")
-    paths.append(save(fig, outdir / "speed_profile.png"))
+    paths.append(save(plot_speed_profile(ds), outdir / "speed_profile.png"))
     return paths
+
+
+def plot_speed_profile(ds):
+    """Spin speed along the string (MD down): one line per snapshot when there are few, else a
+    time-MD map with cells centred on the snapshot times (no axis past the run)."""
+    pt = ds["profile_time"].values
+    md = ds["node_md"].values
+    speed = ds["speed"].values * RPM
+    name = ds.attrs.get("case_name", "torsional run")
+    if pt.size < 12:
+        fig, ax = plt.subplots(figsize=(6, 6))
+        cmap = plt.get_cmap("viridis")
+        for k, tk in enumerate(pt):
+            ax.plot(speed[k], md, color=cmap(k / max(pt.size - 1, 1)), lw=1, label=f"t = {tk:.3g} s")
+        ax.set_xlabel("spin speed (rpm)")
+        depth_axis(ax, "MD (m)", float(md[0]), float(md[-1]))
+        ax.grid(alpha=0.3)
+        unique_legend(ax, fontsize=7)
+        ax.set_title(f"{name}: speed along the string ({pt.size} snapshots)", fontsize=10)
+    else:
+        fig, ax = plt.subplots(figsize=(9, 5))
+        im = ax.pcolormesh(pt, md, speed.T, shading="nearest", cmap="viridis")
+        ax.set_xlim(pt[0], pt[-1])
+        ax.set_xlabel("time (s)")
+        depth_axis(ax, "MD (m)", float(md[0]), float(md[-1]))
+        fig.colorbar(im, ax=ax, label="spin speed (rpm)")
+        ax.set_title(f"{name}: speed along the string", fontsize=10)
+    plain_ticks(ax)
+    return fig

@@ -14,6 +14,7 @@ import numpy as np
 import xarray as xr
 
 from .. import __version__
+from ..cf import global_attrs, var
 from .analysis import (breakoff_torque_estimate, first_breakoff, minimum_torque_estimate,
                        stick_slip_period)
 from .build import model_from_case
@@ -48,16 +49,17 @@ def torsion_dataset(case, spec, model, res) -> xr.Dataset:
         attrs["breakoff_note"] = str(exc)
     md = string.node_md + case.drillstring().top_md
     ds = xr.Dataset(
-        {"surface_torque": ("time", res.surface_torque, {"units": "N*m"}),
-         "top_speed": ("time", res.top_speed, {"units": "rad/s"}),
-         "bit_speed": ("time", res.bit_speed, {"units": "rad/s"}),
-         "speed": (("profile_time", "node_md"), res.speed, {"units": "rad/s"}),
-         "torque": (("profile_time", "element_md"), res.torque, {"units": "N*m"})},
-        coords={"time": ("time", res.t, {"units": "s"}),
-                "profile_time": ("profile_time", res.profile_t, {"units": "s"}),
-                "node_md": ("node_md", md, {"units": "m"}),
-                "element_md": ("element_md", 0.5 * (md[:-1] + md[1:]), {"units": "m"})},
-        attrs=attrs)
+        {"surface_torque": ("time", res.surface_torque, var("N m", "torque at the top of the string")),
+         "top_speed": ("time", res.top_speed, var("rad/s", "spin speed of the top (top drive)")),
+         "bit_speed": ("time", res.bit_speed, var("rad/s", "spin speed of the bit")),
+         "speed": (("profile_time", "node_md"), res.speed, var("rad/s", "spin speed along the string")),
+         "torque": (("profile_time", "element_md"), res.torque, var("N m", "torque along the string"))},
+        coords={"time": ("time", res.t, var("s", "simulated time", "time", axis="T")),
+                "profile_time": ("profile_time", res.profile_t, var("s", "time of the profile snapshot")),
+                "node_md": ("node_md", md, var("m", "measured depth of the node")),
+                "element_md": ("element_md", 0.5 * (md[:-1] + md[1:]),
+                               var("m", "measured depth of the element's midpoint"))},
+        attrs={**global_attrs("torsional stick-slip run", "torsion", case.name), **attrs})
     return ds
 
 
