@@ -35,11 +35,11 @@ def with_string(case, edit):
     return case.replace(string=s)
 
 
-def point_bit(case):
-    """The bit as the classic BHA model's pinned point, its 0.40 m body above it at 172 mm (the
-    shank and bit box; only a PDC bit's short gauge pads are full gauge)."""
+def point_bit(case, body_od=0.172):
+    """The bit as the classic BHA model's pinned point, its 0.40 m body above it at ``body_od``
+    (default 172 mm: the shank and bit box; only a PDC bit's short gauge pads are full gauge)."""
     def edit(c):
-        body = {"kind": "sub", "name": "bit body (shank, box)", "od": 0.172, "id": 0.0, "length": c[0]["length"]}
+        body = {"kind": "sub", "name": "bit body (shank, box)", "od": body_od, "id": 0.0, "length": c[0]["length"]}
         c[0] = {**c[0], "length": 0.0}
         c.insert(1, body)
     return with_string(case, edit)
@@ -117,6 +117,10 @@ def main(n=36):
 
     print("\n## Sensitivity of the side force to the model's assumptions (point bit unless said)\n")
     print(HEAD)
+    for under in (0.5e-3, 2e-3, 5e-3):
+        od = 0.2159 - 2 * under
+        print(row(f"bit body at {od * 1e3:.1f} mm ({under * 1e3:g} mm radial gap 0.4 m above the face)",
+                  sweep(point_bit(base, od), n), ""))
     w_ax = axial_weight(pb)
     print(row(f"WOB applied at the BHA top (bit sees 50 + {w_ax * KN:.1f} kN)", sweep(pb, n, wob=50e3 + w_ax), ""))
     print(row(f"Table 2 bit, WOB at the BHA top", sweep(base, n, wob=50e3 + axial_weight(base)), ""))

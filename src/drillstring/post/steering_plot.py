@@ -38,7 +38,7 @@ def polar_figure(forces: SideForces, summary: SteeringSummary, path: Path, title
     ax.set_xticklabels(["0° high side", "45°", "90° right", "135°", "180° low side", "225°", "270° left", "315°"],
                        fontsize=8)
     ax.set_rlabel_position(112.5)
-    ax.text(np.radians(112.5), rmax * 1.02, "kN", fontsize=8)
+    ax.text(np.radians(100), rmax * 1.1, "kN", fontsize=8)
     ax.set_title(f"{title}\nbit side force over one revolution ({summary.n} toolfaces)", fontsize=10)
     ax.legend(loc="lower center", bbox_to_anchor=(0.5, -0.22), fontsize=8, frameon=False)
     return save(fig, Path(path))
