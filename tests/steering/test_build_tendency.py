@@ -72,9 +72,9 @@ def test_well_b_builds_sliding_and_holds_rotating():
     from study_steering import point_bit
     from drillstring.case import load_case
     case = point_bit(load_case(root / "examples" / "bent_motor_well_b" / "case.toml"))
-    xtol = 0.01 / RAD_PER_M_TO_DEG_PER_30M
+    xtol = 0.02 / RAD_PER_M_TO_DEG_PER_30M   # °/30 m: the bounds below are coarse
     k_slide = equilibrium_build_rate(case, "sliding", xtol=xtol) * RAD_PER_M_TO_DEG_PER_30M
-    k_rot = equilibrium_build_rate(case, "rotating", n=8, xtol=xtol) * RAD_PER_M_TO_DEG_PER_30M
+    k_rot = equilibrium_build_rate(case, "rotating", n=6, xtol=xtol) * RAD_PER_M_TO_DEG_PER_30M
     k3 = bent_bha_three_point(case)["bit_bend_stabilizer"] * RAD_PER_M_TO_DEG_PER_30M
     assert 2.0 < k_slide < k3
     assert abs(k_rot) < 1.0

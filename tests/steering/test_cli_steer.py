@@ -2,22 +2,29 @@
 from __future__ import annotations
 
 import csv
-import subprocess
 import sys
 from pathlib import Path
+
+import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 CASE = ROOT / "examples" / "bent_motor_well_b" / "case.toml"
 
 
-def _run(*args):
-    return subprocess.run([sys.executable, "-m", "drillstring.cli", *map(str, args)], capture_output=True, text=True)
+def _run(capsys, monkeypatch, *args):
+    """The console script in this process (a fresh interpreter spends ~10 s importing): exit code, out, err."""
+    from drillstring.cli import main
+    monkeypatch.setattr(sys, "argv", ["drillstring", *map(str, args)])
+    with pytest.raises(SystemExit) as e:
+        main()
+    out = capsys.readouterr()
+    return e.value.code, out.out, out.err
 
 
-def test_steer_writes_the_files_with_the_contract_columns(tmp_path):
-    r = _run("steer", CASE, "--toolfaces", "8", "-o", tmp_path)
-    assert r.returncode == 0, r.stderr
-    assert "resultant" in r.stdout
+def test_steer_writes_the_files_with_the_contract_columns(tmp_path, capsys, monkeypatch):
+    code, out, err = _run(capsys, monkeypatch, "steer", CASE, "--toolfaces", "8", "-o", tmp_path)
+    assert code in (0, None), err
+    assert "resultant" in out
     rows = list(csv.DictReader((tmp_path / "steering.csv").open()))
     assert len(rows) == 8
     for col in ("toolface_deg", "side_force_N", "build_force_N", "walk_force_N"):
@@ -31,6 +38,6 @@ def test_steer_writes_the_files_with_the_contract_columns(tmp_path):
     assert (tmp_path / "steering_polar.png").stat().st_size > 10_000
 
 
-def test_steer_bad_input_is_one_line(tmp_path):
-    r = _run("steer", CASE, "--toolfaces", "0", "-o", tmp_path)
-    assert r.returncode == 2 and "--toolfaces" in r.stderr and "Traceback" not in r.stderr
+def test_steer_bad_input_is_one_line(tmp_path, capsys, monkeypatch):
+    code, out, err = _run(capsys, monkeypatch, "steer", CASE, "--toolfaces", "0", "-o", tmp_path)
+    assert code == 2 and "--toolfaces" in err and "Traceback" not in err
