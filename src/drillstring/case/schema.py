@@ -257,6 +257,7 @@ class Case(FrozenModel):
     lumped: Optional[dict] = None  # validated by drillstring.lumped.params (model = "lumped")
     simulation: Optional[dict] = None  # validated by drillstring.transient.spec (model = "fem")
     torsion: Optional[dict] = None  # validated by drillstring.torsion.spec (model = "torsion")
+    sweep: Optional[dict] = None  # [sweep] limits of the operating-window map (drillstring.sweep.maps); not hashed
     sea: Optional[dict] = None  # validated by drillstring.sea.spec (riser in the sea, seed 003)
     riser: Optional[dict] = None  # validated by drillstring.riser.spec
 
