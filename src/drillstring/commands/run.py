@@ -26,7 +26,11 @@ def _run_fem(case, out: Path, resume: bool, duration: float | None) -> Path:
     from ..transient import prepare, run_transient
     with console.status("preparing: mesh, static equilibrium, transient model (the first run after an "
                         "install also compiles the numerical kernels, about 30 s)"):
-        prep = prepare(case, duration=duration)
+        if case.riser is not None:    # the string inside the moving riser (seed 003): riser coupled in
+            from ..riser.coupled import prepare_coupled
+            prep, observers = prepare_coupled(case, duration=duration)
+        else:
+            prep, observers = prepare(case, duration=duration), []
     with Progress(TextColumn("[bold]t = {task.fields[t]:.3f} s"), BarColumn(),
                   TextColumn("{task.percentage:>5.1f} %  {task.fields[rtf]:.2f}× real time  "
                              "{task.fields[newton]:.2f} Newton/step  {task.fields[rej]} rejected"),
@@ -37,7 +41,7 @@ def _run_fem(case, out: Path, resume: bool, duration: float | None) -> Path:
             bar.update(task, completed=info["t"] / info["t_end"], t=info["t"], rtf=info["rtf"],
                        newton=info["newton_per_step"], rej=info["rejected"])
 
-        path = run_transient(case, out, resume=resume, progress=progress, prepared=prep)
+        path = run_transient(case, out, resume=resume, progress=progress, prepared=prep, observers=observers)
     return path
 
 
