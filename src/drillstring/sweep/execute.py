@@ -23,6 +23,8 @@ from datetime import datetime, timezone
 from pathlib import Path
 from typing import Callable, Sequence
 
+import dask
+
 from .. import __version__
 from ..case.hashing import case_hash, canonical_content
 from ..errors import CaseError
@@ -71,7 +73,10 @@ def run_case(case, analysis: Analysis | str, options: dict, sweep_dir: str, key:
     rec = {"key": key, "case_hash": chash, "analysis": analysis, "options": options, "attempt": attempt,
            "pid": os.getpid(), "host": socket.gethostname(), "drillstring_version": __version__}
     try:
-        metrics = an.run(case, tmp, options)
+        # a case is one task: nothing inside it goes back to the cluster (xarray would otherwise
+        # take a scheduler-held write lock for each netCDF file it writes from a worker)
+        with dask.config.set(scheduler="synchronous"):
+            metrics = an.run(case, tmp, options)
         if set(metrics) != set(an.metrics):
             raise RuntimeError(f"analysis {analysis} returned metrics {sorted(set(metrics) ^ set(an.metrics))} "
                                "outside its declared set")
@@ -195,7 +200,8 @@ def run_sweep(case, grid: Grid | dict | Sequence[str], analysis: str, client=Non
                     cluster.close()
     _clean_temporaries(sweep_dir)
     ds = gather(sweep_dir)
-    write_summary(ds, sweep_dir)
+    with dask.config.set(scheduler="synchronous"):   # a local file: no cluster-wide lock needed
+        write_summary(ds, sweep_dir)
     return ds
 
 
