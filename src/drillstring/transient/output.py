@@ -3,7 +3,7 @@
 Two forms, both read with xarray (:func:`open_results`):
 
 * **the store** ``<out>.store/`` while the run goes: ``header.nc`` (the fixed coordinates),
-  then one netCDF-4 *segment* ``seg-NNNNNN.nc`` per flush holding the rows appended since the
+  then one HDF5 *segment* ``seg-NNNNNN.h5`` per flush holding the rows appended since the
   previous one (and the current whole variables, e.g. the profiles), and ``manifest.json``
   listing the segments with their row counts and SHA-256. A segment is written under a
   temporary name, fsynced and renamed; then the manifest is rewritten the same way. A run
@@ -19,8 +19,8 @@ Why segments rather than one growing HDF5 file or Zarr: HDF5 updates its metadat
 kill during a write leaves a file that does not open (the bug this replaces); Zarr writes each
 chunk as its own object but updates each array's shape separately, so a kill between two arrays
 leaves variables of different lengths, and its checksums are an optional codec. Closed segments
-renamed into place are atomic per flush with the libraries already used (h5netcdf), every
-segment is a plain netCDF file, and the manifest's checksums cover the bytes.
+renamed into place are atomic per flush with the libraries already used (h5py, h5netcdf), and
+the manifest's checksums cover every byte.
 
 Dimensions ``time`` and ``snapshot`` (and any an observer declares with size None) are
 unlimited; variables are declared by the run's observers (:mod:`.observe`), each appending its
@@ -44,6 +44,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import h5netcdf
+import h5py
 import numpy as np
 
 from ..errors import CaseError
@@ -298,25 +299,21 @@ class ResultWriter:
         if not rows and not self._dirty:
             return
         n = len(self.manifest["segments"]) + 1
-        name = f"seg-{n:06d}.nc"
+        name = f"seg-{n:06d}.h5"
         tmp = self.store / (name + ".tmp")
-        with h5netcdf.File(tmp, "w") as f:
-            f.dimensions = {**{d: k for d, (_, k) in rows.items()},
-                            **{d: s for d, s in self._shapes.items() if s is not None}}
+        # plain HDF5 through h5py (h5netcdf's dimension bookkeeping costs ~17 ms per variable);
+        # names, dimensions and units are the manifest's, the netCDF file is written at the end
+        with h5py.File(tmp, "w") as f:
             for dim, (keys, k) in rows.items():
                 for key in keys:
                     cols, _, _ = self._layout[key]
                     buf, kk = self._rows[key], self._k[key]
                     for vname, a, b, shape in cols:
-                        v = self._var_meta(vname)
                         data = np.full((k,) + shape, np.nan)
                         data[:kk] = buf[:kk, a:b].reshape((kk,) + shape)
-                        var = f.create_variable(vname, tuple(v["dims"]), float, data=data, **_checked(data))
-                        var.attrs.update(units=v["units"], long_name=v["long_name"])
+                        f.create_dataset(vname, data=data, **_checked(data))
             for vname, values in self._puts.items():
-                v = self._var_meta(vname)
-                var = f.create_variable(vname, tuple(v["dims"]), float, data=values, **_checked(values))
-                var.attrs.update(units=v["units"], long_name=v["long_name"])
+                f.create_dataset(vname, data=values, **_checked(values))
         _commit(tmp, self.store / name)
         seg = {"file": name, "sha256": _sha256(self.store / name),
                "rows": {d: k for d, (_, k) in rows.items()}, "puts": sorted(self._puts)}
@@ -373,12 +370,12 @@ def verify_segment(store: Path, seg: dict) -> None:
 
 
 def _read_nc(path: Path) -> dict:
-    """name -> array of a segment (h5netcdf; Fletcher-32 checked on every chunk)."""
+    """name -> array of a segment (Fletcher-32 checked on every chunk)."""
     out = {}
     try:
-        with h5netcdf.File(path, "r") as f:
-            for name, v in f.variables.items():
-                out[name] = v[...]
+        with h5py.File(path, "r") as f:
+            for name, v in f.items():
+                out[name] = v[()]
     except OSError as exc:
         raise StoreError("results", str(path), f"cannot be read ({exc})") from None
     return out
@@ -410,8 +407,8 @@ def store_dataset(store: Path):
             if v["dims"] and v["dims"][0] in unlimited and v["dims"][0] in seg["rows"]:
                 parts.setdefault(v["name"], []).append(data[v["name"]])
     puts = _last_puts(store, m["segments"])
-    header = _read_nc(store / "header.nc")
     with h5netcdf.File(store / "header.nc", "r") as f:
+        header = {n: v[...] for n, v in f.variables.items()}
         const_meta = {n: (tuple(v.dimensions), dict(v.attrs)) for n, v in f.variables.items()}
     counts = {d: sum(s["rows"].get(d, 0) for s in m["segments"]) for d in unlimited}
     shapes = {d: (counts[d] if n is None else n) for d, n in m["dims"].items()}
