@@ -1,11 +1,13 @@
 """Figures of the riser: envelopes along depth, time histories at the top and joints, modes."""
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
 
 from ..plots.style import depth_axis, plt, save, unique_legend
+from ..case.loader import case_from_dict
 from .analysis import RiserResponse
 
 
@@ -74,4 +76,104 @@ def modes_figure(md, shapes, freqs_hz, air_gap: float, path: Path, title: str = 
     return save(fig, path)
 
 
-__all__ = ["envelope_figure", "time_figure", "modes_figure"]
+
+
+def _riser_at(ds, md, t):
+    """Riser lateral displacement (n, 2) at MD ``md`` and times t, from the riser samples."""
+    rmd = ds["riser_md"].values
+    rt = ds["riser_time"].values
+    out = []
+    for comp in ("riser_north", "riser_east"):
+        along = np.array([np.interp(md, rmd, row) for row in ds[comp].values])     # (n_samples,)
+        out.append(np.interp(t, rt, along))
+    return np.stack(out, axis=1)
+
+
+def coupled_figures(ds, out: Path, title: str = "", inside_md: float = 100.0, below_md: float = 600.0) -> list[Path]:
+    """Figures of a coupled run (an xarray Dataset of ``drillstring run`` on a case with a riser):
+
+    ``orbits.png`` — the string's orbit at a monitor inside the riser (absolute, and relative to
+    the riser's axis with the bore's clearance circle) and at one below the mudline (with the
+    hole's), equal scale; ``impacts.png`` — contact onsets per metre on the riser and on the
+    hole along MD; ``bit_speed.png`` — bit and top spin; ``riser_motion.png`` — the riser's
+    displacement along depth at the samples and its envelope.
+    """
+    out = Path(out)
+    written = []
+    t = ds["time"].values
+    mmd = ds["monitor_md"].values
+    L = float(ds.attrs.get("riser_length_m", np.nan))
+    fig, ax = plt.subplots(1, 2, figsize=(11, 5.5))
+    for a, target, where in ((ax[0], inside_md, "inside the riser"), (ax[1], below_md, "below the mudline")):
+        j = int(np.argmin(np.abs(mmd - target)))
+        v, w = ds["v"].values[:, j] * 1e3, ds["w"].values[:, j] * 1e3
+        if mmd[j] < L:
+            rz = _riser_at(ds, mmd[j], t) * 1e3
+            a.plot(rz[:, 1], rz[:, 0], color="0.6", lw=0.8, label="riser axis")
+            a.plot(w, v, lw=0.8, label="string (absolute)")
+            a.plot(w - rz[:, 1], v - rz[:, 0], lw=0.8, label="string relative to the riser")
+        else:
+            a.plot(w, v, lw=0.8, label="string")
+        c = _clearance(ds, mmd[j]) * 1e3
+        th = np.linspace(0, 2 * np.pi, 200)
+        a.plot(c * np.cos(th), c * np.sin(th), "k--", lw=0.8, label="wall (clearance)")
+        a.set_aspect("equal", adjustable="datalim")
+        a.set_xlabel("east (mm)")
+        a.set_ylabel("north (mm)")
+        a.set_title(f"MD {mmd[j]:.0f} m, {where}")
+        a.grid(alpha=0.3)
+        a.legend(fontsize=7, loc="upper right")
+    fig.suptitle(title + " — orbits")
+    written.append(save(fig, out / "orbits.png"))
+
+    fig, ax = plt.subplots(figsize=(6, 6))
+    nmd = ds["node_md"].values
+    below = nmd >= L
+    ax.barh(ds["riser_string_md"].values, ds["riser_impacts_per_m"].values, height=4.0, label="on the riser")
+    ax.barh(nmd[below], ds["impacts_per_m"].values[below], height=4.0, label="on the hole")
+    ax.axhline(L, color="tab:blue", lw=0.8, ls="--", label="wellhead (mudline)")
+    ax.set_xlabel("contact onsets per metre")
+    depth_axis(ax, "MD (m)", 0.0, float(nmd[-1]))
+    ax.grid(alpha=0.3)
+    unique_legend(ax, fontsize=8)
+    ax.set_title(title + " — impacts per metre")
+    written.append(save(fig, out / "impacts.png"))
+
+    fig, ax = plt.subplots(figsize=(9, 4))
+    ax.plot(t, ds["bit_spin"].values * 30 / np.pi, lw=0.8, label="bit")
+    ax.plot(t, ds["top_spin"].values * 30 / np.pi, lw=0.8, label="top")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("spin (rpm)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title(title + " — bit speed")
+    written.append(save(fig, out / "bit_speed.png"))
+
+    fig, ax = plt.subplots(1, 2, figsize=(11, 6))
+    rmd = ds["riser_md"].values
+    rn = ds["riser_north"].values
+    for k in np.linspace(0, rn.shape[0] - 1, 8).astype(int):
+        ax[0].plot(rn[k], rmd, lw=0.8, label=f"t = {float(ds['riser_time'].values[k]):.1f} s")
+    ax[0].plot(ds["riser_envelope"].values, rmd, "k", lw=1.5, label="envelope")
+    ax[0].set_xlabel("riser displacement north (m)")
+    depth_axis(ax[0], "MD from the tensioner (m)", rmd[0], rmd[-1])
+    ax[0].legend(fontsize=7)
+    ax[0].grid(alpha=0.3)
+    ax[1].plot(ds["riser_stress_max"].values / 1e6, rmd, label="bending stress envelope (MPa)")
+    ax[1].plot(ds["riser_contact_force_max"].values / 1e3, rmd, label="largest string force on it (kN)")
+    depth_axis(ax[1], "MD from the tensioner (m)", rmd[0], rmd[-1])
+    ax[1].legend(fontsize=8)
+    ax[1].grid(alpha=0.3)
+    fig.suptitle(title + " — riser motion in the coupled run")
+    written.append(save(fig, out / "riser_motion.png"))
+    return written
+
+
+def _clearance(ds, md):
+    """Radial clearance (m) at MD from the case stored in the results (hole and string contact sizes)."""
+    case = case_from_dict(json.loads(ds.attrs["case_json"]))
+    od = case.drillstring().at(np.array([md])).contact_od[0]
+    return 0.5 * (case.hole().at(np.array([md])).diameter[0] - od)
+
+
+__all__ = ["coupled_figures", "envelope_figure", "modes_figure", "time_figure"]
