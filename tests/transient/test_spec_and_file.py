@@ -59,7 +59,7 @@ def test_results_file_carries_case_version_units(tmp_path):
         assert json.loads(ds.attrs["simulation_json"])["run"] == "off_bottom"
         assert "SI" in ds.attrs["units_convention"]
         assert ds["hook_load"].attrs["units"] == "N"
-        assert ds["acc_lateral_g"].attrs["units"] == "g"
+        assert ds["acc_lateral_g"].attrs["units"] == "9.80665 m s-2"   # g0 in UDUNITS (CF)
         assert ds.sizes["time"] == 21           # initial sample + 20 steps of 1.5 ms
         assert ds.attrs["complete"] == 1
         np.testing.assert_allclose(ds["time"].values[-1], 0.03, rtol=1e-12)
@@ -86,25 +86,19 @@ def test_example_tables_validate_and_the_example_runs(tmp_path):
         assert np.ptp(ds["hook_load"].values) < 5e-3 * ds["hook_load"].values[0]
 
 
-def test_writer_without_h5netcdf_internals_writes_the_same_file(tmp_path, monkeypatch):
-    """The writer resizes h5py datasets directly when h5netcdf exposes them; its public-API
-    fallback (for a version without the private handles) must give the same file."""
-    from drillstring.transient import output
+def test_results_file_equals_the_store_it_was_written_from(tmp_path):
+    """The results file a run writes when it ends is its store, consolidated: a run stopped
+    part-way (store kept) read through the store and through the file gives the same data.
+    (Replaces the test of the single-file writer's private h5netcdf resize path, which the
+    segment store no longer has.)"""
+    from drillstring.transient.output import open_results, store_path
 
     sim = {"run": "off_bottom", "duration": "0.03 s", "monitor": {"md": [100, 300]},
-           "output": {"flush_every": 7}}
-    fast = run_transient(short_well(sim), tmp_path / "fast.nc")
-    monkeypatch.setattr(output.ResultWriter, "_h5_datasets", lambda self, dim: [])
-    real_getattr = getattr
-
-    def no_private(obj, name, *default):  # hide the variables' private h5py handle
-        if name == "_h5ds":
-            return default[0] if default else real_getattr(obj, "__no_such_attribute__")
-        return real_getattr(obj, name, *default)
-
-    monkeypatch.setattr(output, "getattr", no_private, raising=False)
-    slow = run_transient(short_well(sim), tmp_path / "slow.nc")
-    with xr.open_dataset(fast) as a, xr.open_dataset(slow) as b:
-        assert a.sizes == b.sizes
-        for name in a.data_vars:
-            np.testing.assert_array_equal(a[name].values, b[name].values, err_msg=name)
+           "output": {"flush_every": 7, "checkpoint_interval": "0.015 s"}}
+    out = run_transient(short_well(sim), tmp_path / "part.nc", max_steps=13)
+    assert store_path(out).is_dir()
+    via_store = open_results(out)
+    with xr.open_dataset(out) as via_file:
+        assert via_store.sizes == via_file.sizes
+        for name in via_file.data_vars:
+            np.testing.assert_array_equal(via_store[name].values, via_file[name].values, err_msg=name)

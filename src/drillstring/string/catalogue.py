@@ -23,6 +23,8 @@ def _key(name: str) -> str:
 
 def lookup(name: str, field: str = "catalogue") -> dict:
     """Fields of the catalogue entry ``name`` (case- and space-insensitive)."""
+    if not isinstance(name, str):   # a number or a boolean from a case file (found by the fuzzer)
+        raise CaseError(field, name, "a catalogue name (text), e.g. '5 in DP 19.5 ppf'")
     entries = {_key(k): v for k, v in catalogue().items()}
     try:
         return dict(entries[_key(name)])
