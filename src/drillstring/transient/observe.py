@@ -194,6 +194,8 @@ SERIES = {
     "newton_iterations": ("1", "Newton iterations of the step"),
     "substeps": ("1", "substeps of the step (> 1 after a rejection)"),
 }
+#: UDUNITS (CF) spelling of one standard gravity g0: the accelerations are written in g0
+G0_UNITS = "9.80665 m s-2"
 MONITOR = {
     "u": ("m", "axial displacement (+ down-hole)"),
     "v": ("m", "lateral displacement towards the high side, relative to the hole axis"),
@@ -203,9 +205,9 @@ MONITOR = {
     "whirl_speed": ("rad/s", "whirl speed (+ in the sense of the spin: forward whirl)"),
     "whirl_direction": ("1", "+1 forward whirl, -1 backward whirl, 0 none (|whirl speed| < 0.1 rad/s)"),
     "spin": ("rad/s", "spin speed"),
-    "acc_lateral_g": ("g", "radial (lateral) acceleration"),
-    "acc_tangential_g": ("g", "tangential (circumferential) acceleration"),
-    "acc_axial_g": ("g", "axial acceleration"),
+    "acc_lateral_g": (G0_UNITS, "radial (lateral) acceleration, in standard gravities"),
+    "acc_tangential_g": (G0_UNITS, "tangential (circumferential) acceleration, in standard gravities"),
+    "acc_axial_g": (G0_UNITS, "axial acceleration, in standard gravities"),
     "contact_force": ("N", "wall contact (normal) force"),
     "friction_force": ("N", "wall friction force (magnitude)"),
     "friction_torque": ("N m", "wall friction torque resisting the spin"),
@@ -358,7 +360,7 @@ class Monitors(Observer):
 
     def coordinates(self):
         return [(Variable("node_md", ("node",), "m", "measured depth of the node"), self.node_md),
-                (Variable("monitor_node", ("monitor",), "", "node number (0 = top)"), self.mon.astype(np.int64)),
+                (Variable("monitor_node", ("monitor",), "1", "node number (0 = top)"), self.mon.astype(np.int64)),
                 (Variable("monitor_md", ("monitor",), "m", "measured depth of the monitor node"),
                  self.node_md[self.mon])]
 

@@ -74,6 +74,16 @@ class Variable:
     long_name: str
 
 
+def _cf_globals(attrs: dict) -> dict:
+    """CF global attributes of a transient results file (Conventions, title, source, history)."""
+    from ..cf import global_attrs
+    try:
+        name = json.loads(attrs.get("case_json", "{}")).get("name", "")
+    except (TypeError, ValueError):
+        name = ""
+    return global_attrs("whole-string finite-element transient run", "transient", str(name))
+
+
 # ---------------------------------------------------------------------------- file helpers
 def store_path(results: Path) -> Path:
     """The store folder of the results file ``results``."""
@@ -205,7 +215,7 @@ class ResultWriter:
                            "long_name": v.long_name} for o, v in variables],
             "constants": [v.name for v, _ in constants],
             "header_sha256": _sha256(self.store / "header.nc"),
-            "attrs": {k: _json_attr(val) for k, val in {**attrs, "run_id": run_id or ""}.items()},
+            "attrs": {k: _json_attr(val) for k, val in {**_cf_globals(attrs), **attrs, "run_id": run_id or ""}.items()},
             "segments": [],
         }
         self.counts = {d: 0 for d in self._unlimited}
