@@ -54,9 +54,10 @@ def main() -> None:
     ap.add_argument("--noop", type=int, default=200, help="tasks of the no-op round-trip micro-benchmark")
     args = ap.parse_args()
     import logging
-    logging.getLogger("distributed").setLevel(logging.ERROR)
+
     import dask
     import distributed
+    logging.getLogger("distributed").setLevel(logging.ERROR)   # after its import, which sets it
 
     counts = [int(x) for x in args.workers.split(",")]
     case = load_case(CASE)

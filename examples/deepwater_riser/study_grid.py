@@ -49,6 +49,7 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true", help="the four corners only (a smoke run)")
     args = ap.parse_args()
     logging.basicConfig(level=logging.WARNING)
+    import distributed  # noqa: F401  (its import sets its loggers' levels: quieten them after it)
     logging.getLogger("distributed").setLevel(logging.ERROR)
 
     case = load_case(HERE / "case.toml")

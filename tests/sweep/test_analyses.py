@@ -73,3 +73,11 @@ def test_run_refuses_a_non_fe_case(tmp_path):
     case = load_case(ROOT / "examples" / "torsion_well_b" / "case.toml")
     rec = run_case(case, "run", {"duration": 0.01}, str(tmp_path), "k", "h", 1)
     assert rec["status"] == "failed" and rec["error_type"] == "CaseError" and "model" in rec["error"]
+
+
+def test_stability_refuses_a_case_without_rock_before_running(tmp_path):
+    pytest.importorskip("drillstring.post.stability")
+    rec = run_case(load_case(RISER), "stability", {"duration": 0.01}, str(tmp_path), "k", "h", 1)
+    assert rec["status"] == "failed" and rec["error_type"] == "CaseError" and "rock" in rec["error"]
+    assert rec["wall_time_s"] < 30   # refused from the case, without the transient (seconds, not a run)
+    assert not list((tmp_path / "cases").iterdir())   # nothing left behind

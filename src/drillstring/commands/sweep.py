@@ -30,6 +30,7 @@ HEADLINE = {
     "modal": ("frequency_1_Hz", "critical_speed_min_rpm", "critical_speed_margin"),
     "run": ("stick_slip_severity", "lateral_acc_max_g", "impact_force_max_N", "whirl_direction"),
     "steer": ("steering_resultant_N", "steering_direction_deg", "build_resultant_N"),
+    "stability": ("instability_coefficient_max", "dangerous_nodes", "collision_force_max_N", "lateral_acc_max_g"),
 }
 
 
@@ -65,6 +66,8 @@ def sweep(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
           modes: Optional[int] = typer.Option(None, "--modes", help="modal: number of modes (default 10)."),
           toolfaces: Optional[int] = typer.Option(None, "--toolfaces", help="steer: toolfaces over one revolution "
                                                   "(default 12)."),
+          rop: Optional[str] = typer.Option(None, "--rop", help="stability: rate of penetration for the collision "
+                                            "extrapolation, e.g. '5 m/h'."),
           ) -> None:
     """Run ANALYSIS on every case of a grid of CASE's fields, in parallel; one summary Dataset."""
     if analysis not in analysis_names():
@@ -75,10 +78,11 @@ def sweep(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
         raise CaseError("--workers", workers, "the cluster at --scheduler has its own workers; give one of the two")
     get_analysis(analysis)   # a missing plugin is refused before any work
     if logging.getLogger().getEffectiveLevel() > logging.INFO:   # dask's own INFO chatter only with -v
+        import distributed  # noqa: F401  (its import sets its loggers' levels: quieten them after it)
         logging.getLogger("distributed").setLevel(logging.ERROR)
     case = load_case(case_file)
     options = _options(analysis, duration=duration, discard=discard, spacing=spacing, modes=modes,
-                       toolfaces=toolfaces)
+                       toolfaces=toolfaces, rop=rop)
     grid = Grid.build(case, vary, zip=zip_)
     out = Path("out") / Path(case_file).resolve().parent.name / f"sweep_{analysis}" if out is None else out
     console.print(f"{case.name}: {len(grid)} cases ({' × '.join(f'{len(a)} {a.label}' for a in grid.axes)}"

@@ -188,5 +188,51 @@ def _steer_adapter(mod):
                     "steering force of a bent-housing BHA over one revolution (static FE at N toolfaces)")
 
 
+STABILITY_METRICS = dict(summaries.RUN_METRICS)
+STABILITY_METRICS.update({
+    "instability_coefficient_max": ("1", "largest instability coefficient n = F/F_N along the string (seed 002 eq. 12)"),
+    "dangerous_nodes": ("1", "nodes with n >= 1 (Table 8: dangerous)"),
+    "collision_force_max_N": ("N", "largest collision force of any node"),
+    "collisions_per_m_max": ("1/m", "most collisions per metre of string at a node"),
+    "damaging_force_min_N": ("N", "smallest damaging force F_N where the string touches the wall"),
+})
+
+
+def _stability(case, path: Path, options: dict) -> dict:
+    import numpy as np
+
+    from ..post import stability as stab
+    from ..transient.build import mesh_of
+    from ..units import parse_quantity
+    mesh = mesh_of(case)
+    stab.rock_at_nodes(case, mesh)   # a case without rock fails here, before its run
+    rop = options.get("rop")
+    rop = None if rop is None else parse_quantity(rop, "velocity", "rop")
+    run_opts = {k: v for k, v in options.items() if k in ("duration", "discard")}
+    out = dict(_run(case, path, run_opts))
+    from ..transient.output import open_results
+    ds = open_results(path)
+    stats = {k: np.asarray(ds[k].values, float) for k in ("collision_count", "collisions_per_m",
+                                                             "collision_force_max", "collision_force_max_per_m")}
+    st = stab.stability(case, mesh, stats, float(ds["collision_window"].values), rop)
+    t = st.table
+    n = np.asarray(t["instability_coefficient"], float)
+    fn = np.asarray(t["damaging_force_N"], float)
+    touched = np.asarray(t["collisions"], float) > 0
+    out.update(instability_coefficient_max=float(np.max(n)) if n.size else float("nan"),
+               dangerous_nodes=float(np.sum(n >= 1.0)),
+               collision_force_max_N=float(np.max(t["max_collision_force_N"])),
+               collisions_per_m_max=float(np.max(t["collisions_per_m"])),
+               damaging_force_min_N=float(np.min(fn[touched])) if touched.any() else float("nan"))
+    return out
+
+
+def _stability_adapter(mod):
+    if not all(hasattr(mod, f) for f in ("stability", "rock_at_nodes")):
+        return None
+    return Analysis("stability", _stability, STABILITY_METRICS, ".nc", ("duration", "discard", "rop"),
+                    "FE transient, then collisions, damaging force and instability coefficient (seed 002)")
+
+
 #: name → function(module) -> Analysis | None, for plugins whose public API the sweep knows.
-_ADAPTERS: dict[str, Callable] = {"steer": _steer_adapter}
+_ADAPTERS: dict[str, Callable] = {"steer": _steer_adapter, "stability": _stability_adapter}

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import logging
 import os
+import shutil
 import socket
 import tempfile
 import time
@@ -103,7 +104,7 @@ def _remove_siblings(tmp: Path) -> None:
     """What a run leaves beside its temporary result (checkpoint, lock file): not needed by a sweep."""
     for p in tmp.parent.glob(tmp.name + ".*"):
         try:
-            p.unlink()
+            shutil.rmtree(p) if p.is_dir() else p.unlink()   # a run's store is a folder
         except OSError:
             pass
 
@@ -125,9 +126,10 @@ def _manifest(case, grid: Grid, analysis: str, options: dict, plan: list[Planned
 
 
 def _clean_temporaries(sweep_dir: Path) -> None:
+    """Leftovers of attempts whose worker died (temporary results, their stores and locks)."""
     for p in (sweep_dir / CASES_DIR).glob(".*.tmp*"):
         try:
-            p.unlink()
+            shutil.rmtree(p) if p.is_dir() else p.unlink()
         except OSError:
             pass
 
