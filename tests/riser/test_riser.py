@@ -7,7 +7,7 @@ from scipy.special import j0, y0
 from drillstring.errors import CaseError
 from drillstring.fem.section import area, second_moment
 from drillstring.riser.analysis import (bending_stress, build_case_riser, riser_static, riser_transient)
-from drillstring.riser.loads import MorisonLoad, paper_amplitude, static_current_loads
+from drillstring.riser.loads import MorisonLoad, PaperLoad, paper_amplitude, paper_amplitudes, static_current_loads
 from drillstring.riser.model import build_riser, plane_modes
 from drillstring.riser.spec import RiserSpec
 from drillstring.sea.environment import sea_from_spec
@@ -149,6 +149,12 @@ def test_paper_amplitude_is_eqs_1_to_4():
     # the paper's 3 m "wavelength" as the decay length instead: only the top metres change
     A3 = paper_amplitude(r, spec, decay_length=3.0)
     assert np.sum(A3 * (r.wet_length + r.dry_length)) < np.sum(A * (r.wet_length + r.dry_length))
+    # eq. 5's A: the wind on exactly the 15 m in air, the water's load on the 285 m below
+    load = PaperLoad(r, spec)
+    assert r.dry_length.sum() == pytest.approx(15.0) and r.wet_length.sum() == pytest.approx(285.0)
+    air, water = paper_amplitudes(r, spec)
+    assert np.sum(air * r.dry_length) == pytest.approx(0.5 * 0.613 * 1.0**2 * OD * 15.0, rel=1e-12)
+    assert load.total == pytest.approx(np.sum(air * r.dry_length + water * r.wet_length), rel=1e-12)
 
 
 def test_transient_starts_in_equilibrium_and_follows_the_vessel():

@@ -22,7 +22,7 @@ import scipy.sparse as sp
 
 from ..sea.loads import current_drag, morison, morison_peak, wind_force_per_length
 from ..sea.spec import SeaSpec
-from ..sea.waves import AiryWave, CalmSea, wavenumber
+from ..sea.waves import CalmSea, wavenumber
 
 
 def _lateral_dofs(n_nodes: int):
@@ -81,34 +81,40 @@ class MorisonLoad:
         return fx, None, sp.csr_matrix((vals, (rows, cols)), shape=(n, n))
 
 
-def paper_amplitude(riser, spec: SeaSpec, decay_length: float | None = None) -> np.ndarray:
-    """Seed 003 §2.1: the amplitude A per metre (N/m) at each riser node, eqs. 1–4.
+def paper_amplitudes(riser, spec: SeaSpec, decay_length: float | None = None):
+    """Seed 003 §2.1: the amplitudes per metre (N/m) at each riser node, in air and in water (eqs. 1–4).
 
-    Above water the wind, K₁K₂ α v² D (eqs. 1–2); under water the current, ½ d C_d ρ U(z)²
-    (eq. 4), plus the wave's Morison force at its largest over a cycle (eq. 3,
+    In air the wind, K₁K₂ α v² D (eqs. 1–2); in water the current, ½ d C_d ρ U(z)² (eq. 4),
+    plus the wave's Morison force at its largest over a cycle (eq. 3,
     :func:`~drillstring.sea.loads.morison_peak`) with the linear-wave amplitudes
-    u₀ = (πH/T) f(z), u̇₀ = (2π²H/T²) f(z), f(z) = cosh k(z+h)/sinh kh. k comes from the
-    dispersion relation unless ``decay_length`` (m) is given, which sets k = 2π/decay_length
-    (the paper's 3 m, to measure what that choice would change).
+    u₀ = (πH/T) f(z), u̇₀ = (2π²H/T²) f(z), f(z) = cosh k(z+h)/sinh kh (z clamped to ≤ 0). k
+    comes from the dispersion relation unless ``decay_length`` (m) is given, which sets
+    k = 2π/decay_length (the paper's 3 m, to measure what that choice would change). A node on
+    the water line carries both, each on its part of the tributary length.
     """
     r = riser
     D, rho = r.spec.od, r.sea.density
-    z = r.z
-    A = np.zeros(r.n_nodes)
-    dry = z > 0.0
-    A[dry] = wind_force_per_length(spec.wind.speed, D, spec.wind.k1, spec.wind.k2, spec.wind.alpha)
-    A[~dry] += current_drag(r.sea.current.speed(z[~dry]), D, rho, spec.morison.cd)
+    zz = np.minimum(r.z, 0.0)
+    air = np.full(r.n_nodes, float(wind_force_per_length(spec.wind.speed, D, spec.wind.k1, spec.wind.k2,
+                                                         spec.wind.alpha)))
+    water = current_drag(r.sea.current.speed(zz), D, rho, spec.morison.cd)
     w = spec.wave
     if w.model != "none" and w.height > 0:
         k = (wavenumber(2 * np.pi / w.period, r.sea.depth, r.g) if decay_length is None
              else 2 * np.pi / decay_length)
         h = r.sea.depth
-        zz = np.minimum(z[~dry], 0.0)
         f = (np.exp(k * zz) + np.exp(-k * (zz + 2 * h))) / (1.0 - np.exp(-2 * k * h))
         u0 = np.pi * w.height / w.period * f
         ud0 = 2 * np.pi**2 * w.height / w.period**2 * f
-        A[~dry] += morison_peak(u0, ud0, D, rho, spec.morison.cd, spec.morison.cm)
-    return A
+        water = water + morison_peak(u0, ud0, D, rho, spec.morison.cd, spec.morison.cm)
+    return air, water
+
+
+def paper_amplitude(riser, spec: SeaSpec, decay_length: float | None = None) -> np.ndarray:
+    """The amplitude per metre (N/m) at each node: the wind above the still-water level, the
+    water's load at and below it (:func:`paper_amplitudes`)."""
+    air, water = paper_amplitudes(riser, spec, decay_length)
+    return np.where(riser.z > 0.0, air, water)
 
 
 @dataclass
@@ -122,8 +128,9 @@ class PaperLoad:
     def __post_init__(self):
         r = self.riser
         self._dv, self._dw = _lateral_dofs(r.n_nodes)
-        self.amplitude = paper_amplitude(r, self.spec, self.decay_length)      # N/m
-        self.nodal = self.amplitude * (r.wet_length + r.dry_length)           # N
+        air, water = paper_amplitudes(r, self.spec, self.decay_length)       # N/m
+        self.amplitude = np.where(r.z > 0.0, air, water)
+        self.nodal = air * r.dry_length + water * r.wet_length                # N
         T = self.spec.wave.period
         self.omega = 2.0 * np.pi / T
 
@@ -182,4 +189,4 @@ def static_current_loads(riser, spec: SeaSpec) -> dict[int, float]:
     return out
 
 
-__all__ = ["MorisonLoad", "PaperLoad", "TensionerHeave", "paper_amplitude", "static_current_loads", "AiryWave"]
+__all__ = ["MorisonLoad", "PaperLoad", "TensionerHeave", "paper_amplitude", "paper_amplitudes", "static_current_loads"]
