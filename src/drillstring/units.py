@@ -11,6 +11,8 @@ Oilfield conventions added to pint's registry:
 * ``ppf`` — pounds per foot (linear mass), used in pipe names ("19.5 ppf").
 * ``ppg`` — pounds per US gallon (mud density).
 * ``rpm`` / ``r/min`` — revolutions per minute (converted to rad/s).
+* ``usft`` / ``ftUS`` — US survey foot (1200/3937 m).
+* fractional inches as drillers write them: ``"8-1/2 in"``, ``"8 1/2 in"``, ``'12-1/4"'``.
 * dogleg rates such as ``"3 deg/30 m"`` or ``"2 deg/100 ft"`` convert to rad/m.
 """
 from __future__ import annotations
@@ -35,6 +37,8 @@ def _registry() -> pint.UnitRegistry:
     reg.define("ppf = pound / foot")
     reg.define("ppg = pound / gallon")
     reg.define("rpm = revolution / minute")
+    # US survey foot (surveys on US state-plane grids): 1200/3937 m, 2 ppm longer than the foot
+    reg.define("usft = 1200 / 3937 * meter = _ = ftUS = US_survey_foot")
     return reg
 
 
@@ -63,7 +67,20 @@ DIMENSIONS: dict[str, tuple[str, str]] = {
 _DEG_PER_LEN = re.compile(r"^\s*([-+0-9.eE]+)\s*(deg|°|degree|degrees)\s*/\s*([0-9.]+)\s*([a-zA-Z]+)\s*$")
 
 
+# fractional inches as drillers write them: "8-1/2 in", "8 1/2 in", "12-1/4\"", "3/4 in"
+_FRACTION_IN = re.compile(r'^\s*(?:(\d+)\s*[- ]\s*)?(\d+)\s*/\s*(\d+)\s*(in|inch|inches|")\s*$')
+_INCH_MARK = re.compile(r'^\s*([-+]?[0-9.]+(?:[eE][-+]?\d+)?)\s*"\s*$')
+
+
 def _preprocess(text: str) -> str:
+    # "8-1/2 in" is 8.5 in; pint would read "1/2 in" as 1/(2 in)
+    m = _FRACTION_IN.match(text)
+    if m and int(m.group(3)) > 0:
+        whole, num, den = int(m.group(1) or 0), int(m.group(2)), int(m.group(3))
+        return f"{whole + num / den!r} inch"
+    m = _INCH_MARK.match(text)
+    if m:
+        return f"{m.group(1)} inch"
     # "3 deg/30 m" means 3 degrees per 30 metres; pint would read it as (3 deg / 30) * m.
     m = _DEG_PER_LEN.match(text)
     if m:

@@ -22,7 +22,7 @@ from ..string.motor import check_motors
 from ..string.drillstring import DrillString
 from ..well.hole import Hole, HoleSection
 from ..well.plan import Segment, WellPlan
-from ..well.survey_file import read_survey_csv
+from ..well.survey_file import read_survey
 from ..well.trajectory import Trajectory
 from ..quantities import (Angle, AngularVelocity, Curvature, Density, Force, FrozenModel, Length,
                          Number, Pressure, Stiffness, Torque, Velocity)
@@ -80,11 +80,15 @@ class PlanSpec(FrozenModel):
 
 
 class WellSpec(FrozenModel):
-    """Exactly one of ``survey`` (inline stations), ``survey_file`` (CSV) or ``plan``."""
+    """Exactly one of ``survey`` (inline stations), ``survey_file`` (delimited text, LAS 2.0 or
+    WITSML 1.4.1 trajectory; see :mod:`drillstring.well.survey_file`) or ``plan``.
+    ``survey_units``: units of survey-file columns that name none (``"ft"`` for MD, or a table
+    ``{md = "ft", inc = "deg", azi = "deg"}``); a file whose MD has no unit is refused without it."""
 
     name: str = ""
     survey: Optional[list[SurveyStation]] = None
     survey_file: Optional[str] = None
+    survey_units: Optional[str | dict[str, str]] = None
     plan: Optional[PlanSpec] = None
     tie_in: TieIn = TieIn()
 
@@ -353,7 +357,7 @@ class Case(FrozenModel):
         path = Path(w.survey_file)
         if not path.is_absolute():
             path = self._base_dir / path
-        md, inc, azi = read_survey_csv(path)
+        md, inc, azi = read_survey(path, w.survey_units)
         return Trajectory(md, inc, azi, tie, field=f"well.survey_file ({path.name})")
 
     @property

@@ -31,7 +31,10 @@ def modal(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
     """Modes, Campbell diagram and critical speeds of CASE."""
     case = load_case(case_file)
     speeds = parse_floats(rpm, "--rpm") if rpm else None
-    res = modal_analysis(case, n_modes=modes, rpm=speeds, orders=parse_floats(orders, "--orders"), about=about)
+    n_speeds = len(speeds) if speeds else 9
+    with console.status(f"modal: {modes} modes about the {about} state, Campbell sweep over {n_speeds} spin "
+                        "speeds (the FE static solve comes first)"):
+        res = modal_analysis(case, n_modes=modes, rpm=speeds, orders=parse_floats(orders, "--orders"), about=about)
     bha = res.bha_energy if res.bha_energy is not None else [float("nan")] * res.frequency.shape[1]
     rows = [{"mode": j + 1, "frequency Hz": float(res.frequency[0, j]), "kind": str(res.kind[0, j]),
              f"Hz at {res.rpm[-1]:g} rpm": float(res.frequency[-1, j]), "whirl": str(res.whirl[-1, j]),

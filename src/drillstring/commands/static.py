@@ -14,6 +14,7 @@ from typing import Optional
 import typer
 
 from ..case import load_case
+from ..display_units import display_units
 from ..errors import CaseError
 from ..fem.analysis import static_analysis
 from ..fem.build import FEOptions
@@ -29,9 +30,12 @@ def static(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
            soft_string: bool = typer.Option(True, help="Compare with the soft-string model."),
            toolface: float = typer.Option(0.0, help="Toolface of a bent housing (deg from the high side)."),
            bit_tilt: str = typer.Option("free", help="Bit rotation: 'free' (pinned) or 'fixed' (seed 000 eq. 11)."),
+           units: Optional[str] = typer.Option(None, "--units", help="Table units: si or field (default: the "
+                                                                     "case's display_units)."),
            ) -> None:
     """Stiff-string (FE) static equilibrium of CASE: deflection, contact, axial force, torque, stress."""
     case = load_case(case_file)
+    u = display_units(units, case)
     if bit_tilt not in ("free", "fixed"):
         raise CaseError("--bit-tilt", bit_tilt, "'free' or 'fixed'")
     opts = FEOptions(element_length=element_length, toolface=math.radians(toolface), bit_tilt=bit_tilt)
@@ -46,18 +50,18 @@ def static(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
     rows, csv_rows = [], []
     q = res.contact_per_length()
     for i, name in enumerate(res.load_cases):
-        row = {"load case": name, "hook load kN": res.hook_load[i] / 1e3,
-               "surface torque kN·m": res.surface_torque[i] / 1e3}
+        row = {"load case": name, u.label("hook load", "force"): u(res.hook_load[i], "force"),
+               u.label("surface torque", "torque"): u(res.surface_torque[i], "torque")}
         # the CSV: the Dataset's names and units (name [unit]), SI
         crow = {"load_case": name, "hook_load [N]": float(res.hook_load[i]),
                 "surface_torque [N m]": float(res.surface_torque[i])}
         if soft is not None and name in soft.cases:
-            row["soft-string hook kN"] = soft[name].hook_load / 1e3
-            row["soft-string torque kN·m"] = soft[name].surface_torque / 1e3
+            row[u.label("soft-string hook", "force")] = u(soft[name].hook_load, "force")
+            row[u.label("soft-string torque", "torque")] = u(soft[name].surface_torque, "torque")
             crow["soft_string_hook_load [N]"] = soft[name].hook_load
             crow["soft_string_surface_torque [N m]"] = soft[name].surface_torque
-        row["max contact kN/m"] = float(q[i].max() / 1e3)
-        row["max von Mises MPa"] = float(res.elem["von_mises"][i].max() / 1e6)
+        row[u.label("max contact", "force_per_length")] = u(float(q[i].max()), "force_per_length")
+        row[u.label("max von Mises", "stress")] = u(float(res.elem["von_mises"][i].max()), "stress")
         row["Newton its"] = int(res.iterations[i])
         crow["max_contact_force_per_length [N/m]"] = float(q[i].max())
         crow["max_von_mises [Pa]"] = float(res.elem["von_mises"][i].max())

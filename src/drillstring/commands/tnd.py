@@ -15,6 +15,7 @@ import typer
 from rich.table import Table
 
 from ..case import load_case
+from ..display_units import display_units
 from ..tnd import HelicalModel, broomstick_case, evaluate_case, save_all
 from ._common import console, parse_floats
 from ._files import claim, default_out
@@ -30,20 +31,23 @@ def tnd(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
         helical_contact: bool = typer.Option(True, help="Add Mitchell's helical wall force to the drag."),
         frictions: str = typer.Option("0.1,0.2,0.3,0.4", help="Friction coefficients of the broomstick chart."),
         depths: int = typer.Option(50, help="Number of bit depths in the broomstick chart (0: no chart)."),
+        units: Optional[str] = typer.Option(None, "--units", help="Table units: si or field (default: the case's "
+                                                                  "display_units)."),
         ) -> None:
     """Soft-string torque and drag of CASE for the standard load cases."""
     case = load_case(case_file)
+    u = display_units(units, case)
     res = evaluate_case(case, spacing=spacing, friction=friction, helical_model=helical,
                         helical_contact=helical_contact)
-    table = Table(title=f"{case.name}: soft-string torque and drag (bit at {res.md[-1]:.1f} m)")
+    table = Table(title=f"{case.name}: soft-string torque and drag (bit at {u.format(res.md[-1], 'depth')})")
     table.add_column("load case", no_wrap=True)
-    for col in ("WOB kN", "hook load kN", "torque kN·m", "drag kN", "sin. buckled m", "hel. buckled m",
-                "lock-up"):
+    for col in (u.label("WOB", "force"), u.label("hook load", "force"), u.label("torque", "torque"),
+                u.label("drag", "force"), u.label("sin. buckled", "depth"), u.label("hel. buckled", "depth"), "lock-up"):
         table.add_column(col, justify="right")
     for row in res.summary_rows():
-        table.add_row(row["load_case"], f"{row['wob_N'] / 1e3:.1f}", f"{row['hook_load_N'] / 1e3:.2f}",
-                      f"{row['surface_torque_N_m'] / 1e3:.2f}", f"{row['drag_N'] / 1e3:.2f}",
-                      f"{row['sinusoidal_buckled_m']:.0f}", f"{row['helical_buckled_m']:.0f}",
+        table.add_row(row["load_case"], f"{u(row['wob_N'], 'force'):.1f}", f"{u(row['hook_load_N'], 'force'):.2f}",
+                      f"{u(row['surface_torque_N_m'], 'torque'):.2f}", f"{u(row['drag_N'], 'force'):.2f}",
+                      f"{u(row['sinusoidal_buckled_m'], 'depth'):.0f}", f"{u(row['helical_buckled_m'], 'depth'):.0f}",
                       "yes" if row["lockup"] else "")
     console.print(table)
     if out is None:

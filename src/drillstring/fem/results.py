@@ -79,6 +79,12 @@ class StaticResult(_SavesAsNetCDF):
         node's tributary length, so the profile does not depend on the element length."""
         return self.node["contact_force"] / np.maximum(tributary_length(self.node_md), 1e-12)[None, :]
 
+    def to_dataframe(self, dims=None):
+        """:meth:`to_dataset` as a tidy pandas DataFrame: the variables over ``dims`` (default: the
+        largest table), indexed by those dimensions (:func:`drillstring.tabular.dataframe_of`)."""
+        from ..tabular import dataframe_of
+        return dataframe_of(self.to_dataset(), dims)
+
     def to_dataset(self) -> xr.Dataset:
         ds = xr.Dataset(coords={"load_case": ("load_case", list(self.load_cases), var(None, "load case")),
                                 "node_md": ("node_md", self.node_md, var("m", "measured depth of the node")),
@@ -149,6 +155,12 @@ class ModalResult(_SavesAsNetCDF):
     def physical(self) -> bool:
         """False when the modes are about a state past buckling (not physical)."""
         return bool(self.attrs.get("physical", int(not self.attrs.get("unstable_modes", 0))))
+
+    def to_dataframe(self, dims=None):
+        """:meth:`to_dataset` as a tidy pandas DataFrame: the variables over ``dims`` (default: the
+        largest table), indexed by those dimensions (:func:`drillstring.tabular.dataframe_of`)."""
+        from ..tabular import dataframe_of
+        return dataframe_of(self.to_dataset(), dims)
 
     def to_dataset(self) -> xr.Dataset:
         n = self.frequency.shape[1]

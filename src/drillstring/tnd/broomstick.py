@@ -41,6 +41,12 @@ class Broomstick:
     surface_torque: np.ndarray
     lockup: np.ndarray
 
+    def to_dataframe(self, dims=None):
+        """:meth:`to_dataset` as a tidy pandas DataFrame: the variables over ``dims`` (default: the
+        largest table), indexed by those dimensions (:func:`drillstring.tabular.dataframe_of`)."""
+        from ..tabular import dataframe_of
+        return dataframe_of(self.to_dataset(), dims)
+
     def to_dataset(self):
         """The chart as a CF :class:`xarray.Dataset` over (friction, load_case, bit_depth)."""
         import xarray as xr

@@ -138,6 +138,12 @@ class TndResult:
                     name, self.md[i], self.tvd[i], inc_deg[i], r.force[i], r.torque[i], q[i],
                     self.sinusoidal_limit[i], self.helical_limit[i], BUCKLING_STATES[int(r.buckling[i])])))
 
+    def to_dataframe(self, dims=None):
+        """:meth:`to_dataset` as a tidy pandas DataFrame: the variables over ``dims`` (default: the
+        largest table), indexed by those dimensions (:func:`drillstring.tabular.dataframe_of`)."""
+        from ..tabular import dataframe_of
+        return dataframe_of(self.to_dataset(), dims)
+
     def to_dataset(self):
         """The result as a CF :class:`xarray.Dataset` over (load_case, md); summaries over load_case."""
         import xarray as xr
