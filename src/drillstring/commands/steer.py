@@ -1,7 +1,10 @@
-"""``drillstring steer CASE``: steering force of a bent-housing motor BHA over one revolution (seed 004).
+"""``drillstring steer CASE [--toolfaces N] [--transient [--duration S]] [-o DIR]``: steering force of a bent-housing motor BHA over one revolution (seed 004).
 
 Solves the static FE with the bend at ``--toolfaces`` toolfaces over one revolution (rotating
-friction at the case's rpm), and writes into ``--out``: ``steering.csv`` (one row per toolface:
+friction at the case's rpm), or with ``--transient`` runs the FE transient (the case's
+``[simulation]`` table, the housing and its bend turning with the string) for ``--duration``
+and takes the bit side force sampled over its last whole revolutions (``steer_transient.nc``
+keeps the run); and writes into ``--out``: ``steering.csv`` (one row per toolface:
 the bit side force on the formation, its build and walk components, eq. 10), ``steering_summary.csv``
 (eqs. 11–14: the resultant steering force and its direction, the mean build-up and drop-off
 forces, the side-force range) and ``steering_polar.png``.
@@ -17,6 +20,7 @@ import typer
 
 from ..case import load_case
 from ..fem.build import FEOptions
+from ..errors import CaseError
 from ..post.steering import static_sweep, summarize
 from ..post.steering_plot import polar_figure
 from ..string.motor import motors_of
@@ -24,15 +28,17 @@ from ._common import console, default_out, print_table, write_csv
 
 
 def steering_rows(forces):
-    """Rows of ``steering.csv`` (SI with the unit in the column name)."""
+    """Rows of ``steering.csv`` (SI with the unit in the column name); the face-only columns are
+    empty (NaN) for a transient, whose observer records the whole bit."""
+    face = forces.face if forces.face is not None else np.full((forces.build.size, 2), np.nan)
     return [{"toolface_deg": math.degrees(t), "side_force_N": float(f), "build_force_N": float(b),
              "walk_force_N": float(w), "force_direction_deg": math.degrees(d), "axial_force_N": float(a),
              "face_build_force_N": float(fb), "face_walk_force_N": float(fw)}
             for t, f, b, w, d, a, (fb, fw) in zip(forces.toolface, forces.side_force, forces.build, forces.walk,
-                                                  forces.direction, forces.axial, forces.face)]
+                                                  forces.direction, forces.axial, face)]
 
 
-def summary_row(case, s, n: int) -> dict:
+def summary_row(case, s, n: int, source: str = "static FE") -> dict:
     """The one row of ``steering_summary.csv``."""
     traj = case.trajectory()
     inc = math.degrees(float(traj.at(np.array([case.bit_depth])).inc[0]))
@@ -44,27 +50,51 @@ def summary_row(case, s, n: int) -> dict:
             "toolfaces": n, "wob_N": case.operation.wob, "inclination_deg": inc,
             "bend_angle_deg": math.degrees(m[0].bend_angle) if m else 0.0,
             "string_rpm": (case.operation.rpm if case.operation.rpm > 0 else 2 * math.pi) * 30 / math.pi,
-            "rotor_rpm": m[0].rotor_speed * 30 / math.pi if m else 0.0, "source": "static FE"}
+            "rotor_rpm": m[0].rotor_speed * 30 / math.pi if m else 0.0, "source": source}
 
 
 def steer(case_file: Path = typer.Argument(..., help="Case file (TOML) with a bent-housing motor."),
           toolfaces: int = typer.Option(36, "--toolfaces", "-n", help="Toolfaces over one revolution."),
           out: Optional[Path] = typer.Option(None, "--out", "-o", help="Folder for the CSVs and the figure."),
+          transient: bool = typer.Option(False, "--transient", help="From an FE transient over whole revolutions."),
+          duration: Optional[float] = typer.Option(None, help="Transient duration (s); default 3.5 revolutions."),
           ) -> None:
     """Bit side force over one revolution of the bend and the resultant steering force (seed 004 eqs. 10–14)."""
     case = load_case(case_file)
     out = default_out(case_file, "steer") if out is None else out
-    forces = static_sweep(case, toolfaces, options=FEOptions())
-    s = summarize(forces)
-    row = summary_row(case, s, toolfaces)
-    print_table(f"{case.name}: bit side force over one revolution (static FE, {toolfaces} toolfaces)",
+    if transient:
+        forces, s, label = _transient(case, out, duration)
+        toolfaces = forces.build.size
+    else:
+        forces = static_sweep(case, toolfaces, options=FEOptions())
+        s = summarize(forces)
+        label = f"static FE, {toolfaces} toolfaces"
+    row = summary_row(case, s, toolfaces, "transient FE" if transient else "static FE")
+    print_table(f"{case.name}: bit side force over one revolution ({label})",
                 [{"side force kN": f"{s.side_min / 1e3:.2f}–{s.side_max / 1e3:.2f}",
                   "mean kN": s.side_mean / 1e3, "build-up kN": s.build_mean / 1e3, "drop-off kN": s.drop_mean / 1e3,
                   "resultant kN": s.resultant / 1e3, "direction deg": row["direction_deg"]}])
     written = [write_csv(out / "steering.csv", steering_rows(forces)),
                write_csv(out / "steering_summary.csv", [row]),
-               polar_figure(forces, s, out / "steering_polar.png", title=case.name)]
+               polar_figure(forces, s, out / "steering_polar.png", title=case.name,
+                            what="samples over whole revolutions" if transient else "toolfaces")]
     console.print("wrote " + ", ".join(str(p) for p in written))
+
+
+def _transient(case, out: Path, duration):
+    """Run the transient with the bit side-force observer; the samples of its last whole revolutions."""
+    from ..post.steering_transient import BitSideForceObserver, summarize_run
+    from ..transient.run import prepare, run_transient
+    rpm = case.operation.rpm
+    if duration is None:
+        if not rpm > 0:
+            raise CaseError("operation.rpm", rpm, "> 0 for a transient over whole revolutions (or give --duration)")
+        duration = 3.5 * 2 * math.pi / rpm
+    prep = prepare(case, duration=duration)
+    out.mkdir(parents=True, exist_ok=True)
+    path = run_transient(case, out / "steer_transient.nc", prepared=prep, observers=[BitSideForceObserver(prep)])
+    forces, s, n_rev = summarize_run(path)
+    return forces, s, f"transient FE, {n_rev} revolutions, {forces.build.size} samples"
 
 
 def register(app: typer.Typer) -> None:

@@ -9,7 +9,8 @@ from ..plots.style import plt, save
 from .steering import SideForces, SteeringSummary
 
 
-def polar_figure(forces: SideForces, summary: SteeringSummary, path: Path, title: str = "") -> Path:
+def polar_figure(forces: SideForces, summary: SteeringSummary, path: Path, title: str = "",
+                 what: str = "toolfaces") -> Path:
     """Side-force vector tips (kN, at their own angle from the high side, clockwise looking
     down-hole as a toolface dial) over the revolution, and the resultant F_s at α_s as an
     arrow, drawn magnified by a stated factor when it is too short to see at scale."""
@@ -21,7 +22,8 @@ def polar_figure(forces: SideForces, summary: SteeringSummary, path: Path, title
     ax.set_theta_direction(-1)             # towards the right side clockwise (looking down-hole)
     ww, FF = np.append(w, w[0]), np.append(F, F[0])
     ax.plot(ww, FF, "-", color="tab:blue", lw=1.2, label="bit side force |F| at its direction")
-    ax.plot(w, F, "o", color="tab:blue", ms=3)
+    if F.size <= 120:                      # markers at the samples while they are few enough to see
+        ax.plot(w, F, "o", color="tab:blue", ms=3)
     rmax = float(F.max()) * 1.15 if F.size else 1.0
     res = summary.resultant / 1e3
     k = 1.0
@@ -39,6 +41,6 @@ def polar_figure(forces: SideForces, summary: SteeringSummary, path: Path, title
                        fontsize=8)
     ax.set_rlabel_position(112.5)
     ax.text(np.radians(100), rmax * 1.1, "kN", fontsize=8)
-    ax.set_title(f"{title}\nbit side force over one revolution ({summary.n} toolfaces)", fontsize=10)
+    ax.set_title(f"{title}\nbit side force over one revolution ({summary.n} {what})", fontsize=10)
     ax.legend(loc="lower center", bbox_to_anchor=(0.5, -0.22), fontsize=8, frameon=False)
     return save(fig, Path(path))

@@ -39,7 +39,7 @@ from ..fem import static as fem_static
 from ..integrators import CentralDifference, GeneralizedAlpha, NewtonOptions
 from ..integrators.base import IntegratorState
 from .bitrock import RateIndependentBit, RGDBit, weakening
-from ..fem.build import sections_of, wall_contact_of
+from ..fem.build import bends_of, sections_of, wall_contact_of
 from ..fem.model import FEModel
 from .build import TopBottom, mesh_of, monitor_nodes, point_masses_top, supports_of
 from .observe import Observer, Observers, default_observers
@@ -129,9 +129,10 @@ def prepare(case, spec: SimulationSpec | None = None, duration: float | None = N
     lumped = spec.integrator == "central_difference"
 
     # ---- static equilibrium: top held, bit loaded, friction from the run's motion -------------
+    bends = bends_of(case, mesh)      # a bent housing turns with its node's spin (the housing's)
     st = FEModel(mesh.node_xyz, mesh.node_frames, sec,
                   supports_of(nn, TopBottom("fixed", "fixed", wob=wob, tob=tob0)),
-                  contact=contact, node_md=mesh.node_md, lumped=lumped)
+                  contact=contact, node_md=mesh.node_md, lumped=lumped, bends=bends)
     v_kin = np.zeros(6 * nn)
     v_kin[0::6] = v_hook0
     v_kin[3::6] = omega0
@@ -171,7 +172,8 @@ def prepare(case, spec: SimulationSpec | None = None, duration: float | None = N
     terms = [t for t in (bit, topdrive) if t is not None]
     model = FEModel(mesh.node_xyz, mesh.node_frames, sec, supports_of(nn, TopBottom(**tb_ax, **tb_to)),
                      contact=contact, node_md=mesh.node_md, point_masses=pms,
-                     rayleigh=(spec.damping.alpha, spec.damping.beta), extra_terms=terms, lumped=lumped)
+                     rayleigh=(spec.damping.alpha, spec.damping.beta), extra_terms=terms, lumped=lumped,
+                     bends=bends)
     q0 = qf_s[model.free]
     v0 = v_kin[model.free]
     problem = FEProblem(model)

@@ -1,0 +1,45 @@
+"""The bent housing in the transient model and the bit side force sampled over whole revolutions."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from drillstring.post.steering_transient import BitSideForceObserver, revolutions
+from drillstring.transient.run import prepare
+
+
+def test_transient_model_carries_the_bend_and_the_observer_starts_at_the_static_reaction(make_case):
+    """The run's models hold the bent housing; at t = 0 (the static state, spinning friction) the
+    observer's dynamic balance at the bit (inertia and damping vanish there: rigid spin) equals
+    the static reaction of the bit plus its gauge contact, to round-off."""
+    case = make_case(inc_deg=30.0)
+    prep = prepare(case, duration=0.01)
+    assert prep.model.bends and prep.static_model.bends
+    obs = BitSideForceObserver(prep)
+    qf, vf, af = prep.model.expand(prep.q0, 0.0, prep.v0)
+    f_obs = obs.force(qf, vf, af)
+    st = prep.static_model
+    v_kin = np.zeros(6 * st.n_nodes)
+    v_kin[3::6] = prep.info["omega"]
+    fint, _, _ = st.internal_force(qf)
+    fc = st.contact_force(qf, v_kin)[0]
+    reac = fint - st.gravity_full - st.loads_full - fc
+    b = 6 * (st.n_nodes - 1)
+    gauge = fc.reshape(-1, 6)[obs.gauge, :3].sum(axis=0)
+    expect = reac[b:b + 3] + st.loads_full[b:b + 3] + gauge
+    assert np.linalg.norm(expect[1:]) > 100.0          # the bend does push the bit (N)
+    # 1e-9 relative: the same forces summed in another order
+    np.testing.assert_allclose(f_obs, expect, rtol=1e-9, atol=1e-9 * np.abs(expect).max())
+
+
+def test_revolutions_keeps_whole_turns_after_the_start_up():
+    tf = np.linspace(0.0, 2 * np.pi * 3.5, 351)          # 3.5 turns, 100 samples per turn
+    idx = revolutions(tf, t0_frac=0.0)
+    assert idx.size == 300 and idx[0] == 0
+    idx = revolutions(tf, t0_frac=0.2)                    # from 0.7 turns on: 2 whole turns left
+    assert idx.size == 200 and idx[0] == 70
+    assert revolutions(tf[:50]).size == 0                 # less than one turn
+    # a uniform side force swept round whole turns has no resultant
+    from drillstring.post.steering import SideForces, summarize
+    s = summarize(SideForces(tf[idx], np.cos(tf[idx]), np.sin(tf[idx])))
+    assert s.resultant == pytest.approx(0.0, abs=1e-12)
