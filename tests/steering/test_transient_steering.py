@@ -43,3 +43,33 @@ def test_revolutions_keeps_whole_turns_after_the_start_up():
     from drillstring.post.steering import SideForces, summarize
     s = summarize(SideForces(tf[idx], np.cos(tf[idx]), np.sin(tf[idx])))
     assert s.resultant == pytest.approx(0.0, abs=1e-12)
+
+
+def test_motor_turns_the_bit_faster_than_the_string(make_case):
+    """With a motor the rate-independent bit law sees string + rotor speed (60 + 180 rpm): its
+    torque is the law's at 240 rpm, carried by the bit node (the housing: the reactive torque);
+    the fused kernel, which has no rotor term, is not used."""
+    from drillstring.transient.bitrock import weakening
+    from drillstring.transient.build import RotorBit
+    case = make_case(inc_deg=30.0)
+    prep = prepare(case, duration=0.01)
+    bit = prep.bit
+    assert isinstance(bit, RotorBit) and bit.rotor == pytest.approx(180 * np.pi / 30)
+    assert not hasattr(bit, "compiled_law")
+    b = prep.spec.bit
+    W, T = bit.wob_tob(0.0, bit.x_r0 + 0.01, 0.0, 2 * np.pi)[:2]
+    g = weakening(8 * np.pi, b.weakening_ratio, b.omega_c, b.omega_reg)[0]      # 240 rpm
+    assert T == pytest.approx(b.mu_bit * prep.info["bit_radius"] * W * g, rel=1e-9)
+    # the static start carries the torque on bit at the bit's own speed
+    assert prep.info["tob_static"] == pytest.approx(
+        b.mu_bit * prep.info["bit_radius"] * prep.info["wob_target"] * g, rel=1e-9)
+
+
+def test_rgd_bit_with_a_motor_is_refused(make_case):
+    from drillstring.errors import CaseError
+    case = make_case(inc_deg=30.0)
+    data = case.model_dump(by_alias=True)
+    data["simulation"] = {"bit": {"law": "rgd"}}
+    from drillstring.case.loader import case_from_dict
+    with pytest.raises(CaseError, match="simulation.bit.law"):
+        prepare(case_from_dict(data), duration=0.01)

@@ -20,6 +20,7 @@ from ..errors import CaseError
 from ..fem.boundary import Prescribed, Supports
 from ..fem.model import PointMass
 from ..mesh import build_mesh
+from .bitrock import RateIndependentBit
 
 log = logging.getLogger(__name__)
 
@@ -98,5 +99,32 @@ def point_masses_top(inertia: float) -> list[PointMass]:
     return [PointMass(0, 0.0, 0.0, inertia)] if inertia > 0 else []
 
 
-__all__ = ["TopBottom", "supports_of", "mesh_of",
+def rotor_speed_of(case) -> float:
+    """Rotor speed (rad/s, relative to the housing) of the case's lowest motor, 0 without one."""
+    from ..string.motor import motors_of
+    m = motors_of(case)
+    return m[0].rotor_speed if m else 0.0
+
+
+class RotorBit(RateIndependentBit):
+    """The rate-independent bit law driven by a motor: the bit turns at the housing's spin (the bit
+    node's θ̇x, the string) plus the rotor's speed, so the law's velocity weakening sees the bit's
+    own speed; its torque acts on the bit node and reaches the string through the housing: the
+    reactive torque, equal and opposite to the rotor's torque on the bit (seed 004 §2.3: VR1 on
+    the string, VR2 in the motor)."""
+
+    def __init__(self, *args, rotor_speed: float = 0.0, **kw):
+        super().__init__(*args, **kw)
+        self.rotor = float(rotor_speed)
+
+    def wob_tob(self, t, u, ud, om):
+        return super().wob_tob(t, u, ud, om + self.rotor)
+
+    @property
+    def compiled_law(self):
+        # the fused kernel's law has no rotor term: hide it, so that the run takes the general path
+        raise AttributeError("compiled_law")
+
+
+__all__ = ["TopBottom", "supports_of", "mesh_of", "rotor_speed_of", "RotorBit",
            "monitor_nodes", "point_masses_top", "build_mesh"]

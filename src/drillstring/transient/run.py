@@ -41,7 +41,7 @@ from ..integrators.base import IntegratorState
 from .bitrock import RateIndependentBit, RGDBit, weakening
 from ..fem.build import bends_of, sections_of, wall_contact_of
 from ..fem.model import FEModel
-from .build import TopBottom, mesh_of, monitor_nodes, point_masses_top, supports_of
+from .build import RotorBit, TopBottom, mesh_of, monitor_nodes, point_masses_top, rotor_speed_of, supports_of
 from .observe import Observer, Observers, default_observers
 from .observe import _end_forces  # noqa: F401 (tests/fem reach the sampler here)
 from .output import (ResultWriter, StoreError, checkpoint_path, load_checkpoint, read_manifest, save_checkpoint,
@@ -119,8 +119,12 @@ def prepare(case, spec: SimulationSpec | None = None, duration: float | None = N
     b = spec.bit
     bit = None
     tob0 = 0.0
+    rotor = rotor_speed_of(case)      # a motor turns the bit faster than the string (0 without one)
     if drilling and b.law == "rate_independent":
-        tob0 = b.mu_bit * radius * wob * weakening(omega0, b.weakening_ratio, b.omega_c, b.omega_reg)[0]
+        tob0 = b.mu_bit * radius * wob * weakening(omega0 + rotor, b.weakening_ratio, b.omega_c, b.omega_reg)[0]
+    elif drilling and b.law == "rgd" and rotor:
+        raise CaseError("simulation.bit.law", "rgd", "'rate_independent' with a motor in the string (the "
+                        "depth-of-cut law's blade history follows the bit node, not the rotor below the bend)")
     elif drilling and b.law == "rgd":
         bit = RGDBit(nn, b.blades, radius, b.epsilon, b.zeta, b.sigma, b.wear_flat, b.mu_gamma, b.omega_reg,
                      b.d_smooth, b.history, spec.dt)
@@ -165,8 +169,9 @@ def prepare(case, spec: SimulationSpec | None = None, duration: float | None = N
         topdrive = PITopDrive(nn, omega0, omega, td.ramp_time, td.kp, td.ki, td.torque_limit, tau0=torque_static)
     if drilling and b.law == "rate_independent":
         delta0 = RateIndependentBit.penetration_for(wob, b.rock_stiffness, b.contact_smoothing)
-        bit = RateIndependentBit(nn, b.rock_stiffness, b.rock_damping, b.rop, qf_s[6 * (nn - 1)] - delta0,
-                                 b.mu_bit, radius, b.weakening_ratio, b.omega_c, b.omega_reg, b.contact_smoothing)
+        args = (nn, b.rock_stiffness, b.rock_damping, b.rop, qf_s[6 * (nn - 1)] - delta0,
+                b.mu_bit, radius, b.weakening_ratio, b.omega_c, b.omega_reg, b.contact_smoothing)
+        bit = RotorBit(*args, rotor_speed=rotor) if rotor else RateIndependentBit(*args)
     elif bit is not None:
         bit.seed_history(0.0, qf_s[6 * (nn - 1)], qf_s[6 * (nn - 1) + 3], omega0, depth0)
     terms = [t for t in (bit, topdrive) if t is not None]
