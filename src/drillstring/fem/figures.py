@@ -36,7 +36,7 @@ def _profile_pair(title: str, xlabel: str, md, curves, bha_top, extra=None):
         ax.grid(alpha=0.3)
         depth_axis(ax, "MD (m)", float(md[sel][0]), float(md[sel][-1]))
     axes[0].axhspan(bha_top, md[-1], color="0.85", alpha=0.5, lw=0, label="BHA (right panel)")
-    unique_legend(axes[0], fontsize=7, loc="lower left")
+    unique_legend(axes[0], fontsize=7, loc="best")
     fig.suptitle(title)
     return fig, axes
 

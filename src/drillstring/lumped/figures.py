@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from ..plots.style import RPM, equal_extent, plain_ticks, plt
+from ..plots.style import RPM, equal_extent, flat_span, plain_ticks, plt
 
 __all__ = ["plot_lumped", "plot_study"]
 
@@ -58,6 +58,7 @@ def _panels(fig, axes, ds: xr.Dataset, i: int, label: str | None, color=None) ->
         ax.set_xlabel("time (s)")
         ax.grid(alpha=0.3)
         plain_ticks(ax)
+        flat_span(ax)
         if t.size > 1:
             ax.set_xlim(t[0], t[-1])
 

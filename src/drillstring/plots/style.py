@@ -28,7 +28,7 @@ matplotlib.rcParams["axes.formatter.useoffset"] = False
 matplotlib.rcParams["axes.formatter.limits"] = (-5, 7)
 
 __all__ = ["plt", "save", "depth_axis", "equal_extent", "unique_legend", "pretty", "plain_ticks",
-           "RPM", "no_data"]
+           "RPM", "no_data", "flat_span"]
 
 RPM = 30.0 / np.pi   # rad/s -> rev/min
 
@@ -106,3 +106,23 @@ def no_data(ax, text: str) -> None:
     """Say in the panel why it holds no curve (instead of leaving it blank)."""
     ax.text(0.5, 0.5, text, transform=ax.transAxes, ha="center", va="center", fontsize=9,
             color="0.3", wrap=True, bbox={"boxstyle": "round", "fc": "0.95", "ec": "0.7"})
+
+
+def flat_span(ax, frac: float = 2e-3, floor: float = 1e-2) -> None:
+    """Give a nearly constant time series a readable y range.
+
+    Without an offset text, a series that varies by 1e-10 of its value would get ticks like
+    ``430.4746742402``; when the lines of ``ax`` span less than ``frac`` of their magnitude
+    (or ``floor`` in the axis unit), the range is widened to that, centred on the data.
+    """
+    ys = [np.asarray(l.get_ydata(), float) for l in ax.lines if len(l.get_ydata())]
+    ys = [y[np.isfinite(y)] for y in ys]
+    ys = [y for y in ys if y.size]
+    if not ys:
+        return
+    y = np.concatenate(ys)
+    lo, hi = float(y.min()), float(y.max())
+    need = max(frac * max(abs(lo), abs(hi)), floor)
+    if hi - lo < need:
+        mid = 0.5 * (lo + hi)
+        ax.set_ylim(mid - need / 2, mid + need / 2)

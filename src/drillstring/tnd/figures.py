@@ -60,9 +60,19 @@ def plot_force_torque(res: TndResult, title: str = ""):
         if np.any(hel):
             ax1.plot(np.where(hel, r.force, np.nan) / 1e3, res.md, color=_colour(name, k), lw=4, alpha=0.4,
                      label="helically buckled (thick)")
-    ax1.plot(_limit_line(res.sinusoidal_limit, xlo), res.md, "k--", lw=1, label="sinusoidal buckling limit")
-    ax1.plot(_limit_line(res.helical_limit, xlo), res.md, "k:", lw=1.2,
-             label=f"helical buckling limit ({res.attrs.get('helical_model', '')})")
+    off = []
+    for lim, style, lw, lab in ((res.sinusoidal_limit, "k--", 1.0, "sinusoidal buckling limit"),
+                                (res.helical_limit, "k:", 1.2,
+                                 f"helical buckling limit ({res.attrs.get('helical_model', '')})")):
+        y = _limit_line(lim, xlo)
+        if np.any(np.isfinite(y)):
+            ax1.plot(y, res.md, style, lw=lw, label=lab)
+        else:   # nowhere within the chart: say so rather than list an invisible line
+            fin = lim[np.isfinite(lim)]
+            off.append(f"{lab.split(' (')[0]}: beyond the chart"
+                       + (f" (≥ {fin.min() / 1e3:.0f} kN compression)" if fin.size else " (none)"))
+    if off:
+        ax1.text(0.02, 0.02, "\n".join(off), transform=ax1.transAxes, fontsize=7, color="0.3", va="bottom")
     ax1.axvline(0.0, color="0.6", lw=0.8)
     ax1.set_xlim(xlo, 1.05 * hi / 1e3)
     ax1.set_xlabel("axial force (kN, tension +)")

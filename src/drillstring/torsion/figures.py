@@ -5,7 +5,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..plots.style import RPM, depth_axis, plain_ticks, plt, save, unique_legend
+from ..plots.style import RPM, depth_axis, flat_span, plain_ticks, plt, save, unique_legend
 
 __all__ = ["plot_torsion", "plot_speed_profile"]
 
@@ -31,6 +31,7 @@ def plot_torsion(ds, outdir: Path) -> list[Path]:
     for a in (a1, a2):
         a.grid(alpha=0.3)
         plain_ticks(a)
+        flat_span(a)
     if t.size > 1:
         a2.set_xlim(t[0], t[-1])
     paths = [save(fig, outdir / "torque_speed.png")]

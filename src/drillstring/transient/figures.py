@@ -23,7 +23,7 @@ import xarray as xr  # noqa: E402
 
 from ..case import case_from_dict  # noqa: E402
 from ..fem.results import tributary_length  # noqa: E402
-from ..plots.style import RPM, depth_axis, equal_extent, no_data, plain_ticks, unique_legend  # noqa: E402
+from ..plots.style import RPM, depth_axis, equal_extent, flat_span, no_data, plain_ticks, unique_legend  # noqa: E402
 from ..errors import DrillstringError  # noqa: E402
 from ..fem.build import wall_contact_of  # noqa: E402
 from .build import mesh_of  # noqa: E402
@@ -115,6 +115,7 @@ def plot_monitors(ds: xr.Dataset):
         ax.set_ylabel(yl)
         ax.grid(alpha=0.3)
         plain_ticks(ax)
+        flat_span(ax)
     axes[0].legend(fontsize=7, ncol=3)
     axes[-1].set_xlabel("time (s)")
     axes[-1].set_xlim(t[0], t[-1]) if t.size > 1 else None
@@ -188,6 +189,7 @@ def plot_surface(ds: xr.Dataset):
         ax.set_ylabel(yl)
         ax.grid(alpha=0.3)
         plain_ticks(ax)
+        flat_span(ax)
     axes[-1].set_xlabel("time (s)")
     if t.size > 1:
         axes[-1].set_xlim(t[0], t[-1])
