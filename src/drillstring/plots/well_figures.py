@@ -89,7 +89,8 @@ def well_figures(case, outdir: Path) -> list[Path]:
 
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(8, 6), sharey=True)
     dls = traj.dls_deg_per_30m
-    a1.step(dls, traj.md, where="pre", color="k", lw=1)
+    # dls[i] belongs to the interval md[i-1]..md[i]: a constant over each interval, depth down
+    a1.plot(np.repeat(dls[1:], 2), np.column_stack([traj.md[:-1], traj.md[1:]]).ravel(), color="k", lw=1)
     a1.set_xlim(0, max(1.0, 1.15 * float(np.max(dls))))
     a1.set_xlabel("DLS (°/30 m)")
     if np.max(dls) < 1e-6:
