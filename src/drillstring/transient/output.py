@@ -386,8 +386,8 @@ def _read_nc(path: Path) -> dict:
         with h5py.File(path, "r") as f:
             for name, v in f.items():
                 out[name] = v[()]
-    except OSError as exc:
-        raise StoreError("results", str(path), f"cannot be read ({exc})") from None
+    except Exception as exc:   # h5py raises OSError, KeyError, RuntimeError … on damaged files
+        raise StoreError("results", str(path), f"cannot be read ({type(exc).__name__}: {exc})") from None
     return out
 
 
@@ -417,9 +417,12 @@ def store_dataset(store: Path):
             if v["dims"] and v["dims"][0] in unlimited and v["dims"][0] in seg["rows"]:
                 parts.setdefault(v["name"], []).append(data[v["name"]])
     puts = _last_puts(store, m["segments"])
-    with h5netcdf.File(store / "header.nc", "r") as f:
-        header = {n: v[...] for n, v in f.variables.items()}
-        const_meta = {n: (tuple(v.dimensions), dict(v.attrs)) for n, v in f.variables.items()}
+    try:
+        with h5netcdf.File(store / "header.nc", "r") as f:
+            header = {n: v[...] for n, v in f.variables.items()}
+            const_meta = {n: (tuple(v.dimensions), dict(v.attrs)) for n, v in f.variables.items()}
+    except Exception as exc:   # noqa: BLE001 (checked by its SHA-256 above; anything else is damage too)
+        raise StoreError("results", str(store / "header.nc"), f"cannot be read ({type(exc).__name__})") from None
     counts = {d: sum(s["rows"].get(d, 0) for s in m["segments"]) for d in unlimited}
     shapes = {d: (counts[d] if n is None else n) for d, n in m["dims"].items()}
     variables = {}
@@ -463,9 +466,10 @@ def open_results(path):
     if not path.exists():
         raise CaseError("results", str(path), "does not exist (no results file and no results store)")
     try:
-        return xr.open_dataset(path, engine="h5netcdf").load()
-    except OSError as exc:
-        raise StoreError("results", str(path), f"cannot be read ({exc})") from None
+        with xr.open_dataset(path, engine="h5netcdf") as ds:
+            return ds.load()      # every chunk read: a damaged one fails its Fletcher-32 check here
+    except Exception as exc:   # h5py raises OSError, KeyError, RuntimeError … on damaged files
+        raise StoreError("results", str(path), f"cannot be read ({type(exc).__name__}: {exc})") from None
 
 
 # ---------------------------------------------------------------------------- checkpoints
