@@ -184,7 +184,8 @@ def plot_maps(ds, outdir, limits: list[Limit], metrics=None) -> list[Path]:
         fig, ax = plt.subplots(figsize=(1.2 + 1.1 * len(xv), 1.2 + 0.75 * max(len(yv), 2)), constrained_layout=True)
         mesh = ax.pcolormesh(xe, ye, np.ma.masked_invalid(vals), cmap="viridis", shading="flat")
         cb = fig.colorbar(mesh, ax=ax)
-        cb.set_label(f"{m} ({shown})" if shown and shown != "1" else m)
+        base = m[: -len(_metric_unit(m)) - 1] if _metric_unit(m) else m   # the name without its SI suffix
+        cb.set_label(f"{base} ({shown})" if shown and shown != "1" else m)
         lo, hi = np.nanmin(vals), np.nanmax(vals)
         for i, yy in enumerate(yv):
             for j, xx in enumerate(xv):

@@ -30,6 +30,8 @@ __all__ = ["record_key", "atomic_write_bytes", "atomic_write_json", "load_record
            "result_path", "CASES_DIR", "MANIFEST"]
 
 CASES_DIR = "cases"
+_UMASK = os.umask(0o022)
+os.umask(_UMASK)
 MANIFEST = "sweep.json"
 
 
@@ -65,6 +67,7 @@ def atomic_write_bytes(path: Path, data: bytes) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
+        os.fchmod(fd, 0o666 & ~_UMASK)   # mkstemp makes 0600; a record is an ordinary file
         with os.fdopen(fd, "wb") as fh:
             fh.write(data)
             fh.flush()
