@@ -1,7 +1,6 @@
 """Helpers shared by the CLI command modules (printing tables, output folders)."""
 from __future__ import annotations
 
-import csv
 from pathlib import Path
 from typing import Sequence
 
@@ -27,18 +26,21 @@ def print_table(title: str, rows: Sequence[dict], floatfmt: str = "{:.2f}") -> N
 
 
 def write_csv(path: Path, rows: Sequence[dict]) -> Path:
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with path.open("w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
-    return path
+    """Write dict rows as CSV (keys are the headers, ``name [unit]``; floats to 6 significant
+    digits): :func:`drillstring.commands._files.write_csv`."""
+    from ._files import write_csv as _write
+    return _write(path, rows)
 
 
-def default_out(case_path: Path, sub: str) -> Path:
-    """Default output folder: ``out/<case folder name>/<sub>`` in the working directory."""
-    return Path("out") / Path(case_path).resolve().parent.name / sub
+def default_out(case_or_path, sub: str) -> Path:
+    """Default output folder ``out/<case-name>/<sub>`` of a case (or of the case file at a path),
+    claimed for that case file: :func:`drillstring.commands._files.default_out`."""
+    from ._files import default_out as _default
+    case = case_or_path
+    if not hasattr(case, "name") or isinstance(case, Path):
+        from ..case import load_case
+        case = load_case(case_or_path)
+    return _default(case, sub)
 
 
 def parse_floats(text: str, option: str) -> list[float]:
