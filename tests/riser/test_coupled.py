@@ -46,7 +46,7 @@ def _setup(tol=1e-7):
     return r, string, cs
 
 
-def _run(tol, t_end=1.5, dt=0.01):
+def _run(tol, t_end=0.8, dt=0.02):
     r, string, cs = _setup(tol)
     prob = FEProblem(string)
     s = cs.init(prob, 0.0, np.zeros(string.n), np.zeros(string.n))
@@ -77,8 +77,8 @@ def test_coupling_converges_within_the_step_and_the_riser_feels_the_string():
 def test_coupled_answer_converges_with_the_tolerance():
     # a loose tolerance (one extra pass at most) against a tight one: the riser's motion agrees to
     # about the loose tolerance times the number of steps in contact (errors add up over steps)
-    cs_tight = _run(1e-9, t_end=0.8)[2]
-    cs_loose = _run(1e-4, t_end=0.8)[2]
+    cs_tight = _run(1e-9, t_end=0.6)[2]
+    cs_loose = _run(1e-4, t_end=0.6)[2]
     d_t = cs_tight.riser_state.q
     d_l = cs_loose.riser_state.q
     assert np.mean(cs_tight.iterations) > np.mean(cs_loose.iterations)

@@ -132,7 +132,8 @@ def test_jonswap_sea_has_its_significant_height():
     assert sea.f[np.argmax(sea.S)] == pytest.approx(1 / 8.0, abs=sea.df)
     # the record's variance over its period 1/Δf is m0 (the components are orthogonal there)
     t = np.linspace(0, 1 / sea.df, 4001)[:-1]
-    eta = np.array([sea.elevation(0.0, tt) for tt in t])
+    eta = np.sum(sea.amplitude * np.cos(-sea.omega * t[:, None] + sea.phases), axis=1)   # x = 0, all t at once
+    assert eta[17] == pytest.approx(float(sea.elevation(0.0, t[17])), rel=1e-12)
     assert np.var(eta) == pytest.approx(sea.m0, rel=1e-6)
 
 

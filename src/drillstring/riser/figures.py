@@ -129,6 +129,7 @@ def coupled_figures(ds, out: Path, title: str = "", inside_md: float = 100.0, be
     fig, ax = plt.subplots(figsize=(6, 6))
     nmd = ds["node_md"].values
     below = nmd >= L
+    below[-1] = False          # the bit node is held on the hole's axis (bit = hole size): not an impact site
     ax.barh(ds["riser_string_md"].values, ds["riser_impacts_per_m"].values, height=4.0, label="on the riser")
     ax.barh(nmd[below], ds["impacts_per_m"].values[below], height=4.0, label="on the hole")
     ax.axhline(L, color="tab:blue", lw=0.8, ls="--", label="wellhead (mudline)")
