@@ -131,9 +131,15 @@ def _run(case, path: Path, options: dict) -> dict:
         raise CaseError("model", case.model, "a sweep's 'run' analysis runs the FE transient (model = 'fem')")
     import xarray as xr
 
-    from ..transient import run_transient
+    from ..transient import prepare, run_transient
     duration = options.get("duration")
-    out = run_transient(case, path, duration=None if duration is None else float(duration))
+    duration = None if duration is None else float(duration)
+    if getattr(case, "riser", None) is not None:   # the string inside the moving riser (as drillstring run does)
+        from ..riser.coupled import prepare_coupled
+        prep, observers = prepare_coupled(case, duration=duration)
+    else:
+        prep, observers = prepare(case, duration=duration), []
+    out = run_transient(case, path, prepared=prep, observers=observers)
     with xr.open_dataset(out, engine="h5netcdf") as ds:
         t_end = float(ds["time"].values[-1]) if ds.sizes.get("time", 0) else 0.0
         discard = float(options.get("discard", 0.2))
