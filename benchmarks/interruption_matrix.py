@@ -229,11 +229,17 @@ class Matrix:
         self._reference()
         self.ref_wall = time.perf_counter() - t0
         self.ref = data_of(self.ref_out)
-        # a second reference in a child: how long a forked run takes (the random kill instants)
-        t0 = time.perf_counter()
-        c = Child(run_args(self.case, root / "ref" / "ref2.nc"), root).wait()
-        self.child_wall = time.perf_counter() - t0
-        assert c.code == 0, c.stderr[-2000:]
+        self._child_wall = None
+
+    @property
+    def child_wall(self) -> float:
+        """How long a forked run takes (the span of the random kill instants), measured once."""
+        if self._child_wall is None:
+            t0 = time.perf_counter()
+            c = Child(run_args(self.case, self.root / "ref" / "ref2.nc"), self.root).wait()
+            self._child_wall = time.perf_counter() - t0
+            assert c.code == 0, c.stderr[-2000:]
+        return self._child_wall
 
     def _reference(self):
         """The uninterrupted run, in this process (this also compiles/loads every kernel)."""
