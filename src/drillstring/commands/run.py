@@ -8,6 +8,7 @@ model of seed 001 (``[lumped]`` table); ``"torsion"`` → the torsional stick-sl
 """
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import typer
@@ -15,6 +16,7 @@ from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
 from ..case import load_case
 from ..errors import CaseError
+from ..output_guard import check_overwritable, lock_output
 from ._common import console
 
 
@@ -24,6 +26,9 @@ def _default_out(case_file: Path) -> Path:
 
 def _run_fem(case, out: Path, resume: bool, duration: float | None) -> Path:
     from ..transient import prepare, run_transient
+    from ..transient.output import checkpoint_path, store_path
+    if resume and not checkpoint_path(out).exists() and not (Path(out).exists() and not store_path(out).exists()):
+        console.print(f"no checkpoint next to {out} yet: the run starts from t = 0")
     with console.status("preparing: mesh, static equilibrium, transient model (the first run after an "
                         "install also compiles the numerical kernels, about 30 s)"):
         if case.riser is not None:    # the string inside the moving riser (seed 003): riser coupled in
@@ -71,12 +76,18 @@ def run(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
     out = _default_out(case_file) if out is None else out
     if resume and case.model != "fem":
         raise CaseError("--resume", True, f"only FE runs (model = 'fem') resume; this case has model = '{case.model}'")
-    if case.model == "fem":
-        path = _run_fem(case, out, resume, duration)
-    elif case.model == "lumped":
-        path = _run_lumped(case, out, duration)
-    else:
-        path = _run_torsion(case, out, duration)
+    if duration is not None and not (math.isfinite(duration) and duration > 0):
+        raise CaseError("--duration", duration, "a finite time > 0 s")
+    if Path(out).resolve() == Path(case_file).resolve():
+        raise CaseError("--out", str(out), "is the case file itself; choose another results file")
+    check_overwritable(out)                 # never replace a file that is not a results file of ours
+    with lock_output(out):                  # one writer per output, before anything touches it
+        if case.model == "fem":
+            path = _run_fem(case, out, resume, duration)
+        elif case.model == "lumped":
+            path = _run_lumped(case, out, duration)
+        else:
+            path = _run_torsion(case, out, duration)
     console.print(f"wrote {path}")
 
 
