@@ -36,3 +36,19 @@ def test_bad_riser_and_sea_input_is_a_case_error(field, value, match):
     case = case.replace(**{table: data})
     with pytest.raises(CaseError, match=match):
         riser_setup(case)
+
+
+def test_riser_command_writes_its_tables_and_figures(tmp_path):
+    from typer.testing import CliRunner
+
+    from drillstring.cli import app
+    r = CliRunner().invoke(app, ["riser", str(CASE), "--out", str(tmp_path), "--duration", "0.2", "--dt", "0.05"])
+    assert r.exit_code == 0, r.output
+    for name in ("riser_profile.csv", "riser_modes.csv", "riser_time.csv", "riser_envelope.png", "riser_time.png",
+                 "riser_modes.png"):
+        assert (tmp_path / name).stat().st_size > 0
+    head = (tmp_path / "riser_profile.csv").read_text().splitlines()[0]
+    assert head.startswith("md [m],elevation [m],static_north [m]")
+    # the modes the command reports are the riser's: 0.0685 Hz first (README)
+    modes = (tmp_path / "riser_modes.csv").read_text().splitlines()
+    assert abs(float(modes[1].split(",")[1]) - 0.0685) < 5e-4

@@ -6,7 +6,9 @@ wind), its lateral modes about it and its motion over ``riser.duration`` in the 
 (``[sea].loads``: the paper's F = A sin ωt or Morison with the relative velocity). Prints the
 summary, writes into ``--out``: ``riser_profile.csv`` (along MD: static deflection, envelope,
 bending stress, tension), ``riser_modes.csv``, ``riser_time.csv`` (top tension, joint angles,
-displacement at quarter depths), ``riser_envelope.png``, ``riser_time.png``, ``riser_modes.png``.
+displacement at quarter depths), ``riser_envelope.png``, ``riser_time.png``, ``riser_modes.png``;
+with ``--run RESULT`` (a ``drillstring run`` of the case) also the coupled run's ``orbits.png``,
+``impacts.png``, ``bit_speed.png`` and ``riser_motion.png``.
 """
 from __future__ import annotations
 
@@ -15,10 +17,12 @@ from typing import Optional
 
 import numpy as np
 import typer
+import xarray as xr
 
 from ..case import load_case
+from ..errors import CaseError
 from ..riser.analysis import riser_from_case, riser_static, riser_transient
-from ..riser.figures import envelope_figure, modes_figure, time_figure
+from ..riser.figures import coupled_figures, envelope_figure, modes_figure, time_figure
 from ..riser.model import mode_shapes
 from ._common import console, print_table
 from ._files import claim, default_out, write_csv
@@ -28,9 +32,13 @@ def riser(case_file: Path = typer.Argument(..., help="Case file (TOML) with [ris
           out: Optional[Path] = typer.Option(None, "--out", "-o", help="Folder (default out/<case>/riser)."),
           duration: Optional[float] = typer.Option(None, help="Simulated time (s); default riser.duration."),
           dt: Optional[float] = typer.Option(None, help="Time step (s); default riser.time_step."),
+          run: Optional[Path] = typer.Option(None, "--run", help="Results file of `drillstring run` on CASE (the "
+                                                               "string in the moving riser): draw its figures too."),
           ) -> None:
     """Static, modal and time response of the riser of CASE in its sea."""
     case = load_case(case_file)
+    if run is not None and not Path(run).is_file():
+        raise CaseError("--run", str(run), "a results file of `drillstring run` on this case")
     r, sea_spec = riser_from_case(case)
     st = riser_static(r, sea_spec)
     freqs, shapes = mode_shapes(r, st.q_full, 6)
@@ -81,6 +89,11 @@ def riser(case_file: Path = typer.Argument(..., help="Case file (TOML) with [ris
     written.append(envelope_figure(res, tension, r.air_gap, out / "riser_envelope.png", case.name))
     written.append(time_figure(res, out / "riser_time.png", title=case.name))
     written.append(modes_figure(r.md, shapes, freqs, r.air_gap, out / "riser_modes.png", case.name))
+    if run is not None:
+        with xr.open_dataset(run) as ds:
+            if "riser_north" not in ds:
+                raise CaseError("--run", str(run), "a run of a case with a [riser] table (no riser variables in it)")
+            written += coupled_figures(ds, out, case.name)
     console.print("wrote " + ", ".join(str(p) for p in written))
 
 
