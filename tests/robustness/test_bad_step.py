@@ -1,0 +1,54 @@
+"""A state that leaves the hole by more than the contact law is good for is not accepted."""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "transient"))
+from transient_cases import short_well  # noqa: E402
+
+from drillstring.transient import prepare  # noqa: E402
+from drillstring.transient.resume import PENETRATION_LIMIT, StateLimitError, check_in_hole  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def prep():
+    return prepare(short_well({"run": "drilling", "duration": "0.03 s"}))
+
+
+def _state(prep):
+    m = prep.model
+    qf, _, _ = m.expand(prep.q0, 0.0, prep.v0)
+    return m, qf.copy()
+
+
+def test_the_static_state_is_accepted(prep):
+    m, qf = _state(prep)
+    check_in_hole(m, qf, 0.0, prep.mesh.node_md)     # in contact, but a fraction of a mm into the wall
+
+
+def test_a_node_beyond_the_limit_is_refused_by_name(prep):
+    m, qf = _state(prep)
+    k = len(m.contact_nodes) // 2
+    n = int(m.contact_nodes[k])
+    radius = float((np.asarray(m.contact.radius, float) * np.ones(m.n_nodes))[n])
+    # just past the limit (1.05 x) towards the high side: refused, naming the node and its MD
+    qf[6 * n + 1] = m.contact_clearance[k] + 1.05 * PENETRATION_LIMIT * radius
+    qf[6 * n + 2] = 0.0
+    with pytest.raises(StateLimitError) as exc:
+        check_in_hole(m, qf, 0.01, prep.mesh.node_md)
+    assert exc.value.node == n and exc.value.limit == "penetration"
+    assert f"node {n}" in str(exc.value) and f"MD {prep.mesh.node_md[n]:.1f} m" in str(exc.value)
+    # just inside the limit (0.95 x): accepted
+    qf[6 * n + 1] = m.contact_clearance[k] + 0.95 * PENETRATION_LIMIT * radius
+    check_in_hole(m, qf, 0.01, prep.mesh.node_md)
+
+
+def test_a_non_finite_state_is_refused(prep):
+    m, qf = _state(prep)
+    qf[6 * int(m.contact_nodes[0]) + 2] = np.nan
+    with pytest.raises(StateLimitError):
+        check_in_hole(m, qf, 0.01, prep.mesh.node_md)
