@@ -21,7 +21,7 @@ import xarray as xr
 
 from drillstring.case import load_case
 from drillstring.riser.coupled import prepare_coupled
-from drillstring.riser.figures import coupled_figures
+from drillstring.riser.figures import _clearance, coupled_figures
 from drillstring.transient import run_transient
 
 HERE = Path(__file__).resolve().parent
@@ -36,15 +36,16 @@ def run_one(case, out: Path, duration: float) -> dict:
     ds = xr.open_dataset(path)
     nmd = ds["node_md"].values
     L = float(ds.attrs["riser_length_m"])
-    bha = nmd > nmd[-1] - 150.0
+    hole = (nmd >= L) & (_clearance(ds, nmd) > 1e-3)     # the bit runs at the hole's size: not an impact site
+    bha = hole & (nmd > nmd[-1] - 150.0)
     it = np.asarray(obs[0].solver.iterations)
     spin = ds["bit_spin"].values * 30 / np.pi
     row = {"wob_t": case.operation.wob / TONNE_F, "rpm": case.operation.rpm * 30 / np.pi,
            "riser_force_max_kN": float(ds["riser_contact_force_max"].max()) / 1e3,
-           "hole_force_max_kN": float(ds["contact_force_max"].values[nmd >= L].max()) / 1e3,
+           "hole_force_max_kN": float(ds["contact_force_max"].values[hole].max()) / 1e3,
            "bha_force_max_kN": float(ds["contact_force_max"].values[bha].max()) / 1e3,
            "riser_impacts_per_m": float(ds["riser_impacts_per_m"].mean()),
-           "hole_impacts_per_m": float(ds["impacts_per_m"].values[nmd >= L].mean()),
+           "hole_impacts_per_m": float(ds["impacts_per_m"].values[hole].mean()),
            "riser_envelope_m": float(ds["riser_envelope"].max()),
            "bit_rpm_p5": float(np.percentile(spin, 5)), "bit_rpm_p95": float(np.percentile(spin, 95)),
            "coupling_iterations_mean": float(it.mean()), "coupling_iterations_max": int(it.max()),

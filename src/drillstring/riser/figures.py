@@ -128,8 +128,8 @@ def coupled_figures(ds, out: Path, title: str = "", inside_md: float = 100.0, be
 
     fig, ax = plt.subplots(figsize=(6, 6))
     nmd = ds["node_md"].values
-    below = nmd >= L
-    below[-1] = False          # the bit node is held on the hole's axis (bit = hole size): not an impact site
+    # the bit runs at the hole's size (no clearance): its contact chatter is not an impact site
+    below = (nmd >= L) & (_clearance(ds, nmd) > 1e-3)
     ax.barh(ds["riser_string_md"].values, ds["riser_impacts_per_m"].values, height=4.0, label="on the riser")
     ax.barh(nmd[below], ds["impacts_per_m"].values[below], height=4.0, label="on the hole")
     ax.axhline(L, color="tab:blue", lw=0.8, ls="--", label="wellhead (mudline)")
@@ -173,8 +173,9 @@ def coupled_figures(ds, out: Path, title: str = "", inside_md: float = 100.0, be
 def _clearance(ds, md):
     """Radial clearance (m) at MD from the case stored in the results (hole and string contact sizes)."""
     case = case_from_dict(json.loads(ds.attrs["case_json"]))
-    od = case.drillstring().at(np.array([md])).contact_od[0]
-    return 0.5 * (case.hole().at(np.array([md])).diameter[0] - od)
+    md = np.atleast_1d(np.asarray(md, float))
+    c = 0.5 * (case.hole().at(md).diameter - case.drillstring().at(md).contact_od)
+    return c if c.size > 1 else float(c[0])
 
 
 __all__ = ["coupled_figures", "envelope_figure", "modes_figure", "time_figure"]
