@@ -20,8 +20,7 @@ import numpy as np
 
 from drillstring.case import load_case
 from drillstring.fem.build import fe_model
-from drillstring.post.build_tendency import (RAD_PER_M_TO_DEG_PER_30M, arc_case, bent_bha_three_point,
-                                             equilibrium_build_rate)
+from drillstring.post.build_tendency import RAD_PER_M_TO_DEG_PER_30M, bent_bha_three_point, equilibrium_build_rate
 from drillstring.post.steering import SideForces, static_sweep, summarize
 
 HERE = Path(__file__).resolve().parent
@@ -123,7 +122,7 @@ def main(n=36):
                   sweep(point_bit(base, od), n), ""))
     w_ax = axial_weight(pb)
     print(row(f"WOB applied at the BHA top (bit sees 50 + {w_ax * KN:.1f} kN)", sweep(pb, n, wob=50e3 + w_ax), ""))
-    print(row(f"Table 2 bit, WOB at the BHA top", sweep(base, n, wob=50e3 + axial_weight(base)), ""))
+    print(row("Table 2 bit, WOB at the BHA top", sweep(base, n, wob=50e3 + axial_weight(base)), ""))
     for od in (0.2159, 0.206):
         print(row(f"stabilizer blades {od * 1e3:.1f} mm", sweep(with_string(pb, set_field("stabilizer", "blade_od", od)), n), ""))
     hole = copy.deepcopy(pb.model_dump(by_alias=True)["hole"])
