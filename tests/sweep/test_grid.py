@@ -43,8 +43,8 @@ def test_plain_numbers_and_list_items(case):
 
 
 def test_open_table_fields_are_created_and_read_through_their_model(case):
-    assert case.simulation is None
-    a = parse_vary(case, "simulation.duration=0.1s,200ms")
+    bare = case.replace(simulation=None)
+    a = parse_vary(bare, "simulation.duration=0.1s,200ms")
     assert a.si == pytest.approx((0.1, 0.2), rel=1e-15)
 
 

@@ -29,8 +29,17 @@ from ..errors import CaseError
 
 __all__ = ["Axis", "Grid", "GridPoint", "parse_vary", "apply_values", "field_value", "OPEN_TABLES"]
 
-#: Case tables kept as plain dicts in the case (validated by their own models later).
+#: Case tables kept as plain dicts in the case (validated by their own models later); the
+#: schema's ``Optional[dict]`` fields are added to these when the schema is first used.
 OPEN_TABLES = ("simulation", "lumped", "torsion")
+
+
+def _open_tables() -> tuple[str, ...]:
+    from typing import Optional
+
+    from ..case.schema import Case
+    extra = tuple(n for n, f in Case.model_fields.items() if f.annotation == Optional[dict] and n not in OPEN_TABLES)
+    return OPEN_TABLES + extra
 
 _NUMBER_UNIT = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)\s*$")
 
@@ -131,14 +140,13 @@ def _split(text: str) -> tuple[float, str] | None:
 def _walk(data, parts: list[str], field: str, create: bool = False):
     """The container holding the last part of ``field`` in the dumped case (raises CaseError)."""
     target = data
-    for k, p in enumerate(parts[:-1]):
+    open_ = parts[0] in _open_tables()
+    for p in parts[:-1]:
         try:
             if isinstance(target, list):
                 target = target[int(p)]
             else:
-                if target.get(p) is None and create and k == 0 and p in OPEN_TABLES:
-                    target[p] = {}
-                elif target.get(p) is None and create and k > 0 and parts[0] in OPEN_TABLES:
+                if target.get(p) is None and create and open_:   # a sub-table of an open table
                     target[p] = {}
                 target = target[p]
         except (KeyError, IndexError, ValueError, TypeError, AttributeError):
@@ -152,7 +160,7 @@ def _walk(data, parts: list[str], field: str, create: bool = False):
             target[int(last)]
         except (ValueError, IndexError):
             raise CaseError("--vary", field, f"no item {last!r} in that list") from None
-    elif last not in target and parts[0] not in OPEN_TABLES:
+    elif last not in target and not open_:
         raise CaseError("--vary", field, "not a field of the case (check the spelling; see docs/case-file.md)")
     return target, last
 
@@ -200,10 +208,18 @@ def field_value(case, field: str) -> float:
 
 
 def _number_or_nan(v) -> float:
+    """SI value of a raw open-table entry: a number, or text with a unit of any known kind."""
     if isinstance(v, str):
         s = _split(v)
         if s is not None and not s[1]:
             return s[0]
+        from ..errors import UnitError
+        from ..units import DIMENSIONS, parse_quantity
+        for kind in DIMENSIONS:   # the unit's dimension picks the kind; SI is the same whichever matches
+            try:
+                return parse_quantity(v, kind)
+            except UnitError:
+                continue
     return float("nan")
 
 
