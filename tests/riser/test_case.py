@@ -23,6 +23,10 @@ def test_example_tables_follow_the_riser_hole_section():
     ("riser.id", "470 mm", "riser.id"),                               # not the bore the string sees
     ("riser.bottom_joint", "hinged", "riser.bottom_joint"),
     ("sea.wave.model", "cnoidal", "sea.wave.model"),
+    ("riser.length", "250 m", "riser.length"),                        # not the riser hole section's
+    ("sea.current.exponent", -0.2, "sea.current.exponent"),
+    ("sea.morison.cd", -1.0, "sea.morison.cd"),
+    ("sea.wave.order", 0, "sea.wave.order"),
 ])
 def test_bad_riser_and_sea_input_is_a_case_error(field, value, match):
     case = load_case(CASE)

@@ -102,8 +102,12 @@ def riser_setup(case) -> tuple[RiserSpec, SeaSpec]:
     secs = [s for s in case.hole().sections if s.kind == "riser"]
     fill = {}
     if secs:
+        bore_length = secs[-1].md_bottom - secs[0].md_top
         if riser.length is None:
-            fill["length"] = secs[-1].md_bottom - secs[0].md_top
+            fill["length"] = bore_length
+        elif abs(riser.length - bore_length) > 1e-6:
+            raise CaseError("riser.length", riser.length, f"the length of the riser hole section, {bore_length:g} m "
+                                                          "(or omit riser.length)")
         if riser.id is None:
             fill["id"] = secs[0].diameter
         elif abs(riser.id - secs[0].diameter) > 1e-6:

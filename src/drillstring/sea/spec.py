@@ -18,7 +18,7 @@ from __future__ import annotations
 
 from typing import Literal, Optional
 
-from pydantic import Field, ValidationError
+from pydantic import Field, ValidationError, model_validator
 
 from ..errors import CaseError
 from ..quantities import Angle, Density, FrozenModel, Length, Number, Time, Velocity
@@ -38,12 +38,26 @@ class WaveSpec(FrozenModel):
     components: int = 200                # jonswap: number of Airy components
     seed: int = 1                        # jonswap: random phases
 
+    @model_validator(mode="after")
+    def _check(self):
+        if self.order < 1:
+            raise CaseError("order", self.order, "an integer >= 1 (Fourier terms of the stream function)")
+        if self.length is not None and not self.length > 0:
+            raise CaseError("length", self.length, "a wavelength > 0 m")
+        return self
+
 
 class CurrentSpec(FrozenModel):
     surface: Velocity = 0.0
     seabed: Velocity = 0.0
     profile: Literal["uniform", "linear", "power"] = "uniform"
     exponent: Number = 1.0 / 7.0
+
+    @model_validator(mode="after")
+    def _check(self):
+        if not self.exponent > 0:
+            raise CaseError("exponent", self.exponent, "> 0 (power-law profile U_s ((z + h)/h)^exponent)")
+        return self
 
 
 class WindSpec(FrozenModel):
@@ -62,6 +76,13 @@ class MorisonSpec(FrozenModel):
 
     cd: Number = 1.2
     cm: Number = 2.0
+
+    @model_validator(mode="after")
+    def _check(self):
+        for name in ("cd", "cm"):
+            if not getattr(self, name) >= 0:
+                raise CaseError(name, getattr(self, name), ">= 0")
+        return self
 
 
 class SeaSpec(FrozenModel):
