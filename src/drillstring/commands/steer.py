@@ -7,7 +7,8 @@ and takes the bit side force sampled over its last whole revolutions (``steer_tr
 keeps the run); and writes into ``--out``: ``steering.csv`` (one row per toolface:
 the bit side force on the formation, its build and walk components, eq. 10), ``steering_summary.csv``
 (eqs. 11–14: the resultant steering force and its direction, the mean build-up and drop-off
-forces, the side-force range) and ``steering_polar.png``.
+forces, the side-force range; with ``--build-tendency`` the equilibrium build rates sliding at
+toolface 0 and rotating, and the three-point geometry, °/30 m) and ``steering_polar.png``.
 """
 from __future__ import annotations
 
@@ -58,6 +59,9 @@ def steer(case_file: Path = typer.Argument(..., help="Case file (TOML) with a be
           out: Optional[Path] = typer.Option(None, "--out", "-o", help="Folder for the CSVs and the figure."),
           transient: bool = typer.Option(False, "--transient", help="From an FE transient over whole revolutions."),
           duration: Optional[float] = typer.Option(None, help="Transient duration (s); default 3.5 revolutions."),
+          build_tendency: bool = typer.Option(False, "--build-tendency",
+                                              help="Add the equilibrium build rates (sliding at toolface 0, "
+                                                   "rotating) and the three-point geometry to the summary."),
           ) -> None:
     """Bit side force over one revolution of the bend and the resultant steering force (seed 004 eqs. 10–14)."""
     case = load_case(case_file)
@@ -70,6 +74,8 @@ def steer(case_file: Path = typer.Argument(..., help="Case file (TOML) with a be
         s = summarize(forces)
         label = f"static FE, {toolfaces} toolfaces"
     row = summary_row(case, s, toolfaces, "transient FE" if transient else "static FE")
+    if build_tendency:
+        row.update(_build_tendency(case))
     print_table(f"{case.name}: bit side force over one revolution ({label})",
                 [{"side force kN": f"{s.side_min / 1e3:.2f}–{s.side_max / 1e3:.2f}",
                   "mean kN": s.side_mean / 1e3, "build-up kN": s.build_mean / 1e3, "drop-off kN": s.drop_mean / 1e3,
@@ -79,6 +85,20 @@ def steer(case_file: Path = typer.Argument(..., help="Case file (TOML) with a be
                polar_figure(forces, s, out / "steering_polar.png", title=case.name,
                             what="samples over whole revolutions" if transient else "toolfaces")]
     console.print("wrote " + ", ".join(str(p) for p in written))
+
+
+def _build_tendency(case) -> dict:
+    """Equilibrium build rates (°/30 m, + builds) sliding at toolface 0 and rotating, and the three-point geometry."""
+    from ..post.build_tendency import RAD_PER_M_TO_DEG_PER_30M as K, bent_bha_three_point, equilibrium_build_rate
+    g = bent_bha_three_point(case)
+    out = {"build_rate_sliding_deg_per_30m": equilibrium_build_rate(case, "sliding") * K,
+           "build_rate_rotating_deg_per_30m": equilibrium_build_rate(case, "rotating", n=12) * K,
+           "three_point_bit_bend_stabilizer_deg_per_30m": g["bit_bend_stabilizer"] * K}
+    if "bit_two_stabilizers" in g:
+        out["three_point_bit_two_stabilizers_deg_per_30m"] = g["bit_two_stabilizers"] * K
+    print_table("build tendency (°/30 m, + builds)", [{k.replace("_deg_per_30m", "").replace("_", " "): v
+                                                        for k, v in out.items()}])
+    return out
 
 
 def _transient(case, out: Path, duration):
