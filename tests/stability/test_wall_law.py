@@ -139,3 +139,19 @@ def test_the_smooth_law_dissipates_differently_and_the_case_selects_the_paper_la
     assert np.all(np.asarray(w.pull)) and np.all(np.asarray(w.delta_s) == 0)
     w0 = wall_contact_of(mesh_of(case), laws=[h.contact_law for h in case.hole_sections])
     assert not np.any(w0.pull)
+
+
+def test_the_fe_statics_take_the_seed002_law_through_the_same_kernel():
+    from drillstring.case import case_from_dict
+    from drillstring.fem.analysis import static_analysis
+    from transient_cases import short_well
+    case = short_well()
+    d = case.model_dump(by_alias=True)
+    d["hole"][0]["contact_law"] = "seed002"
+    a, b = static_analysis(case), static_analysis(case_from_dict(d))
+    # six load cases converge with the sharp law; the laws differ only within the smoothing
+    # depth (static δ_s ≤ 0.3 mm: the contact force shifts by k δ_s/2 at equal penetration), so
+    # hook loads and torques agree to well under 0.2 % (measured 0.05 %)
+    np.testing.assert_allclose(np.asarray(b.hook_load), np.asarray(a.hook_load), rtol=2e-3)
+    np.testing.assert_allclose(np.asarray(b.surface_torque), np.asarray(a.surface_torque), rtol=2e-3, atol=1.0)
+    assert not np.array_equal(np.asarray(b.hook_load), np.asarray(a.hook_load))   # a different law did act
