@@ -58,6 +58,9 @@ def steer(case_file: Path = typer.Argument(..., help="Case file (TOML) with a be
           toolfaces: int = typer.Option(36, "--toolfaces", "-n", help="Toolfaces over one revolution."),
           out: Optional[Path] = typer.Option(None, "--out", "-o", help="Folder for the CSVs and the figure."),
           transient: bool = typer.Option(False, "--transient", help="From an FE transient over whole revolutions."),
+          sliding: bool = typer.Option(False, "--sliding", help="Static sweep with the string sliding (friction "
+                                                                 "along the hole): the side force at each toolface "
+                                                                 "the housing may be held at."),
           duration: Optional[float] = typer.Option(None, help="Transient duration (s); default 3.5 revolutions."),
           build_tendency: bool = typer.Option(False, "--build-tendency",
                                               help="Add the equilibrium build rates (sliding at toolface 0, "
@@ -70,10 +73,11 @@ def steer(case_file: Path = typer.Argument(..., help="Case file (TOML) with a be
         forces, s, label = _transient(case, out, duration)
         toolfaces = forces.build.size
     else:
-        forces = static_sweep(case, toolfaces, options=FEOptions())
+        forces = static_sweep(case, toolfaces, options=FEOptions(), sliding=sliding)
         s = summarize(forces)
-        label = f"static FE, {toolfaces} toolfaces"
-    row = summary_row(case, s, toolfaces, "transient FE" if transient else "static FE")
+        label = f"static FE, {toolfaces} toolfaces" + (", sliding" if sliding else "")
+    row = summary_row(case, s, toolfaces, "transient FE" if transient else ("static FE, sliding" if sliding
+                                                                             else "static FE"))
     if build_tendency:
         row.update(_build_tendency(case))
     print_table(f"{case.name}: bit side force over one revolution ({label})",
