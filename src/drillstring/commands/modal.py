@@ -3,13 +3,16 @@
 Modes are linearized about the rotating static equilibrium (its axial force and the contact
 points as springs). Prints the first modes and the critical speeds, writes into ``--out``:
 ``modal.nc`` (:class:`~drillstring.fem.results.ModalResult`), ``modes.csv`` (tidy over mode and rpm),
-``critical_speeds.csv``, ``campbell.png`` and ``mode_shapes.png``.
+``critical_speeds.csv``, ``bha_modes.csv`` (the BHA clamped at the top of its window),
+``campbell.png`` and ``mode_shapes.png``. About a state past buckling the modes are flagged
+as not physical and no critical speed is given.
 """
 from __future__ import annotations
 
 from pathlib import Path
 from typing import Optional
 
+import numpy as np
 import typer
 
 from ..case import load_case
@@ -55,6 +58,12 @@ def modal(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
         print_table("critical speeds (order × spin = natural frequency)", crit, "{:.3f}")
     else:
         console.print(f"no critical speed between {res.rpm[0]:g} and {res.rpm[-1]:g} rpm")
+    if physical and res.bha_modes is not None:
+        orders_ = [float(k) for k in np.atleast_1d(res.attrs.get("orders", [1.0]))]
+        print_table(f"BHA modes (BHA clamped at {res.attrs.get('bha_top_md', float('nan')):.1f} m MD)",
+                    [{"BHA mode": i + 1, "frequency Hz": float(f), "kind": str(kd),
+                      **{f"critical rpm ({k:g}×)": 60 * float(f) / k for k in orders_}}
+                     for i, (f, kd) in enumerate(zip(res.bha_modes["frequency"], res.bha_modes["kind"]))], "{:.3f}")
     if out is None:
         out = default_out(case, "modal")
     else:
@@ -69,6 +78,8 @@ def modal(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
         written.append(dataset_csv(ds, out / "critical_speeds.csv",
                                    ("critical_order", "critical_rpm", "critical_frequency", "critical_mode",
                                     "critical_kind", "critical_whirl"), ("critical",)))
+    if "bha_frequency" in ds:
+        written.append(dataset_csv(ds, out / "bha_modes.csv", ("bha_frequency", "bha_kind"), ("bha_mode",)))
     written += modal_figures(res, out, title=case.name)
     console.print("wrote " + ", ".join(str(p) for p in written))
 

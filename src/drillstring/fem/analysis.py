@@ -160,7 +160,9 @@ def modal_analysis(case, n_modes: int = 20, rpm=None, orders=(1.0,), about: str 
     # share of each mode's kinetic energy in the BHA window (the figures' BHA panel)
     bha_top, _ = bha_window(case.drillstring())
     node_of_free = np.nonzero(model.free)[0] // 6
-    bha = energy_share(m0.shapes, M.diagonal(), model.node_md[node_of_free] >= bha_top)
+    in_bha = model.node_md[node_of_free] >= bha_top
+    bha = energy_share(m0.shapes, M.diagonal(), in_bha)
+    bha_modes = _bha_modes(K, M, in_bha, kinds)
     attrs = {"case": case.name, "about": about, "unknowns": model.n, "modes_seconds": t_modes,
              "orders": list(map(float, orders)), "unstable_modes": unstable, "physical": int(not unstable),
              "operating_rpm": float(rpm_case), "bha_top_md": float(bha_top)}
@@ -168,4 +170,29 @@ def modal_analysis(case, n_modes: int = 20, rpm=None, orders=(1.0,), about: str 
     # with ω² < 0 are dropped): store the modes both have
     k = min(cd.omega.shape[1], sh.shape[0])
     return ModalResult(rpms, cd.omega[:, :k] / (2 * np.pi), cd.kind[:, :k], cd.whirl[:, :k],
-                       model.node_md, sh[:k], crit, attrs, bha_energy=bha[:k], mac=cd.mac[:, :k])
+                       model.node_md, sh[:k], crit, attrs, bha_energy=bha[:k], mac=cd.mac[:, :k],
+                       bha_modes=bha_modes)
+
+
+def _bha_modes(K, M, in_bha, kinds, n: int = 8):
+    """Modes of the BHA window alone, clamped at its top (its rows and columns of K and M).
+
+    The string's lowest modes are drill-pipe modes, dense and far below the excitations the
+    BHA sees (1× to blade pass); this is the usual BHA model: the assembly from the bit to
+    1.5 BHA lengths above it, held at that section, with the static state's axial force and
+    contact springs. Returns {"frequency" (Hz), "kind"} in frequency order, or None.
+    """
+    idx = np.nonzero(in_bha)[0]
+    if idx.size < 4:
+        return None
+    Kb, Mb = K.tocsr()[idx][:, idx], M.tocsr()[idx][:, idx]
+    try:
+        m = solve_modes(Kb, Mb, min(n, idx.size - 2), dof_kind=np.asarray(kinds)[idx])
+    except Exception as exc:   # noqa: BLE001 - an extra, never a reason to fail the analysis
+        log.warning("modal: BHA modes not computed (%s)", exc)
+        return None
+    if m.unstable:   # the BHA alone is past buckling under its load: no modes to show as physical
+        log.warning("modal: the BHA window clamped at its top is past buckling (%d mode(s) with ω² < 0); "
+                    "no BHA modes given", m.unstable)
+        return None
+    return {"frequency": m.omega / (2 * np.pi), "kind": np.asarray(m.kind, str)}

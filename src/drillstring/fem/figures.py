@@ -109,6 +109,13 @@ def plot_campbell(res: ModalResult, title: str = ""):
     orders = [float(k) for k in np.atleast_1d(res.attrs.get("orders", [1.0]))]
     f_exc = max(orders) * rpm[-1] / 60 if len(rpm) else 0.0
     ymax = 1.08 * max(f_top, f_exc, 1e-3)
+    fb = np.asarray(res.bha_modes["frequency"], float) if res.bha_modes is not None else np.zeros(0)
+    fb = fb[(fb > 0) & (fb <= ymax)]
+    for f in fb:   # BHA modes (BHA clamped at the top of its window): where 1x, 2x ... meet them
+        ax.axhline(f, color="tab:purple", ls="-.", lw=1)
+        for k in orders:
+            if rpm[0] <= 60 * f / k <= rpm[-1] and res.physical:
+                ax.plot(60 * f / k, f, "D", color="tab:purple", ms=4)
     ax.set_xlim(rpm[0], rpm[-1] if rpm[-1] > rpm[0] else rpm[0] + 1)
     ax.set_ylim(0, ymax)
     if f_exc > 1.02 * f_top:
@@ -135,6 +142,9 @@ def plot_campbell(res: ModalResult, title: str = ""):
                Line2D([], [], color="k", ls=":", label="excitation (order × spin)")]
     if res.critical:
         handles.append(Line2D([], [], color="k", marker="o", ls="", ms=3.5, label="critical speed"))
+    if fb.size:
+        handles.append(Line2D([], [], color="tab:purple", ls="-.", marker="D", ms=4,
+                              label="BHA mode (clamped above the BHA)\nand its critical speed"))
     ax.legend(handles=handles, fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     if not res.physical:
         ax.text(0.5, 0.5, "static state past buckling:\nthese modes are NOT physical\n(no critical speeds)",
@@ -188,6 +198,8 @@ def plot_mode_shapes(res: ModalResult, title: str = "", n_shapes: int = 6):
             ax.grid(alpha=0.3)
             if r == 0:
                 ax.axhspan(top, md[-1], color="0.85", alpha=0.6, lw=0)
+            elif max(lat[sel].max(), s[sel, 0].max(), s[sel, 3].max()) < 0.01:
+                no_data(ax, "BHA at rest\nin this mode")
         share = f", {100 * res.bha_energy[j]:.0f} % in BHA" if res.bha_energy is not None else ""
         axes[0, c].set_title(f"mode {j + 1}\n{res.frequency[0, j]:.3g} Hz {res.kind[0, j]}{share}", fontsize=8)
         axes[1, c].set_xlabel("amplitude (scaled)")

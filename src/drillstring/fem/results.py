@@ -136,6 +136,8 @@ class ModalResult(_SavesAsNetCDF):
     largest component; ``critical`` a list of dicts (order, rpm, frequency_hz, mode (0-based
     branch), kind, whirl); ``bha_energy`` (n_modes,) the share of each mode's kinetic energy in
     the BHA; ``mac`` (n_speeds, n_modes) the MAC of each branch with the speed before.
+    ``bha_modes``: modes of the BHA window alone, clamped at its top (frequency Hz, kind), the
+    BHA-focused result beside the whole string's lowest (drill-pipe) modes.
     ``attrs["physical"]`` is 0 when the state the modes are about is past buckling: then the
     modes are not physical and there are no critical speeds.
     """
@@ -150,6 +152,7 @@ class ModalResult(_SavesAsNetCDF):
     attrs: dict = field(default_factory=dict)
     bha_energy: np.ndarray | None = None
     mac: np.ndarray | None = None
+    bha_modes: dict | None = None   # {"frequency" (Hz), "kind"}: the BHA window clamped at its top
 
     @property
     def physical(self) -> bool:
@@ -181,6 +184,13 @@ class ModalResult(_SavesAsNetCDF):
         if self.mac is not None:
             ds["mac"] = (("rpm", "mode"), np.asarray(self.mac, float),
                          var("1", "modal assurance criterion of the tracked mode with the speed before"))
+        if self.bha_modes is not None:
+            nb = len(self.bha_modes["frequency"])
+            ds = ds.assign_coords(bha_mode=("bha_mode", np.arange(1, nb + 1, dtype=np.int32),
+                                            var("1", "mode number of the BHA clamped at the top of its window")))
+            ds["bha_frequency"] = ("bha_mode", np.asarray(self.bha_modes["frequency"], float),
+                                   var("Hz", "natural frequency of the BHA clamped at the top of its window"))
+            ds["bha_kind"] = ("bha_mode", np.asarray(self.bha_modes["kind"], str), var(None, "BHA mode kind"))
         c = self.critical
         ds = ds.assign_coords(critical=("critical", np.arange(1, len(c) + 1, dtype=np.int32),
                                         var("1", "critical speed number")))
@@ -210,7 +220,9 @@ class ModalResult(_SavesAsNetCDF):
         get = lambda k: ds[k].values if k in ds else None
         return cls(ds["rpm"].values, ds["frequency"].values, ds["kind"].values.astype(str),
                    ds["whirl"].values.astype(str), ds["node_md"].values, ds["shape"].values,
-                   crit, _info(ds.attrs), bha_energy=get("bha_energy_fraction"), mac=get("mac"))
+                   crit, _info(ds.attrs), bha_energy=get("bha_energy_fraction"), mac=get("mac"),
+                   bha_modes=({"frequency": ds["bha_frequency"].values, "kind": ds["bha_kind"].values.astype(str)}
+                              if "bha_frequency" in ds else None))
 
 
 def _info(attrs) -> dict:
