@@ -113,3 +113,22 @@ def test_toolfaces_refuses_nonsense():
     with pytest.raises(CaseError, match="toolfaces"):
         toolfaces(0)
     np.testing.assert_allclose(toolfaces(4), np.radians([0, 90, 180, 270]))
+
+
+def test_static_result_keeps_the_bit_reaction(make_case, tmp_path):
+    """StaticResult.bit_reaction: per load case, hole frame [t, h, r], −WOB along t when rotating
+    (the wall's friction on the gauge is then all across the hole); it survives save/load
+    (netCDF) and equals the steering sweep's force at the same toolface."""
+    from drillstring.fem.analysis import static_analysis
+    from drillstring.fem.results import StaticResult
+    from drillstring.tnd.loadcases import LoadCase
+    case = make_case(inc_deg=30.0)
+    lc = LoadCase("rotary_drilling", wob=case.operation.wob, rpm=2 * np.pi)
+    res = static_analysis(case, load_cases=[lc])
+    assert res.bit_reaction.shape == (1, 3)
+    assert res.bit_reaction[0, 0] == pytest.approx(-case.operation.wob, rel=1e-9)
+    back = StaticResult.load(res.save(tmp_path / "s.nc"))
+    np.testing.assert_array_equal(back.bit_reaction, res.bit_reaction)
+    f = static_sweep(case, np.array([0.0]), rpm=2 * np.pi)
+    # the same equilibrium (rotating friction, toolface 0), to the solve's tolerance
+    np.testing.assert_allclose([-f.build[0], -f.walk[0]], res.bit_reaction[0, 1:], rtol=1e-6, atol=1e-3)
