@@ -133,3 +133,25 @@ def test_riser_wall_interpolates_along_md_and_in_time():
     np.testing.assert_allclose(W.sum(axis=1), 1.0)                 # a partition of unity
     f = np.array([2.0, 4.0])
     assert (W.T @ f).sum() == pytest.approx(f.sum())               # forces conserved by Wᵀ
+
+
+def test_many_dof_force_entries_reach_the_residual_like_a_full_vector():
+    # FEModel takes a term's force_entries with many DOFs as one vectorized scatter: the residual
+    # must equal the one from the same term's full-size evaluate (repeated DOFs accumulate)
+    base = _pipe()
+    nodes = base.contact_nodes
+    term = MovingWallContact(nodes, base.node_md[nodes], contact_params(base, nodes), _Wall(V=0.3, Ve=-0.1))
+
+    class FullOnly:
+        def evaluate(self, t, q, v):
+            return term.evaluate(t, q, v)
+
+    a = _pipe(contact=False, extra=[term])
+    b = _pipe(contact=False, extra=[FullOnly()])
+    rng = np.random.default_rng(9)
+    q = rng.normal(size=a.n) * 0.05
+    v = rng.normal(size=a.n)
+    assert len(term.force_entries(0.4, *a.expand(q, 0.4, v)[:2])[0]) > 8
+    ra, rb = a.residual(0.4, q, v), b.residual(0.4, q, v)
+    assert np.any(ra != a.residual(0.4, q * 0, v * 0))          # the wall acts at this state
+    np.testing.assert_allclose(ra, rb, rtol=1e-13, atol=1e-9)

@@ -563,7 +563,13 @@ class FEModel:
         for term in self.extra_terms:
             entries = getattr(term, "force_entries", None)
             if entries is not None:      # a few DOFs: no full-size vector per residual
-                for dof, val in zip(*entries(t, qf, vf)):
+                dofs, vals = entries(t, qf, vf)
+                if len(dofs) > 8:        # many (a moving wall, sea loads on a riser): one scatter
+                    k = red[np.asarray(dofs)]
+                    ok = k >= 0
+                    np.subtract.at(r, k[ok], np.asarray(vals, float)[ok])
+                    continue
+                for dof, val in zip(dofs, vals):
                     k = red[dof]
                     if k >= 0:
                         r[k] -= val
