@@ -21,7 +21,7 @@ def _bit_axis(ax, bit_md):
 
 def _shade(ax, st: Stability):
     for k, r in enumerate(st.intervals):
-        ax.axhspan(r["md_top_m"] - 0.5, r["md_bottom_m"] + 0.5, color="tab:red", alpha=0.18, lw=0,
+        ax.axhspan(r["md_top_m"] - 1.5, r["md_bottom_m"] + 1.5, color="tab:red", alpha=0.18, lw=0,   # ±1.5 m: visible
                    label="n ≥ 1 (dangerous)" if k == 0 else None)
 
 
