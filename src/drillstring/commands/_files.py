@@ -55,7 +55,8 @@ def claim(folder: Path, case) -> None:
 
 
 def write_csv(path: Path, rows: Sequence[dict]) -> Path:
-    """Write dict rows whose keys are the headers (``name [unit]``); floats rounded."""
+    """Write dict rows whose keys are the headers (``name [unit]``); floats rounded to
+    :data:`drillstring.cf.CSV_DIGITS` significant digits."""
     rows = list(rows)
     heads = list(rows[0]) if rows else []
     return write_rows(path, heads, ([r.get(h) for h in heads] for r in rows))
