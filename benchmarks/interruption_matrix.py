@@ -292,6 +292,11 @@ class Matrix:
         ok, why = self.readable_after_kill(out)
         if not ok:
             return False, why
+        if not output.checkpoint_path(out).exists():
+            # killed before the first checkpoint: --resume must say so in one line
+            c = Child(run_args(self.case, out, "--resume"), f).wait()
+            refused, line = one_line_refusal(c)
+            return refused and "no checkpoint" in line, f"{why}; resume: {line}"
         ok2, why2 = self.resume_and_compare(f, out)
         return ok2, f"{why}; resumed: {why2}"
 

@@ -12,8 +12,8 @@ Two forms, both read with xarray (:func:`open_results`):
   its checksum (and HDF5's Fletcher-32 of each chunk), never read as zeros.
 * **the results file** ``<out>`` (one netCDF-4 file, ``xarray.open_dataset(out)``), written from
   the store (temporary name, fsync, rename) whenever the run ends: complete, stopped by
-  SIGTERM/SIGINT, by ``max_steps`` or by a typed error. A complete run removes its store.
-  ``drillstring export OUT --to netcdf`` writes it from the store of a killed run.
+  SIGTERM/SIGINT, by ``max_steps`` or by a typed error. The store stays beside it (a resume
+  with a longer ``--duration`` extends a complete run). ``drillstring export OUT --to netcdf`` writes it from the store of a killed run.
 
 Why segments rather than one growing HDF5 file or Zarr: HDF5 updates its metadata in place, so a
 kill during a write leaves a file that does not open (the bug this replaces); Zarr writes each
@@ -342,8 +342,8 @@ class ResultWriter:
         raise KeyError(f"variable {name!r} was not declared")
 
     def close(self, complete=False):
-        """Flush, write the results file from the store (atomically) and release the lock; a
-        complete run's store is removed (its results file holds everything)."""
+        """Flush, write the results file from the store (atomically) and release the lock. The
+        store and the checkpoint stay: ``--resume --duration`` may extend a complete run."""
         if self._closed:
             return
         try:
@@ -351,8 +351,6 @@ class ResultWriter:
             self._dirty = True
             self.flush()
             consolidate(self.store, self.path)
-            if complete:
-                shutil.rmtree(self.store, ignore_errors=True)
         finally:
             self._closed = True
             self._lock.__exit__(None, None, None)

@@ -241,11 +241,10 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
     stats = np.zeros(4)    # newton iterations, rejected substeps, factorizations, observer wall time (s)
     ident = identity(prep)
     if resume and not checkpoint_path(out).exists():
-        if out.exists() and not store_path(out).exists():
-            raise CaseError("--resume", str(out), "the run in this results file is complete (or was never "
-                                                  "checkpointed): nothing to resume; run without --resume to start again")
-        log.warning("no checkpoint next to %s yet: the run starts from t = 0", out)
-        resume = False
+        # say so rather than guess: a rerun from t = 0 is the user's choice (run without --resume)
+        raise CaseError("--resume", str(out), "no checkpoint next to this results file yet (the run stopped "
+                                              "before its first checkpoint, or never ran): run without --resume "
+                                              "to start from t = 0")
     if resume:
         ck = load_checkpoint(out)
         if not store_path(out).is_dir():
@@ -355,9 +354,7 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
     obs.write(writer)
     writer.set_attrs({"run_summary_json": json.dumps(summary)})
     writer.close(complete=complete)
-    if complete:    # the results file holds everything; the store is gone, so is its checkpoint
-        checkpoint_path(out).unlink(missing_ok=True)
-    elif stop.signum:
+    if stop.signum and not complete:
         raise RunInterrupted(f"run stopped by signal {stop.signum} at t = {state.t:.4f} s (step {k}); the results "
                              f"so far are in {out} and checkpointed: continue with "
                              f"`drillstring run CASE --out {out} --resume`", stop.signum)
