@@ -26,9 +26,6 @@ def _default_out(case_file: Path) -> Path:
 
 def _run_fem(case, out: Path, resume: bool, duration: float | None) -> Path:
     from ..transient import prepare, run_transient
-    from ..transient.output import checkpoint_path, store_path
-    if resume and not checkpoint_path(out).exists() and not (Path(out).exists() and not store_path(out).exists()):
-        console.print(f"no checkpoint next to {out} yet: the run starts from t = 0")
     with console.status("preparing: mesh, static equilibrium, transient model (the first run after an "
                         "install also compiles the numerical kernels, about 30 s)"):
         if case.riser is not None:    # the string inside the moving riser (seed 003): riser coupled in
