@@ -19,7 +19,8 @@ MAX_CASE_BYTES = 64 * 2 ** 20
 def case_from_dict(data: dict, base_dir: str | Path = ".", file: str | None = None) -> Case:
     """Validate a case from a plain dict (as read from TOML)."""
     try:
-        case = Case.model_validate(data, context={"base_dir": str(base_dir)})
+        # user_file: a bare number for rpm or a dogleg rate in a file is warned (SI is unlikely meant)
+        case = Case.model_validate(data, context={"base_dir": str(base_dir), "user_file": file is not None})
     except ValidationError as exc:
         raise _from_validation_error(exc, data, file) from None
     except CaseError as exc:
