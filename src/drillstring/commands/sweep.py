@@ -20,6 +20,7 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 from ..case import load_case
 from ..errors import CaseError
 from ..sweep import analysis_names, get_analysis, run_sweep
+from ..sweep.execute import check_sweep_dir
 from ..sweep.grid import Grid
 from ._common import console, print_table
 
@@ -85,7 +86,8 @@ def sweep(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
                        toolfaces=toolfaces, rop=rop)
     grid = Grid.build(case, vary, zip=zip_)
     out = Path("out") / Path(case_file).resolve().parent.name / f"sweep_{analysis}" if out is None else out
-    console.print(f"{case.name}: {len(grid)} cases ({' × '.join(f'{len(a)} {a.label}' for a in grid.axes)}"
+    check_sweep_dir(out, resume)
+    console.print(f"{case.name}: {len(grid)} case{'s' if len(grid) != 1 else ''} ({' × '.join(f'{len(a)} {a.label}' for a in grid.axes)}"
                   f"{', zipped' if zip_ else ''}), analysis {analysis}, into {out}")
     failed = [0]
     with Progress(TextColumn("[bold]cases"), BarColumn(), MofNCompleteColumn(),

@@ -36,7 +36,7 @@ from .records import (CASES_DIR, MANIFEST, atomic_rename, atomic_write_json, loa
 
 log = logging.getLogger(__name__)
 
-__all__ = ["run_sweep", "run_case", "plan_sweep", "PlannedCase", "local_client"]
+__all__ = ["run_sweep", "run_case", "plan_sweep", "PlannedCase", "local_client", "check_sweep_dir"]
 
 
 @dataclass(frozen=True)
@@ -134,6 +134,17 @@ def _clean_temporaries(sweep_dir: Path) -> None:
             pass
 
 
+def check_sweep_dir(sweep_dir, resume: bool) -> None:
+    """Refuse to start a new sweep in a folder that holds one (``resume`` continues it instead)."""
+    sweep_dir = Path(sweep_dir)
+    if sweep_dir.exists() and not sweep_dir.is_dir():
+        raise CaseError("-o", str(sweep_dir), "is a file; the sweep directory must be a folder")
+    cases_dir = sweep_dir / CASES_DIR
+    if not resume and cases_dir.is_dir() and any(cases_dir.glob("*.json")):
+        raise CaseError("-o", str(sweep_dir), "already holds a sweep: add --resume to continue it "
+                        "(finished cases are kept), or choose another folder")
+
+
 def run_sweep(case, grid: Grid | dict | Sequence[str], analysis: str, client=None, *, out=None,
               resume: bool = False, options: dict | None = None, zip: bool = False, workers: int | None = None,
               scheduler: str | None = None, retries: int = 1,
@@ -159,9 +170,7 @@ def run_sweep(case, grid: Grid | dict | Sequence[str], analysis: str, client=Non
         grid = Grid.build(case, grid, zip=zip)
     sweep_dir = Path(out) if out is not None else Path(tempfile.mkdtemp(prefix="drillstring-sweep-"))
     cases_dir = sweep_dir / CASES_DIR
-    if not resume and cases_dir.exists() and any(cases_dir.glob("*.json")):
-        raise CaseError("-o", str(sweep_dir), "already holds a sweep: add --resume to continue it "
-                        "(finished cases are kept), or choose another folder")
+    check_sweep_dir(sweep_dir, resume)
     plan = plan_sweep(case, grid, analysis, options)
     cases_dir.mkdir(parents=True, exist_ok=True)
     _clean_temporaries(sweep_dir)
