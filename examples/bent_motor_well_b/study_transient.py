@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import copy
+import dataclasses
 import sys
 import math
 import time
@@ -66,8 +67,21 @@ def first_impact(ds, md):
     return (float(t[k[0]]), float(c[k[0]:k[0] + 20].max())) if k.size else (math.nan, 0.0)
 
 
-def run(case, name, out_dir):
+def from_centre(prep):
+    """The run started with the string on the hole axis, straight along it (seed 004 §2.1: "the BHA
+    is located in the center of the borehole at the initial moment"), instead of its static state."""
+    m = prep.model
+    qf, _, _ = m.expand(prep.q0)
+    q = qf.reshape(-1, 6)
+    q[:, 1:3] = 0.0          # lateral offsets
+    q[:, 4:6] = 0.0          # bending rotations
+    return dataclasses.replace(prep, q0=qf[m.free])
+
+
+def run(case, name, out_dir, centre=False):
     prep = prepare(case)
+    if centre:
+        prep = from_centre(prep)
     obs = [BitSideForceObserver(prep)] if prep.model.bends else []
     t0 = time.perf_counter()
     path = run_transient(case, out_dir / f"{name}.nc", prepared=prep, observers=obs)
@@ -93,20 +107,22 @@ def run(case, name, out_dir):
     return r
 
 
-def main(duration=5.0):
+def main(duration=5.0, centre=False):
     out_dir = Path("out") / "well_b_transient"
     out_dir.mkdir(parents=True, exist_ok=True)
     base = with_simulation(load_case(HERE / "case.toml"), duration)
     from study_steering import point_bit
     res = {"fully rotary": run(base, "fully_rotary", out_dir), "conventional": run(conventional(base), "conventional", out_dir),
            "fully rotary, point bit": run(point_bit(base), "fully_rotary_point_bit", out_dir)}
+    if centre:
+        res["fully rotary, from the hole centre"] = run(base, "fully_rotary_centre", out_dir, centre=True)
     paper = {"fully rotary": dict(stab="51 impacts, first 0.14 s at 5.50 kN, max 98.5 kN, mean 35.23 kN",
                                   pipe="56 impacts, max 96.71 kN, mean 22.90 kN", acc="axial ±2 g, lateral ±10 g (peak 23.1 g)",
                                   wob="max 298.4 kN (~6× WOB)", tq="0–39.63 kN·m, mean 15.16"),
              "conventional": dict(stab="32 impacts, first 0.12 s at 10.03 kN, max 46.77 kN, mean 30.42 kN",
                                   pipe="22 impacts, max 57.75 kN, mean 18.25 kN", acc="smaller than fully rotary",
                                   wob="max 253.8 kN (~5× WOB)", tq="0–35.01 kN·m, mean 12.63")}
-    paper["fully rotary, point bit"] = paper["fully rotary"]
+    paper["fully rotary, point bit"] = paper["fully rotary, from the hole centre"] = paper["fully rotary"]
     print(f"## C4.1–C4.5, {duration:g} s at WOB 50 kN, string 60 rpm (fully rotary: rotor 180 rpm below the bend)\n")
     print("| quantity | " + " | ".join(f"{k} (ours) | {k} (paper)" for k in res) + " |")
     print("|---" * (1 + 2 * len(res)) + "|")
@@ -132,7 +148,7 @@ def main(duration=5.0):
     print("| C4.5 max equivalent stress at the monitors, MPa | " +
           " | ".join(f"{res[k]['stress'] / 1e6:.0f} | (Fig. 9, no number)" for k in res) + " |")
     print("\n(wall time: " + ", ".join(f"{k} {res[k]['wall_s']:.0f} s" for k in res) + ")")
-    for k in ("fully rotary", "fully rotary, point bit"):
+    for k in [k for k in res if k.startswith("fully rotary")]:
         f, s, n = summarize_run(res[k]["path"])
         print(f"\ndynamic steering force, {k}, {n} whole revolutions ({f.build.size} samples): side force "
               f"{s.side_min / 1e3:.2f}–{s.side_max / 1e3:.2f} kN (mean {s.side_mean / 1e3:.2f}), build-up "
@@ -143,4 +159,6 @@ def main(duration=5.0):
 if __name__ == "__main__":
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--duration", type=float, default=5.0)
-    main(ap.parse_args().duration)
+    ap.add_argument("--centre", action="store_true", help="also a fully rotary run started on the hole axis")
+    a = ap.parse_args()
+    main(a.duration, a.centre)
