@@ -35,6 +35,14 @@ def _profile_pair(title: str, xlabel: str, md, curves, bha_top, extra=None):
         ax.set_title(sub, fontsize=10)
         ax.grid(alpha=0.3)
         depth_axis(ax, "MD (m)", float(md[sel][0]), float(md[sel][-1]))
+    above = md < bha_top
+    if above.any() and curves:   # whole string on the scale of the string above the BHA
+        ref = max(float(np.nanmax(np.abs(y[above]))) for _, y in curves)
+        peak = max(float(np.nanmax(np.abs(y))) for _, y in curves)
+        if ref > 0 and peak > 1.5 * ref:
+            axes[0].set_xlim(0, 1.3 * ref)
+            axes[0].text(0.97, 0.02, f"BHA off scale (to {peak:.0f}):\nsee the BHA panel", transform=axes[0].transAxes,
+                         ha="right", fontsize=7, color="0.3")
     axes[0].axhspan(bha_top, md[-1], color="0.85", alpha=0.5, lw=0, label="BHA (right panel)")
     unique_legend(axes[0], fontsize=7, loc="best")
     fig.suptitle(title)
