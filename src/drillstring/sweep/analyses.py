@@ -143,7 +143,16 @@ def _run(case, path: Path, options: dict) -> dict:
     with xr.open_dataset(out, engine="h5netcdf") as ds:
         t_end = float(ds["time"].values[-1]) if ds.sizes.get("time", 0) else 0.0
         discard = float(options.get("discard", 0.2))
-        return summaries.run_metrics(ds.load(), t_from=discard * t_end)
+        return summaries.run_metrics(ds.load(), t_from=discard * t_end, bha_top_md=_bha_top(case))
+
+
+def _bha_top(case) -> float:
+    """MD of the BHA's top: the bottom of the deepest drill pipe or heavy-weight pipe (else the string's top)."""
+    ds = case.drillstring()
+    for c in ds.components:   # bit first
+        if c.kind in ("drill_pipe", "heavy_weight"):
+            return c.md_bottom
+    return ds.top_md
 
 
 register_analysis(Analysis("tnd", _tnd, summaries.TND_METRICS, ".nc", ("spacing",),

@@ -14,7 +14,8 @@ modal: the first three natural frequencies at the first Campbell speed (Hz), the
 speed (rpm, first order) and the margin of the case's rpm to the nearest critical speed,
 ``|rpm - rpm_crit| / rpm`` (0: on a critical speed).
 
-run (transient, after the start-up window ``t_from``): stick-slip severity of the bit
+run (transient, after the start-up window ``t_from``; BHA = the components below the lowest
+drill pipe or heavy-weight pipe; riser metrics only for a run coupled to a moving riser): stick-slip severity of the bit
 (max − min)/(2 mean) of its spin; whirl at the monitor nearest the bit (net direction
 = forward fraction − backward fraction, +1 all forward whirl; whirl frequency = mean |whirl
 speed| / 2π); lateral acceleration in g (max and mean over time of the monitors, max over
@@ -72,6 +73,9 @@ RUN_METRICS = {
     "lateral_acc_max_g": ("g", "largest lateral acceleration at the monitors"),
     "lateral_acc_mean_g": ("g", "largest time-mean lateral acceleration at a monitor"),
     "impact_force_max_N": ("N", "largest wall contact force of any node over the run"),
+    "bha_impact_force_max_N": ("N", "largest wall contact force of a BHA node (below the drill pipe) over the run"),
+    "riser_impact_force_max_N": ("N", "largest string force on the riser (a coupled riser run)"),
+    "riser_impacts_per_m": ("1/m", "string-riser contact onsets per metre of string inside the riser"),
     "impacts_per_m": ("1/m", "contact onsets per metre of string"),
     "stress_eq_max_Pa": ("Pa", "largest von Mises equivalent stress at the monitors"),
     "hook_load_mean_N": ("N", "mean hook load"),
@@ -134,11 +138,12 @@ def modal_metrics(res, case_rpm: float) -> dict[str, float]:
     return out
 
 
-def run_metrics(ds, t_from: float = 0.0) -> dict[str, float]:
+def run_metrics(ds, t_from: float = 0.0, bha_top_md: float | None = None) -> dict[str, float]:
     """Metrics of a transient results dataset (``xarray.Dataset`` of ``drillstring run``).
 
     ``t_from`` (s) drops the start-up transient from the time statistics; the per-node
     profiles (maximum contact force, contact onsets) cover the whole run as written.
+    ``bha_top_md`` (m): top of the BHA, for the BHA's own impact force (seed 003 Fig. 13).
     """
     out = {k: float("nan") for k in RUN_METRICS}
     t = ds["time"].values
@@ -163,8 +168,16 @@ def run_metrics(ds, t_from: float = 0.0) -> dict[str, float]:
         out["lateral_acc_mean_g"] = float(np.nanmax(np.nanmean(a, axis=0)))
     if has("contact_force_max"):
         out["impact_force_max_N"] = float(np.nanmax(ds["contact_force_max"].values))
+        if bha_top_md is not None and has("node_md"):
+            bha = ds["node_md"].values >= bha_top_md - 1e-9
+            if bha.any():
+                out["bha_impact_force_max_N"] = float(np.nanmax(ds["contact_force_max"].values[bha]))
     elif has("contact_force"):
         out["impact_force_max_N"] = float(np.nanmax(d["contact_force"].values))
+    if has("riser_contact_force_max"):
+        out["riser_impact_force_max_N"] = float(np.nanmax(ds["riser_contact_force_max"].values))
+    if has("riser_impacts_per_m"):
+        out["riser_impacts_per_m"] = float(np.nanmean(ds["riser_impacts_per_m"].values))
     if has("impacts") and has("node_md"):
         md = ds["node_md"].values
         length = float(md.max() - md.min())
