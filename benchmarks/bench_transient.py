@@ -98,6 +98,9 @@ def run_once(args, profile, verbose):
     if obs is not None:   # the observers (monitors, snapshots, profiles, ...) inside the stepping loop
         print(f"observers: {obs / steps * 1e3:.3f} ms per step, "
               f"{obs / (args.duration / summ['real_time_factor']) * 100:.1f} % of the stepping loop")
+    if summ.get("observer_cpu_s") is not None:   # CPU time: not inflated by other processes on a shared machine
+        print(f"observers (CPU time): {summ['observer_cpu_s'] / steps * 1e3:.3f} ms per step, "
+              f"{summ['observer_cpu_s'] / summ['loop_cpu_s'] * 100:.1f} % of the stepping loop's CPU time")
     print(f"model residuals: {pb.n_force} calls, {pb.t_force:.2f} s ({pb.t_force / wall * 100:.0f} %); "
           f"tangents: {pb.n_tangent} calls, {pb.t_tangent:.2f} s")
     if rss:

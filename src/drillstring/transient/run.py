@@ -238,7 +238,7 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
     k_ck = max(1, int(round(spec.output.checkpoint_interval / dt)))
     model, solver, problem = prep.model, prep.solver, prep.problem
     obs = Observers(prep, default_observers(prep) + list(observers or ()))
-    stats = np.zeros(4)    # newton iterations, rejected substeps, factorizations, observer wall time (s)
+    stats = np.zeros(5)    # newton iterations, rejected substeps, factorizations, observer wall and CPU time (s)
     ident = identity(prep)
     if resume and not checkpoint_path(out).exists():
         # say so rather than guess: a rerun from t = 0 is the user's choice (run without --resume)
@@ -290,6 +290,7 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
         save_checkpoint(out, data)
 
     wall0 = time.perf_counter()
+    cpu0 = time.process_time()    # CPU time: the observers' share without the other processes' noise
     last_report = wall0
     t_start = state.t
     k = k0
@@ -310,9 +311,10 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
             for term in prep.terms:
                 term.force_entries(state.t, qf, vf)   # its ``last`` (W, T; τ) at the accepted state
                 term.commit(state.t, qf, vf)
-            t_obs = time.perf_counter()
+            t_obs, c_obs = time.perf_counter(), time.process_time()
             obs.step(writer, k, state.t, qf, vf, af, status.n_iter, status.n_substeps)
             stats[3] += time.perf_counter() - t_obs
+            stats[4] += time.process_time() - c_obs
             if k % k_ck == 0 or k == n_steps:
                 do_checkpoint(k, state)
                 state = replace(state, cache=None)
@@ -349,7 +351,8 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
     summary = {"wall_time_s": wall, "steps": k, "newton_iterations": float(stats[0]),
                "rejected_substeps": float(stats[1]), "factorizations": float(stats[2]),
                "real_time_factor": (state.t - t_start) / max(wall, 1e-9),
-               "observer_wall_s": float(stats[3])}
+               "observer_wall_s": float(stats[3]), "observer_cpu_s": float(stats[4]),
+               "loop_cpu_s": time.process_time() - cpu0}
     stop.__exit__()
     obs.write(writer)
     writer.set_attrs({"run_summary_json": json.dumps(summary)})
