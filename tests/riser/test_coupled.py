@@ -83,3 +83,26 @@ def test_coupled_answer_converges_with_the_tolerance():
     d_l = cs_loose.riser_state.q
     assert np.mean(cs_tight.iterations) > np.mean(cs_loose.iterations)
     assert np.max(np.abs(d_t - d_l)) < 1e-2 * np.max(np.abs(d_t))
+
+
+def test_drillstring_run_of_the_example_carries_the_riser_motion(tmp_path):
+    # the coupled run end to end through run_transient: a few steps, the riser's variables in the file
+    import xarray as xr
+
+    from drillstring.case import load_case
+    from drillstring.riser.coupled import prepare_coupled
+    from drillstring.transient import run_transient
+    from pathlib import Path
+    case = load_case(Path(__file__).resolve().parents[2] / "examples" / "deepwater_riser" / "case.toml")
+    prep, obs = prepare_coupled(case, duration=0.045)                    # 30 steps of 1.5 ms
+    path = run_transient(case, tmp_path / "run.nc", prepared=prep, observers=obs)
+    with xr.open_dataset(path) as ds:
+        nr = ds.sizes["riser_node"]
+        assert nr == 61 and ds["riser_md"].values[-1] == 300.0
+        assert ds["riser_north"].shape == (ds.sizes["riser_sample"], nr) and ds.sizes["riser_sample"] >= 3
+        assert np.all(np.isfinite(ds["riser_north"].values))
+        # the paper's load A sin ωt starts the riser moving north (the sea's direction) from rest
+        assert ds["riser_north"].values[-1].max() > 0 and np.all(ds["riser_east"].values == 0)
+        it = ds["coupling_iterations"].values
+        assert it[0] == 0 and set(it[1:]) <= {1.0, 2.0, 3.0}               # the initial sample has no step
+        assert "riser_top_angle" in ds and float(ds.attrs["riser_top_tension_N"]) > 9e5

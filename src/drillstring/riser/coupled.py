@@ -37,7 +37,7 @@ from ..transient.observe import Observer
 from ..transient.output import Variable
 from ..transient.problem import FEProblem
 from ..transient.run import prepare
-from .analysis import bending_stress, riser_from_case, riser_static
+from .analysis import bending_stress, joint_angles, riser_from_case, riser_static
 from .coupling import ContactReaction, CoupledSolver, MovingWallContact, RiserWall, contact_params, interpolation_matrix
 from ..integrators.base import IntegratorState
 
@@ -125,6 +125,8 @@ class RiserObserver(Observer):
                 V("riser_contact_force", ("riser_sample", "riser_node"), "N", "string's contact force on the riser nodes"),
                 V("coupling_iterations", ("riser_sample",), "1", "riser-string iterations of the step"),
                 V("coupling_change", ("riser_sample",), "m", "last change of the riser displacement in the step"),
+                V("riser_top_angle", ("riser_sample",), "rad", "riser angle from the vertical at the top joint"),
+                V("riser_bottom_angle", ("riser_sample",), "rad", "riser angle from the vertical at the bottom joint"),
                 V("riser_envelope", ("riser_node",), "m", "largest riser lateral displacement"),
                 V("riser_stress_max", ("riser_node",), "Pa", "largest riser bending stress"),
                 V("riser_contact_force_max", ("riser_node",), "N", "largest string force on the riser"),
@@ -149,9 +151,11 @@ class RiserObserver(Observer):
         np.maximum(self.smax, bending_stress(self.r, qf), out=self.smax)
         it = self.solver.iterations[-1] if self.solver.iterations else 0
         ch = self.solver.changes[-1] if self.solver.changes else 0.0
+        top, bottom = joint_angles(self.r, qf)
         writer.append(self.name, "riser_sample", {"riser_time": s.t, "riser_north": lat[:, 0], "riser_east": lat[:, 1],
                                                  "riser_contact_force": F, "coupling_iterations": float(it),
-                                                 "coupling_change": ch})
+                                                 "coupling_change": ch, "riser_top_angle": top,
+                                                 "riser_bottom_angle": bottom})
 
     def start(self, s, writer):
         self._sample(s, writer, 0)

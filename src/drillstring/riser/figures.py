@@ -95,7 +95,8 @@ def coupled_figures(ds, out: Path, title: str = "", inside_md: float = 100.0, be
     ``orbits.png`` — the string's orbit at a monitor inside the riser (absolute, and relative to
     the riser's axis with the bore's clearance circle) and at one below the mudline (with the
     hole's), equal scale; ``impacts.png`` — contact onsets per metre on the riser and on the
-    hole along MD; ``bit_speed.png`` — bit and top spin; ``riser_motion.png`` — the riser's
+    hole along MD; ``bit_speed.png`` — bit and top spin; ``riser_angles.png`` — top and bottom
+    joint angles; ``riser_motion.png`` — the riser's
     displacement along depth at the samples and its envelope.
     """
     out = Path(out)
@@ -149,6 +150,18 @@ def coupled_figures(ds, out: Path, title: str = "", inside_md: float = 100.0, be
     ax.legend(fontsize=8)
     ax.set_title(title + " — bit speed")
     written.append(save(fig, out / "bit_speed.png"))
+
+    if "riser_top_angle" in ds:
+        fig, ax = plt.subplots(figsize=(9, 4))
+        rt = ds["riser_time"].values
+        ax.plot(rt, np.degrees(ds["riser_top_angle"].values), lw=0.9, label="top joint")
+        ax.plot(rt, np.degrees(ds["riser_bottom_angle"].values), lw=0.9, label="bottom joint")
+        ax.set_xlabel("time (s)")
+        ax.set_ylabel("riser angle from the vertical (deg)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+        ax.set_title(title + " — riser joint angles")
+        written.append(save(fig, out / "riser_angles.png"))
 
     fig, ax = plt.subplots(1, 2, figsize=(11, 6))
     rmd = ds["riser_md"].values
