@@ -47,7 +47,8 @@ def test_a_plugin_is_used_when_its_module_exists_and_refused_by_name_when_not(na
 
 
 def test_a_transient_record_matches_its_results_file(tmp_path):
-    case = apply_values(load_case(RISER), {"operation.rpm": "90 rpm"})
+    # the riser case's string alone (no sea, no moving riser: a small, quick FE model)
+    case = apply_values(load_case(RISER).replace(sea=None, riser=None), {"operation.rpm": "90 rpm"})
     rec = run_case(case, "run", {"duration": 0.06, "discard": 0.5}, str(tmp_path), "k", "h", 1)
     assert rec["status"] == "ok", rec.get("traceback")
     path = tmp_path / rec["result_file"]
