@@ -117,6 +117,17 @@ def test_rock_out_of_physical_range_names_the_field(tmp_path, monkeypatch, capsy
     assert code == 2 and "rock.strength" in err and "Traceback" not in err, err
 
 
+@pytest.mark.parametrize("line, field", [('clay_thickness = "0.004 mm"', 'clay_thickness = "80 mm"'),
+                                         ('lithology = "dacite"', 'fatigue_factors = [0.6, 0.8, 0.5]')])
+def test_clay_and_fatigue_out_of_range_name_the_field(tmp_path, monkeypatch, capsys, line, field):
+    p = tmp_path / "bad.toml"
+    text = CASE.replace("STRENGTH", "79.5 MPa")
+    p.write_text(text.replace(line, field if "clay" in field else line + "\n" + field))
+    code, err = _main(monkeypatch, capsys, ["stability", str(p), "-o", str(tmp_path / "o")])
+    name = field.split(" =")[0]
+    assert code == 2 and f"rock.{name}" in err and "Traceback" not in err, err
+
+
 def test_case_without_rock_names_the_hole_section(tmp_path, monkeypatch, capsys):
     p = tmp_path / "norock.toml"
     text = CASE.replace("STRENGTH", "79.5 MPa")
