@@ -106,3 +106,29 @@ def test_drillstring_run_of_the_example_carries_the_riser_motion(tmp_path):
         it = ds["coupling_iterations"].values
         assert it[0] == 0 and set(it[1:]) <= {1.0, 2.0, 3.0}               # the initial sample has no step
         assert "riser_top_angle" in ds and float(ds.attrs["riser_top_tension_N"]) > 9e5
+
+
+def test_coupled_run_resumes_from_its_checkpoint_and_matches(tmp_path):
+    import xarray as xr
+
+    from drillstring.case import load_case
+    from drillstring.riser.coupled import prepare_coupled
+    from drillstring.transient import run_transient
+    from pathlib import Path
+    base = load_case(Path(__file__).resolve().parents[2] / "examples" / "deepwater_riser" / "case.toml")
+    case = base.replace(simulation={**base.simulation, "duration": "0.036 s",
+                                    "output": {"checkpoint_interval": "0.012 s"}})
+
+    def run(out, **kw):
+        prep, obs = prepare_coupled(case)
+        return run_transient(case, out, prepared=prep, observers=obs, **kw)
+
+    full = run(tmp_path / "full.nc")
+    part = tmp_path / "part.nc"
+    run(part, max_steps=13)                 # checkpoint at step 8; the riser's state is in it
+    run(part, resume=True)
+    with xr.open_dataset(full) as a, xr.open_dataset(part) as b:
+        assert b.attrs["complete"] == 1
+        for name in ("riser_north", "riser_contact_force", "radial"):
+            np.testing.assert_allclose(b[name].values, a[name].values, rtol=1e-9, atol=1e-12, err_msg=name)
+        np.testing.assert_allclose(b["riser_envelope"].values, a["riser_envelope"].values, rtol=1e-9, atol=1e-12)

@@ -179,6 +179,9 @@ class RiserObserver(Observer):
 
     def state_dict(self):
         sv = self.solver
+        # at a checkpoint the riser's factorization is dropped too (as the run does the string's),
+        # so a run resumed from it repeats the uninterrupted one's arithmetic
+        sv.riser_state = replace(sv.riser_state, cache=None)
         re = sv.reaction
         return {"riser_state": sv.riser_state.checkpoint(), "F0": re.F0, "F1": re.F1, "t0": re.t0, "t1": re.t1,
                 "env": self.env, "smax": self.smax, "fmax": self.fmax, "impacts": self.impacts,
