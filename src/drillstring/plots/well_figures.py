@@ -99,6 +99,8 @@ def well_figures(case, outdir: Path) -> list[Path]:
     inc_max = float(np.degrees(traj.inc.max()))
     a2.set_xlim(0, max(5.0, 1.1 * inc_max))
     a2.set_xlabel("inclination (°)")
+    if inc_max < 0.1:   # the line lies on the axis: say it
+        no_data(a2, "vertical hole:\ninclination 0°")
     depth_axis(a1, "MD (m)", traj.top, traj.td)
     for a in (a1, a2):
         a.grid(alpha=0.3)
