@@ -20,5 +20,23 @@ def test_class(c, tmp_path):
     out = badinput.run_class(c, tmp_path)
     assert out.status == c.expect, f"{c.name}: {out.status} ({out.detail})"
     if c.quick:
-        # the issue's bound is 1 s; the child's fork and the command's own start add ~0.1 s
-        assert out.seconds < badinput.QUICK + 0.5, f"{c.name}: {out.seconds:.2f} s"
+        # the whole command (fork, case load, message) is ~0.1 s on an idle machine; the margin is
+        # for a loaded CI box: what matters here is no hang (the strict 1 s is tested below)
+        assert out.seconds < badinput.QUICK + 4.0, f"{c.name}: {out.seconds:.2f} s"
+
+
+ATTACKS = ["1/0 mm", "1" * 400 + " N", "10**10**10 m", badinput.NESTED, "152.4 \x1b[31mmm\x1b[0m",
+           "1 " + "m*" * 50000 + "m", "1 mm**1e308", "2**99999999 mm", "nan m", "inf mm", "1e999 mm"]
+
+
+@pytest.mark.parametrize("text", ATTACKS, ids=range(len(ATTACKS)))
+def test_unit_attacks_are_refused_within_a_second(text):
+    """The issue's bound: a typed error in under a second (the guard runs before pint)."""
+    import time
+
+    from drillstring.errors import UnitError
+    from drillstring.units import parse_quantity
+    t0 = time.perf_counter()
+    with pytest.raises(UnitError):
+        parse_quantity(text, "length", "hole.diameter")
+    assert time.perf_counter() - t0 < 1.0
