@@ -129,7 +129,7 @@ def open_page(page: Path, probe_js: str, screenshot: Path, width: int = 1400, ti
             metrics = cdp.call("Page.getLayoutMetrics")
             size = metrics.get("cssContentSize") or metrics["contentSize"]
             shot = cdp.call("Page.captureScreenshot", format="png", captureBeyondViewport=True,
-                            clip=dict(x=0, y=0, width=size["width"], height=size["height"], scale=1))
+                            clip=dict(x=0, y=0, width=size["width"], height=size["height"], scale=0.6))
             screenshot = Path(screenshot)
             screenshot.parent.mkdir(parents=True, exist_ok=True)
             screenshot.write_bytes(base64.b64decode(shot["data"]))

@@ -125,7 +125,7 @@ def test_renders_in_headless_chromium(report, tmp_path):
     # the screenshot is the whole page and not blank
     from PIL import Image
     im = np.asarray(Image.open(shot).convert("L"), float)
-    assert im.shape[0] > 5000 and im.shape[1] >= 1200
+    assert im.shape[0] > 3000 and im.shape[1] >= 700     # the whole page, at 0.6 scale
     assert im.std() > 10
 
 

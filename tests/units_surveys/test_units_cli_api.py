@@ -111,3 +111,42 @@ def test_results_as_dataframes():
     assert len(b.to_dataframe()) == 2 * len(b.cases) * 4
     with pytest.raises(ValueError, match="tables are over"):
         res.to_dataframe(("nope",))
+
+
+def test_bare_rpm_in_a_case_file_is_warned(tmp_path, caplog):
+    text = CASE.read_text().replace('rpm = "60 rpm"', "rpm = 60")
+    assert "rpm = 60\n" in text
+    p = tmp_path / "case.toml"
+    p.write_text(text)
+    with caplog.at_level(logging.WARNING, logger="drillstring"):
+        case = load_case(p)
+    # a bare number is SI (rad/s): kept, but the reader is told what it became
+    assert case.operation.rpm == 60.0
+    assert "rpm = 60 is a bare number, read as SI rad/s (573 rpm)" in caplog.text
+    caplog.clear()
+    with caplog.at_level(logging.WARNING, logger="drillstring"):
+        load_case(CASE)
+        case.replace(**{"operation.rpm": 6.0})      # Python API values are SI: no warning
+    assert "bare number" not in caplog.text
+
+
+def test_plot_of_a_non_transient_file_is_one_line(tmp_path):
+    import xarray as xr
+    p = tmp_path / "odd.nc"
+    xr.Dataset({"a": ("x", np.arange(3.0))}).to_netcdf(p, engine="h5netcdf")
+    r = CliRunner().invoke(app, ["plot", str(p)])
+    assert r.exit_code != 0 and isinstance(r.exception, CaseError) and "not a results file" in str(r.exception)
+
+
+def test_operation_mode_is_the_transient_run_default(caplog):
+    from drillstring.transient.spec import simulation_spec
+    case = load_case(CASE)
+    sim = {k: v for k, v in case.simulation.items() if k != "run"}
+    base = case.replace(simulation=sim)
+    assert simulation_spec(base.replace(**{"operation.mode": "off_bottom"})).run == "off_bottom"
+    with pytest.raises(CaseError, match="operation.mode"):
+        simulation_spec(base.replace(**{"operation.mode": "sliding"}))
+    # an explicit simulation.run wins, and the disagreement is said
+    with caplog.at_level(logging.WARNING, logger="drillstring"):
+        assert simulation_spec(case.replace(**{"operation.mode": "off_bottom"})).run == "drilling"
+    assert "differs from operation.mode" in caplog.text

@@ -13,7 +13,8 @@ from ._common import console
 def plot(result: Path = typer.Argument(..., help="Results file (netCDF) of `drillstring run`."),
          out: Path = typer.Option(None, "--out", "-o", help="Folder for the figures; default: beside RESULT."),
          ) -> None:
-    """Figures of RESULT: orbits, whirl, spin, forces at monitors, profiles along MD, hook load."""
+    """Figures of RESULT: orbits, whirl, spin, forces at monitors, profiles along MD, hook load
+    (a transient run); or the figures of a static.nc / modal.nc result."""
     if not result.exists():
         raise CaseError("RESULT", str(result), "no such file")
     out = result.with_suffix("") if out is None else out
@@ -21,6 +22,21 @@ def plot(result: Path = typer.Argument(..., help="Results file (netCDF) of `dril
         ds = xr.open_dataset(result, engine="h5netcdf")
     except (OSError, ValueError) as exc:
         raise CaseError("RESULT", str(result), f"not a readable netCDF results file ({exc})") from None
+    analysis = ds.attrs.get("analysis")
+    if analysis in ("static", "modal"):   # a result of `drillstring static` / `modal`: its own figures
+        ds.close()
+        from ..fem.figures import modal_figures, static_figures
+        from ..fem.results import ModalResult, StaticResult
+        res = (StaticResult if analysis == "static" else ModalResult).load(result)
+        title = ds.attrs.get("case_name", "")
+        paths = (static_figures(res, out, None, title=title) if analysis == "static"
+                 else modal_figures(res, out, title=title))
+        console.print("wrote " + ", ".join(str(p) for p in paths))
+        return
+    if ds.attrs.get("model") != "torsion" and "time" not in ds.variables and "time" not in ds.dims:
+        ds.close()
+        raise CaseError("RESULT", str(result), f"is not a results file of drillstring run, static or modal "
+                                               f"(analysis = {analysis!r}, no time series)")
     with ds:
         if ds.attrs.get("model") == "torsion":
             from ..torsion.figures import plot_torsion

@@ -192,7 +192,12 @@ def _sections(case, u, tnd, broom, static, modal, ds, t_from, title) -> list[Sec
     if unstable:
         m.p(f"{unstable} mode(s) have ω² < 0: the static state they are taken about is past buckling, so these "
             "modes and any critical speed from them are not physical.")
-    m.table("modes", T.modal_rows(modal))
+    m.table("modes of the whole string", T.modal_rows(modal))
+    bha_rows = T.bha_rows(modal)
+    if bha_rows and not unstable:
+        top = modal.attrs.get("bha_top_md")
+        m.table("BHA modes (the BHA clamped at " + (u.format(float(top), "depth") if top is not None else "its top")
+                + ") and their critical speeds", bha_rows)
     crit = T.critical_rows(modal)
     if crit and not unstable:
         m.table("critical speeds (order × spin = natural frequency)", crit)

@@ -230,6 +230,17 @@ def campbell_figure(md, u: DisplayUnits, operating_rpm: float, title: str = "") 
                            font=dict(size=11))
     fig.add_vline(x=operating_rpm, line=dict(color="red", width=1.5),
                   annotation_text=f"operating {operating_rpm:g} rpm", annotation_position="top")
+    bha = getattr(md, "bha_modes", None)
+    if bha is not None and len(bha.get("frequency", [])):
+        # BHA modes (the BHA clamped at the top of its window): spin-independent lines; their
+        # crossings with the order lines are the BHA's critical speeds
+        f_bha = [float(f) for f in bha["frequency"]]
+        shown = [f for f in f_bha if f <= 1.5 * max(fmax, f_bha[0])][:6]
+        for i, f in enumerate(shown):
+            fig.add_trace(go.Scatter(x=[0, top], y=[f, f], mode="lines", line=dict(color="#444", dash="dot", width=1.5),
+                                     name="BHA modes (clamped BHA)", legendgroup="bha", showlegend=i == 0,
+                                     hovertemplate=f"BHA mode {i + 1}: {f:.3f} Hz<extra></extra>"))
+        fmax = max(fmax, 1.15 * shown[0]) if shown else fmax
     crit = [c for c in md.critical if c.get("rpm") is not None]
     if crit:
         fig.add_trace(go.Scatter(x=[c["rpm"] for c in crit], y=[c["frequency_hz"] for c in crit], mode="markers",

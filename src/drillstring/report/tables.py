@@ -9,7 +9,7 @@ import numpy as np
 from ..display_units import DisplayUnits
 
 __all__ = ["case_rows", "hole_rows", "string_rows", "tnd_rows", "static_rows", "modal_rows",
-           "critical_rows", "transient_rows", "derived_warnings"]
+           "critical_rows", "bha_rows", "transient_rows", "derived_warnings"]
 
 
 def case_rows(case, u: DisplayUnits) -> list[dict]:
@@ -97,6 +97,17 @@ def modal_rows(md) -> list[dict]:
             row["energy in the BHA (%)"] = round(100 * float(bha[j]), 1)
         rows.append(row)
     return rows
+
+
+def bha_rows(md) -> list[dict]:
+    """The BHA's own modes (clamped at the top of its window) and their critical speeds per order."""
+    bha = getattr(md, "bha_modes", None)
+    if bha is None:
+        return []
+    orders = [float(k) for k in np.atleast_1d(md.attrs.get("orders", 1.0))]
+    return [{"BHA mode": i + 1, "kind": str(kd), "frequency (Hz)": round(float(f), 4),
+             **{f"critical speed at {k:g}× (rpm)": round(60 * float(f) / k, 1) for k in orders}}
+            for i, (f, kd) in enumerate(zip(bha["frequency"], bha["kind"]))]
 
 
 def critical_rows(md) -> list[dict]:

@@ -19,6 +19,7 @@ Run kinds (``run``):
 """
 from __future__ import annotations
 
+import logging
 from typing import Literal, Optional
 
 from pydantic import Field, ValidationError, model_validator
@@ -29,6 +30,8 @@ from ..errors import CaseError
 
 __all__ = ["SimulationSpec", "TopDriveSpec", "AxialSpec", "BitSpec", "MonitorSpec", "OutputSpec",
            "DampingSpec", "simulation_spec", "INTEGRATORS"]
+
+log = logging.getLogger(__name__)
 
 INTEGRATORS = ("generalized_alpha", "newmark", "hht", "central_difference")
 
@@ -294,7 +297,17 @@ def simulation_spec(case) -> SimulationSpec:
     Checks that need the case: monitor MDs and node numbers inside the string. Errors name
     ``simulation.<field>``.
     """
-    data = case.simulation or {}
+    data = dict(case.simulation or {})
+    # operation.mode is the run's default: one statement of how the string is run
+    mode = getattr(case.operation, "mode", "drilling")
+    runs = ("drilling", "off_bottom", "tripping_out", "tripping_in")
+    if "run" not in data:
+        if mode not in runs:
+            raise CaseError("operation.mode", mode, f"the transient runs {', '.join(runs)}: set simulation.run")
+        data["run"] = mode
+    elif data["run"] != mode:
+        log.warning("simulation.run = %r differs from operation.mode = %r: the transient runs %r",
+                    data["run"], mode, data["run"])
     try:
         spec = SimulationSpec.model_validate(data)
     except ValidationError as exc:
