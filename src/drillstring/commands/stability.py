@@ -63,7 +63,7 @@ def _fmt(v):
     return f"{float(v):.6g}"
 
 
-def stability(case_file: Path = typer.Argument(..., help="Case file (TOML) with [hole.rock] tables."),
+def stability(case_file: Path = typer.Argument(..., help="Case file (TOML) whose hole sections carry a rock table (hole.rock)."),
               duration: float = typer.Option(None, "--duration", help="Simulated time (s) of the transient run."),
               from_result: Path = typer.Option(None, "--from", help="Post-process this results file instead of running."),
               out: Path = typer.Option(None, "--out", "-o", help="Output folder; default out/<case>/stability."),
