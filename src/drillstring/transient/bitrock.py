@@ -233,7 +233,7 @@ class RGDBit(_BitTerm):
             self._x[:k] = self._x[self._n - k:self._n]
             self._p[:k] = self._p[self._n - k:self._n]
             self._n = k
-        phi = q_full[self.ith]
+        phi = self.bit_angle(t, q_full)
         prev = self._p[self._n - 1] if self._n else -np.inf
         self._t[self._n] = t
         self._x[self._n] = q_full[self.iu]
@@ -278,14 +278,19 @@ class RGDBit(_BitTerm):
         dTq = 0.5 * self.eps * a * a * dh + 0.5 * self.mug * a * wf * dsd
         return W, Tq * th, dW, dTq * th, Tq * (1.0 - th * th) / self.wreg
 
+    def bit_angle(self, t, q_full):
+        """The bit's spin angle (rad) at time t: the bit node's θx (a subclass adds a motor's rotor).
+        The blade history and its delay are on this angle, so ∂angle/∂θx must stay 1."""
+        return float(q_full[self.ith])
+
     def _wob_tob_at(self, t, q_full, v_full):
-        u, phi, om = float(q_full[self.iu]), float(q_full[self.ith]), float(v_full[self.ith])
+        u, phi, om = float(q_full[self.iu]), self.bit_angle(t, q_full), float(v_full[self.ith])
         d = self.N * (u - self.delayed(phi)[0])
         self.last_depth = d
         return self.wob_tob(d, om)[:2]
 
     def evaluate(self, t, q_full, v_full):
-        u, phi, om = float(q_full[self.iu]), float(q_full[self.ith]), float(v_full[self.ith])
+        u, phi, om = float(q_full[self.iu]), self.bit_angle(t, q_full), float(v_full[self.ith])
         xs, slope = self.delayed(phi)
         d = self.N * (u - xs)
         W, T, dW, dT, dTom = self.wob_tob(d, om)

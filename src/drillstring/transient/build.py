@@ -20,7 +20,7 @@ from ..errors import CaseError
 from ..fem.boundary import Prescribed, Supports
 from ..fem.model import PointMass
 from ..mesh import build_mesh
-from .bitrock import RateIndependentBit
+from .bitrock import RateIndependentBit, RGDBit
 
 log = logging.getLogger(__name__)
 
@@ -126,5 +126,38 @@ class RotorBit(RateIndependentBit):
         raise AttributeError("compiled_law")
 
 
-__all__ = ["TopBottom", "supports_of", "mesh_of", "rotor_speed_of", "RotorBit",
+class RotorRGDBit(RGDBit):
+    """The RGD depth-of-cut law driven by a motor: the bit's angle is the housing's (the bit node's
+    θx) plus the rotor's, φ = θx + Ω_r (t − t0), Ω_r constant relative to the housing (set by the
+    flow), so the blade history and its delay 2π/N follow the bit's total rotation (delay
+    2π/(N (θ̇x + Ω_r))) and the torque's regularization sees θ̇x + Ω_r. W and T act on the bit
+    node as for :class:`RotorBit`: T on θx is the housing's reactive torque (rotor inertia
+    neglected, so the rotor passes the bit's torque to the stator unchanged)."""
+
+    def __init__(self, *args, rotor_speed: float = 0.0, t0: float = 0.0, **kw):
+        super().__init__(*args, **kw)
+        self.rotor = float(rotor_speed)
+        self.t0 = float(t0)
+
+    def bit_angle(self, t, q_full):
+        return super().bit_angle(t, q_full) + self.rotor * (t - self.t0)
+
+    def wob_tob(self, d, om):
+        return super().wob_tob(d, om + self.rotor)
+
+    def seed_history(self, t0, x0, phi0, omega0, depth):
+        """As :meth:`RGDBit.seed_history` with the housing's angle ``phi0`` and spin ``omega0``:
+        the history is filled on the bit's total angle and speed."""
+        super().seed_history(t0, x0, phi0 + self.rotor * (t0 - self.t0), omega0 + self.rotor, depth)
+
+
+def rgd_bit_of(n_nodes: int, b, radius: float, dt: float, rotor_speed: float = 0.0) -> RGDBit:
+    """The RGD bit term of a run from its ``simulation.bit`` spec ``b`` (bit radius m, step s):
+    :class:`RotorRGDBit` when a motor turns the bit (``rotor_speed`` rad/s ≠ 0), else :class:`RGDBit`."""
+    args = (n_nodes, b.blades, radius, b.epsilon, b.zeta, b.sigma, b.wear_flat, b.mu_gamma, b.omega_reg,
+            b.d_smooth, b.history, dt)
+    return RotorRGDBit(*args, rotor_speed=rotor_speed) if rotor_speed else RGDBit(*args)
+
+
+__all__ = ["TopBottom", "supports_of", "mesh_of", "rotor_speed_of", "RotorBit", "RotorRGDBit", "rgd_bit_of",
            "monitor_nodes", "point_masses_top", "build_mesh"]
