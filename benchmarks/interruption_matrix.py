@@ -344,11 +344,14 @@ class Matrix:
             out = self.killed(f, hook=kill_at_call(runmod, "save_checkpoint", 3, "after"))
             target = output.store_path(out) / output.read_manifest(output.store_path(out))["segments"][1]["file"]
         else:
-            out = f / "run.nc"
-            c = Child(run_args(self.case, out), f).wait()
+            done = f / "run.nc"
+            c = Child(run_args(self.case, done), f).wait()
             if c.code != 0:
                 return False, f"run exit {c.code}"
-            target = out
+            # the results file alone (copied away from its store, as a user shares it)
+            (f / "copy").mkdir()
+            out = target = f / "copy" / "run.nc"
+            shutil.copy(done, out)
         size = os.path.getsize(target)
         start = self.rng.randrange(0, max(1, size - 65536))
         with open(target, "r+b") as fh:
