@@ -92,7 +92,12 @@ LIMITS: dict[str, Limit] = {
     "string.component[].blade_od": _L(0.01, 2.0, "mm", 1e-3),
     "string.component[].blade_length": _L(0.0, 20.0),
     "string.component[].bend_position": _L(0.0, 100.0),
-    "string.component[].speed_ratio": _L(0.0, 100.0, "", 1.0, "dimensionless"),
+    # a PDM's rotor speed per volume of mud, rad/m³ (real motors 0.013–1.3 rev/L); "dimensionless"
+    # kind: units.py has no volume-rate kinds, and in_user_units must not be handed an unknown one
+    "string.component[].speed_ratio": _L(1e-3 * 2e3 * math.pi, 20 * 2e3 * math.pi, "rev/L", 2e3 * math.pi,
+                                         "dimensionless"),      # 0.001–20 rev/L (1 rev/L = 2000π rad/m³)
+    "string.component[].motor_speed": _L(0.0, 1500 * math.pi / 30, "rpm", math.pi / 30, "angular_velocity"),
+    "operation.flow_rate": _L(0.0, 0.2, "L/s", 1e-3, "dimensionless"),
     "operation.wob": _L(100.0, 5e6, "kN", 1e3, "force", zero_ok=True),
     "operation.rpm": _L(-1500 * math.pi / 30, 1500 * math.pi / 30, "rpm", math.pi / 30, "angular_velocity"),
     "operation.hook_speed": _L(-10.0, 10.0, "m/s", 1.0, "velocity"),
