@@ -21,7 +21,7 @@ def static(name="wellbore_stability_dacite"):
 
 
 @lru_cache(maxsize=None)
-def modal(name="wellbore_stability_dacite"):
+def modal(name="bent_motor_well_b"):
     from drillstring.fem.analysis import modal_analysis
     return modal_analysis(example(name), n_modes=6, rpm=[0.0, 60.0, 120.0])
 

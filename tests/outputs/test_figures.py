@@ -128,6 +128,7 @@ def test_campbell_marks_orders_operating_speed_and_keeps_the_lines_in(tmp_path, 
     _run(lambda: modal_figures(res, tmp_path, title="test"))
     for name, fig in captured.items():
         _common(name, fig)
+    assert res.physical and res.critical      # the bent-motor BHA crosses 1x between 60 and 120 rpm
     ax = captured["campbell.png"].axes[0]
     assert ax.get_ylim()[1] >= res.rpm[-1] / 60           # the 1x line stays in the chart
     texts = [t.get_text() for t in ax.texts]
@@ -176,3 +177,10 @@ def test_transient_lumped_and_torsion_figures(tmp_path, captured):
         assert ax.get_xlim() == pytest.approx((t[0], t[-1]))
     else:
         assert ax.yaxis_inverted() and "rpm" in ax.get_xlabel()
+
+
+def test_buckling_is_found_whatever_the_number_of_modes():
+    """The dacite string with its WOB is past buckling (2 negative eigenvalues of K); 6 modes
+    from a Lanczos solve near 0 do not reach them, the inertia count does."""
+    res = oc.modal("wellbore_stability_dacite")   # 6 modes
+    assert not res.physical and res.attrs["unstable_modes"] >= 2 and res.critical == []

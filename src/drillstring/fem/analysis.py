@@ -21,7 +21,7 @@ from ..tnd.loadcases import LoadCase, standard_load_cases
 from .build import FEOptions, bit_loads, fe_model
 from .buckling import contact_springs
 from ..plots.bha import bha_window
-from .modal import campbell, critical_speeds, dof_labels, energy_share, solve_modes
+from .modal import campbell, critical_speeds, dof_labels, energy_share, negative_eigenvalues, solve_modes
 from .model import FEModel
 from .profiles import section_forces, stresses
 from .results import ModalResult, StaticResult
@@ -144,6 +144,8 @@ def modal_analysis(case, n_modes: int = 20, rpm=None, orders=(1.0,), about: str 
     m0 = solve_modes(K, M, n_modes, G=G, spin=rpms[0] * RPM, dof_kind=kinds, v_idx=vi, w_idx=wi)
     t_modes = time.perf_counter() - t0
     unstable = solve_modes(K, M, n_modes, dof_kind=kinds).unstable if rpms[0] else m0.unstable
+    # the modes asked for may miss a divergence mode: count K's negative eigenvalues exactly
+    unstable = max(unstable, negative_eigenvalues(K))
     if unstable:
         log.warning("modal: %d mode(s) with ω² < 0 — the static state is past buckling; "
                     "the modes about it are not physical", unstable)
@@ -191,8 +193,9 @@ def _bha_modes(K, M, in_bha, kinds, n: int = 8):
     except Exception as exc:   # noqa: BLE001 - an extra, never a reason to fail the analysis
         log.warning("modal: BHA modes not computed (%s)", exc)
         return None
-    if m.unstable:   # the BHA alone is past buckling under its load: no modes to show as physical
+    unstable = max(m.unstable, negative_eigenvalues(Kb))
+    if unstable:   # the BHA alone is past buckling under its load: no modes to show as physical
         log.warning("modal: the BHA window clamped at its top is past buckling (%d mode(s) with ω² < 0); "
-                    "no BHA modes given", m.unstable)
+                    "no BHA modes given", unstable)
         return None
     return {"frequency": m.omega / (2 * np.pi), "kind": np.asarray(m.kind, str)}

@@ -172,6 +172,23 @@ def _quadratic(K, M, D, k, sigma):
     return lam[o], X[:n, o]
 
 
+def negative_eigenvalues(K, rtol: float = 1e-8) -> int:
+    """How many eigenvalues of the symmetric stiffness K are negative (the state is past
+    buckling when any is), by Sylvester's law of inertia: the signs of the pivots of an
+    LDLᵀ-like factorization without row exchanges (SuperLU, natural order, no pivoting; the
+    string's K is block-banded, so this costs one banded factorization). Independent of how
+    many modes are asked for: a Lanczos solve near 0 misses a divergence mode further away.
+    Pivots below ``-rtol`` times the largest count (round-off of a zero mode does not).
+    Returns -1 when K cannot be factorized that way (a zero pivot)."""
+    try:
+        lu = spla.splu(sp.csc_matrix(K), permc_spec="NATURAL", diag_pivot_thresh=0.0,
+                       options={"SymmetricMode": True})
+    except RuntimeError:
+        return -1
+    d = lu.U.diagonal()
+    return int(np.sum(d < -rtol * np.abs(d).max()))
+
+
 @dataclass(frozen=True)
 class Campbell:
     """Natural frequencies (rad/s) over spin speeds (rad/s): omega[i_speed, i_branch].
