@@ -14,6 +14,7 @@ quantity (key)            ``si``         ``field``
 ``torque``                kN·m           ft·lbf
 ``force_per_length``      N/m            lbf/ft
 ``density``               kg/m³          ppg
+``linear_mass``           kg/m           lb/ft
 ``dls``                   °/30 m         °/100 ft
 ``stress``                MPa            ksi
 ``velocity`` (hook)       m/s            ft/min
@@ -59,6 +60,7 @@ QUANTITIES: dict[str, tuple[str, tuple[str, str, str], tuple[str, str, str]]] = 
     "torque": ("N*m", ("kN·m", "kN*m", "kN_m"), ("ft·lbf", "ft*lbf", "ft_lbf")),
     "force_per_length": ("N/m", ("N/m", "N/m", "N_per_m"), ("lbf/ft", "lbf/ft", "lbf_per_ft")),
     "density": ("kg/m**3", ("kg/m³", "kg/m**3", "kg_per_m3"), ("ppg", "ppg", "ppg")),
+    "linear_mass": ("kg/m", ("kg/m", "kg/m", "kg_per_m"), ("lb/ft", "lb/ft", "lb_per_ft")),
     "dls": ("rad/m", ("°/30 m", "deg/(30 m)", "deg_per_30m"), ("°/100 ft", "deg/(100 ft)", "deg_per_100ft")),
     "stress": ("Pa", ("MPa", "MPa", "MPa"), ("ksi", "ksi", "ksi")),
     "velocity": ("m/s", ("m/s", "m/s", "m_per_s"), ("ft/min", "ft/min", "ft_per_min")),

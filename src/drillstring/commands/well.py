@@ -7,6 +7,7 @@ from typing import Optional
 import typer
 
 from ..case import load_case
+from ..display_units import display_units
 from ..plots.well_figures import well_figures
 from ._common import console, print_table
 from ._files import claim, default_out, write_csv
@@ -31,9 +32,12 @@ def _headed(rows, names):
 
 def well(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
          out: Optional[Path] = typer.Option(None, "--out", "-o", help="Output folder (default out/<case>/well)."),
-         every: int = typer.Option(1, help="Print every N-th station.")) -> None:
+         every: int = typer.Option(1, help="Print every N-th station."),
+         units: Optional[str] = typer.Option(None, "--units", help="Table units: si or field (default: the case's "
+                                                                   "display_units).")) -> None:
     """Print the survey table of CASE; write it as CSV with the well figures."""
     case = load_case(case_file)
+    u = display_units(units, case)
     if out is None:
         out = default_out(case, "well")
     else:
@@ -41,7 +45,12 @@ def well(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
     traj = case.trajectory()
     table = traj.table()
     rows = [{k: float(v[i]) for k, v in table.items()} for i in range(traj.md.size)]
-    print_table(f"{case.name}: trajectory (minimum curvature)", rows[::max(1, every)])
+    shown = [(u.label("MD", "depth"), traj.md, "depth"), (u.label("inc", "angle"), traj.inc, "angle"),
+             (u.label("azi", "angle"), traj.azi, "angle"), (u.label("TVD", "depth"), traj.tvd, "depth"),
+             (u.label("north", "depth"), traj.north, "depth"), (u.label("east", "depth"), traj.east, "depth"),
+             (u.label("DLS", "dls"), traj.dls, "dls")]
+    table_rows = [{name: float(u(v[i], q)) for name, v, q in shown} for i in range(traj.md.size)]
+    print_table(f"{case.name}: trajectory (minimum curvature)", table_rows[::max(1, every)])
     write_csv(out / "trajectory.csv", _headed(rows, _TRAJ))
     write_csv(out / "string.csv", _headed(case.drillstring().summary(), _STRING))
     files = well_figures(case, out)
