@@ -17,7 +17,6 @@ classifies what happened:
 """
 from __future__ import annotations
 
-import copy
 import io
 import math
 import os
