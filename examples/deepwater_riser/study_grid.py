@@ -5,16 +5,17 @@ Hai, He & Xue (Machines 2024) §3.3 / Fig. 13 run 30 transient simulations, WOB 
 to pick a WOB × rpm combination for smooth drilling. This script runs the same grid with
 ``drillstring.sweep`` (a local Dask cluster, one process per core) on ``case.toml`` as it is,
 then draws the operating-window maps (``drillstring map``) and prints the impact-force table
-beside the paper's trends (impact force rises with rpm; WOB has a weak effect).
+beside the paper's trends (the BHA's impact force rises with rpm; WOB has a weak effect).
 
-    python examples/deepwater_riser/study_grid.py                     # 30 cases x 2 s (CI-sized)
+    python examples/deepwater_riser/study_grid.py                     # 30 cases x 2 s simulated
     python examples/deepwater_riser/study_grid.py --duration 30       # the paper's 30 s per case
     python examples/deepwater_riser/study_grid.py --unbalance "2 mm"  # a mass eccentricity on every element
     python examples/deepwater_riser/study_grid.py --resume            # continue an interrupted study
 
-``--unbalance`` is not in the paper: it sets ``simulation.unbalance`` so that a string with no
-riser excitation (the case's riser is a fixed wall until the sea loads are coupled) whirls at
-all. See GRID.md for the figures measured and what they do and do not show.
+The case's ``[sea]`` and ``[riser]`` tables make each run the string inside the moving riser
+(as ``drillstring run`` does). ``--unbalance`` is not in the paper: it adds a mass eccentricity
+(``simulation.unbalance``), a second excitation to compare with. See GRID.md for the figures
+measured and what they do and do not show.
 """
 from __future__ import annotations
 
@@ -73,23 +74,26 @@ def main() -> None:
     rpm = display_values(ds, "operation.rpm")
     print(f"\n{ds.attrs['cases_ok']} ok, {ds.attrs['cases_failed']} failed in {wall:.0f} s wall "
           f"({args.duration:g} s simulated per case; sweep directory {out})")
-    for metric, scale, unit in (("impact_force_max_N", 1e-3, "kN"), ("stick_slip_severity", 1.0, ""),
+    for metric, scale, unit in (("bha_impact_force_max_N", 1e-3, "kN"), ("impact_force_max_N", 1e-3, "kN"),
+                                ("riser_impact_force_max_N", 1e-3, "kN"), ("stick_slip_severity", 1.0, ""),
                                 ("lateral_acc_max_g", 1.0, "g"), ("whirl_direction", 1.0, "")):
+        if not np.isfinite(ds[metric].values).any():
+            continue
         v = ds[metric].values * scale
         print(f"\n{metric} ({unit or '1'}); rows WOB (t), columns rpm")
         print("   WOB " + "".join(f"{r:>10.0f}" for r in rpm))
         for i, w in enumerate(wob):
             print(f"{w:6.0f} " + "".join(f"{x:10.4g}" for x in v[i]))
-    f = ds["impact_force_max_N"].values
+    f = ds["bha_impact_force_max_N"].values
     if np.isfinite(f).all() and f.shape[1] > 1:
         # the paper's trend: impact force rises with rpm; WOB matters less
         d_rpm = np.nanmean(f[:, -1] - f[:, 0])
         d_wob = np.nanmean(f[-1, :] - f[0, :])
-        print(f"\nmean change of the impact force, {rpm[0]:g} -> {rpm[-1]:g} rpm: {d_rpm / 1e3:+.3g} kN; "
+        print(f"\nmean change of the BHA impact force, {rpm[0]:g} -> {rpm[-1]:g} rpm: {d_rpm / 1e3:+.3g} kN; "
               f"{wob[0]:g} -> {wob[-1]:g} t: {d_wob / 1e3:+.3g} kN")
     limits = default_limits(list(ds.data_vars))
     inside, _ = safe_window(ds, limits)
-    wanted = ("impact_force_max_N", "stick_slip_severity", "lateral_acc_max_g", "lateral_acc_mean_g",
+    wanted = ("bha_impact_force_max_N", "impact_force_max_N", "riser_impact_force_max_N", "stick_slip_severity", "lateral_acc_max_g", "lateral_acc_mean_g",
               "whirl_direction", "whirl_frequency_Hz", "surface_torque_mean_N_m", "stress_eq_max_Pa")
     varies = lambda m: np.isfinite(ds[m].values).any() and np.nanmax(ds[m].values) > np.nanmin(ds[m].values)  # noqa: E731
     flat = [m for m in wanted if not varies(m)]
