@@ -72,7 +72,8 @@ def plot_force_torque(res: TndResult, title: str = ""):
             off.append(f"{lab.split(' (')[0]}: beyond the chart"
                        + (f" (≥ {fin.min() / 1e3:.0f} kN compression)" if fin.size else " (none)"))
     if off:
-        ax1.text(0.02, 0.02, "\n".join(off), transform=ax1.transAxes, fontsize=7, color="0.3", va="bottom")
+        ax1.text(0.02, 0.02, "\n".join(off), transform=ax1.transAxes, fontsize=7, color="0.3", va="bottom",
+                 bbox={"fc": "white", "ec": "none", "alpha": 0.8})
     ax1.axvline(0.0, color="0.6", lw=0.8)
     ax1.set_xlim(xlo, 1.05 * hi / 1e3)
     ax1.set_xlabel("axial force (kN, tension +)")
