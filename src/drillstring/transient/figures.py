@@ -79,6 +79,9 @@ def plot_orbits(ds: xr.Dataset):
         c = float(cl[j] * 1e3) if cl is not None and np.isfinite(cl[j]) else None
         if c is not None and c > 0:
             ax.plot(c * np.cos(a), c * np.sin(a), "k--", lw=0.8, label="wall")
+        elif c is not None:   # blades as wide as the hole: the node sits in the wall
+            ax.text(0.5, 0.9, "no radial clearance (full-gauge):\nthe wall holds it", transform=ax.transAxes,
+                    ha="center", fontsize=7, color="0.3")
         if ok.any():
             ax.plot(ww[ok], vv[ok], lw=0.6, color="C0")
             ax.plot(ww[ok][-1], vv[ok][-1], "o", ms=3, color="C3", label="end")
