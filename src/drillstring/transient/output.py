@@ -123,6 +123,12 @@ def _commit(tmp: Path, final: Path) -> None:
     _fsync_dir(final.parent)
 
 
+def commit_file(tmp: Path, final: Path) -> Path:
+    """Atomically replace ``final`` by the finished file ``tmp`` (fsync, rename, fsync folder)."""
+    _commit(Path(tmp), Path(final))
+    return Path(final)
+
+
 def _write_json(path: Path, data: dict) -> None:
     tmp = path.with_name(path.name + ".tmp")
     with open(tmp, "w", encoding="utf-8") as f:
@@ -517,4 +523,4 @@ def load_checkpoint(results: Path) -> dict:
 
 
 __all__ = ["Variable", "ResultWriter", "save_checkpoint", "load_checkpoint", "checkpoint_path", "store_path",
-           "open_results", "consolidate", "store_dataset", "read_manifest", "StoreError"]
+           "open_results", "consolidate", "store_dataset", "read_manifest", "StoreError", "commit_file"]
