@@ -17,6 +17,7 @@ from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 from ..case import load_case
 from ..errors import CaseError
 from ..output_guard import check_overwritable, lock_output
+from ..transient.output import commit_file
 from ._common import console
 
 
@@ -81,10 +82,11 @@ def run(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
     with lock_output(out):                  # one writer per output, before anything touches it
         if case.model == "fem":
             path = _run_fem(case, out, resume, duration)
-        elif case.model == "lumped":
-            path = _run_lumped(case, out, duration)
-        else:
-            path = _run_torsion(case, out, duration)
+        else:   # one file written at the end: to a temporary name, fsynced, renamed (never half a file)
+            tmp = Path(out).with_name(Path(out).name + ".tmp")
+            tmp.parent.mkdir(parents=True, exist_ok=True)
+            (_run_lumped if case.model == "lumped" else _run_torsion)(case, tmp, duration)
+            path = commit_file(tmp, Path(out))
     console.print(f"wrote {path}")
 
 
