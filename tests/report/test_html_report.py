@@ -56,8 +56,8 @@ def report(tmp_path_factory):
     with capture_warnings() as caught:
         # the open hole takes operation.friction, the casing keeps its own: replace() says so
         case = case.replace(**{"operation.friction": 0.25})
-    # a few speeds keep the test quick; orders 1 and 4 (a four-bladed bit)
-    modal = modal_analysis(case, n_modes=6, rpm=[0.0, 60.0, 120.0], orders=(1.0, 4.0))
+    # two speeds keep the test quick (a dense eigenproblem each); orders 1 and 4 (a four-bladed bit)
+    modal = modal_analysis(case, n_modes=6, rpm=[0.0, 120.0], orders=(1.0, 4.0))
     results = run_transient(case.replace(**{"simulation.duration": "0.15 s"}), out / "transient.nc")
     path = html_report(case, out / "report.html", modal=modal, transient=results, warnings=caught)
     return path, path.read_text(encoding="utf-8"), case

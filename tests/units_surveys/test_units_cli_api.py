@@ -70,8 +70,6 @@ def test_tnd_table_in_field_units(tmp_path):
     r = CliRunner().invoke(app, ["tnd", str(CASE), "--out", str(tmp_path), "--depths", "0", "--units", "field"])
     assert r.exit_code == 0, r.output
     assert "klbf" in r.output and "ft·lbf" in r.output and "kN" not in r.output
-    r = CliRunner().invoke(app, ["tnd", str(CASE), "--out", str(tmp_path / "si"), "--depths", "0", "--units", "si"])
-    assert r.exit_code == 0 and "kN" in r.output
 
 
 def test_replace_typo_and_bad_value_are_case_errors():

@@ -20,6 +20,7 @@ from ..case import load_case
 from ..display_units import resolve_system
 from ..errors import CaseError
 from ._common import console
+from ._files import case_folder
 
 STAGES = ("well", "tnd", "static", "modal")
 
@@ -29,7 +30,7 @@ def register(app: typer.Typer) -> None:
 
     @app.command("report")
     def report(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
-               out: Optional[Path] = typer.Option(None, "--out", "-o", help="Output folder (default out/<case>)."),
+               out: Optional[Path] = typer.Option(None, "--out", "-o", help="Output folder (default out/<case-name>)."),
                skip: str = typer.Option("", help="Comma-separated stages to skip (well, tnd, static, modal)."),
                html: bool = typer.Option(False, "--html", help="Also write report.html: one self-contained page "
                                                                "with interactive figures and every warning."),
@@ -44,7 +45,7 @@ def register(app: typer.Typer) -> None:
         """Validate CASE and run well, tnd, static and modal into one output folder (and an HTML report)."""
         case = load_case(case_file)
         system = resolve_system(units, case)
-        out = out or Path("out") / Path(case_file).resolve().parent.name
+        out = out or Path("out") / case_folder(case)     # out/<case-name>/, as every stage
         skipped = {s.strip() for s in skip.split(",") if s.strip()}
         unknown = skipped - set(STAGES)
         if unknown:
@@ -70,13 +71,14 @@ def register(app: typer.Typer) -> None:
             def advance(step: str) -> None:
                 bar.update(task, step=step)
 
-            app(["check", str(case_file)], standalone_mode=False)
+            app(["check", str(case_file)] + (["--units", system] if _has_units_option(app, "check") else []),
+                standalone_mode=False)
             bar.advance(task)
             for stage in stages:
                 advance(stage)
                 console.rule(f"[bold]{stage}")
                 args = [stage, str(case_file), "--out", str(out / stage)]
-                if stage in ("tnd", "static", "modal", "well") and _has_units_option(app, stage):
+                if _has_units_option(app, stage):
                     args += ["--units", system]
                 app(args, standalone_mode=False)
                 bar.advance(task)

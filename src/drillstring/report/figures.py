@@ -339,7 +339,8 @@ def transient_orbits_figure(ds, u: DisplayUnits, clearance=None, title: str = ""
             ext = max(ext, cl)
         ext = 1.1 * max(ext, 1e-3 * u(1.0, "displacement"))
         k = (r - 1) * ncol + c
-        fig.update_xaxes(range=[-ext, ext], title_text=u.label("w, right side", "displacement"), row=r, col=c)
+        fig.update_xaxes(range=[-ext, ext], title_text=u.label("w, right side", "displacement"), row=r, col=c,
+                         constrain="domain")      # keep the circle round: shrink the panel, not the range
         fig.update_yaxes(range=[-ext, ext], title_text=u.label("v, high side", "displacement"), row=r, col=c,
                          scaleanchor=f"x{'' if k == 1 else k}", scaleratio=1)
     fig.update_layout(template=TEMPLATE, title=f"{title}: whirl orbits at the monitors", height=380 * nrow + 80)
