@@ -8,9 +8,10 @@ Grid: the deep-water riser case (seed 003), WOB 4, 8, 12, 16 t × 60, 100 rpm, a
 runs one short case, not timed); then the sweep is timed into a fresh directory.
 
 Printed: wall time, throughput (cases/s) and the ratio of the 2-worker to the 1-worker
-throughput; the scheduling overhead per case, (n_workers × wall − Σ worker time of the cases) /
-cases, i.e. everything that is not the analysis itself (submission, pickling the case, the
-record's atomic write, gathering); and a micro-benchmark of the round trip of a no-op task that
+throughput; the scheduling overhead per case, (n_workers × (last record − first submission) −
+Σ worker time of the cases) / cases, i.e. what is not the analysis itself (submission, pickling
+the case, waiting for a free worker, the record's atomic write); the same over the whole call
+(planning and validating the cases, the manifest, the summary files); and a micro-benchmark of the round trip of a no-op task that
 carries a case (Dask's own cost per case). Also the machine (cores, load average before and
 after): on a shared machine the ratio measures the share of the cores this run got, so rerun it
 on an idle one for the clean figure.
@@ -80,9 +81,12 @@ def main() -> None:
             out = base / f"sweep_{n}"
             shutil.rmtree(out, ignore_errors=True)
             load0 = os.getloadavg()
+            marks = []   # progress calls: the first right before submission, the last after the last record
             t0 = time.perf_counter()
-            ds = run_sweep(case, GRID, "run", client=client, out=out, options={"duration": args.duration})
+            ds = run_sweep(case, GRID, "run", client=client, out=out, options={"duration": args.duration},
+                           progress=lambda d, n, r: marks.append(time.perf_counter()))
             wall = time.perf_counter() - t0
+            window = marks[-1] - marks[0]
             load1 = os.getloadavg()
         finally:
             cluster = client.cluster
@@ -91,11 +95,13 @@ def main() -> None:
         work = float(np.nansum(ds["wall_time_s"].values))
         cases = int(ds.attrs["cases_ok"])
         overhead = (n * wall - work) / max(cases, 1)
+        sched = (n * window - work) / max(cases, 1)
         results[n] = dict(wall=wall, thr=cases / wall, work=work, overhead=overhead, noop=noop, ok=cases)
         print(f"\n{n} worker(s) (pids {sorted(pids.values())}): {cases}/8 ok in {wall:.2f} s wall, "
               f"{cases / wall:.4f} cases/s; worker time {work:.2f} s ({work / max(cases, 1):.2f} s per case)")
-        print(f"  scheduling overhead per case {overhead * 1e3:.0f} ms ((n × wall − worker time) / cases); "
-              f"no-op task round trip {noop * 1e3:.1f} ms")
+        print(f"  scheduling overhead per case {sched * 1e3:.0f} ms ((n × (last record − first submission) − worker "
+              f"time) / cases); with planning, manifest and summary {overhead * 1e3:.0f} ms ((n × wall − worker time) "
+              f"/ cases); no-op task round trip {noop * 1e3:.1f} ms")
         print(f"  load average before {load0}, after {load1}")
     if 1 in results and 2 in results:
         r = results[2]["thr"] / results[1]["thr"]
