@@ -132,3 +132,62 @@ def test_fe_run_with_the_rotor_at_zero_equals_the_plain_run(make_case, tmp_path)
     np.testing.assert_array_equal(ha["p"], hb["p"])
     np.testing.assert_array_equal(ha["x"], hb["x"])
     np.testing.assert_array_equal(a["wob"].values, b["wob"].values)
+
+
+def test_fe_run_with_a_rotor_keeps_the_history_on_the_total_angle(make_case, tmp_path):
+    """Through the FE transient with the rotor at 180 rpm: the blade history's angle is the bit node's
+    θx plus Ω_r t at every committed step, the footage observer's angle grows as ∫(θ̇x + Ω_r) dt,
+    and the bit's torque, applied on the housing's θx, is the law's at the total speed."""
+    import xarray as xr
+    from drillstring.post.steering_transient import BitFootageObserver
+    case = _straight_rgd_case(make_case)
+    prep = prepare(case)
+    b, rotor = prep.spec.bit, 180 * np.pi / 30
+    nn = prep.mesh.n_nodes
+    bit = rgd_bit_of(nn, b, prep.info["bit_radius"], prep.spec.dt, rotor)
+    assert isinstance(bit, RotorRGDBit)
+    qf, _, _ = prep.model.expand(prep.q0)
+    bit.seed_history(0.0, qf[6 * (nn - 1)], qf[6 * (nn - 1) + 3], prep.info["omega"], bit.depth_for(prep.info["wob_target"]))
+    prep = _with_bit(prep, bit)
+    from drillstring.transient.observe import Observer
+
+    class Housing(Observer):          # the bit node's θx at every accepted step
+        name = "housing_test"
+
+        def __init__(self):
+            self.t, self.theta = [], []
+
+        def step(self, s, writer):
+            self.t.append(s.t)
+            self.theta.append(float(s.qf[6 * (nn - 1) + 3]))
+
+    housing = Housing()
+    path = run_transient(case, tmp_path / "rotor.nc", prepared=prep, observers=[BitFootageObserver(prep), housing])
+    ds = xr.open_dataset(path, engine="h5netcdf").load()
+    h = bit.state_dict()
+    k = len(housing.t)
+    assert k >= 30
+    # every committed angle is the bit node's θx plus the rotor's turn Ω_r t (round-off; the
+    # history is monotone and the bit turns forward here, so max() changes nothing)
+    np.testing.assert_allclose(h["t"][-k:], housing.t, atol=1e-12)
+    np.testing.assert_allclose(h["p"][-k:], np.array(housing.theta) + rotor * np.array(housing.t), rtol=0, atol=1e-9)
+    t_end = housing.t[-1]
+    # the observer's angle: ∫ (housing spin + rotor) dt; trapezoid error over 40 smooth steps ≪ 1e-3 rad
+    t, spin = ds["time"].values, ds["bit_spin"].values
+    integ = np.concatenate([[0.0], np.cumsum(0.5 * (spin[1:] + spin[:-1]) * np.diff(t))]) + rotor * t
+    ang = ds["bit_angle"].values
+    np.testing.assert_allclose(ang - ang[0], integ, atol=1e-3)
+    assert ang[-1] - ang[0] > 0.9 * (prep.info["omega"] + rotor) * t_end      # the rotor does turn the bit
+    # the torque on bit written by the run is the law's at the total speed (same depth of cut)
+    W, T = RGDBit.wob_tob(bit, bit.last_depth, float(spin[-1]) + rotor)[:2]
+    assert float(ds["bit_wob"].values[-1]) == pytest.approx(W, rel=1e-9)
+    assert bit.last[1] == pytest.approx(T, rel=1e-9)
+
+
+def test_dominant_period_of_a_sampled_line():
+    """The FFT peak (parabolic refinement) finds a 0.163 s line under a ramp and a weaker harmonic."""
+    from drillstring.post.steering_transient import dominant_period
+    t = np.arange(0.0, 1.5, 1e-3)
+    y = 3.0 * t + np.sin(2 * np.pi * t / 0.163) + 0.3 * np.sin(2 * np.pi * t / 0.05)
+    # ~9 periods in the window: the Hann peak's parabola is good to about 1 %
+    assert dominant_period(t, y) == pytest.approx(0.163, rel=0.01)

@@ -22,7 +22,8 @@ from ..transient.observe import Observer
 from ..transient.output import Variable
 from .steering import SideForces, summarize
 
-__all__ = ["BitSideForceObserver", "revolutions", "summarize_run"]
+__all__ = ["BitSideForceObserver", "BitFootageObserver", "revolutions", "summarize_run", "dominant_period",
+           "footage_of_run"]
 
 
 class BitSideForceObserver(Observer):
@@ -121,3 +122,100 @@ def summarize_run(path, t0_frac: float = 0.2):
     f = SideForces(np.mod(tf[idx], 2 * np.pi), b[idx], w[idx], a[idx])
     n_rev = int(round((tf[idx[-1]] - tf[idx[0]]) / (2 * np.pi)))
     return f, summarize(f), n_rev
+
+
+class BitFootageObserver(Observer):
+    """Samples the drilling footage every ``every`` steps: ``footage_time`` (s), ``bit_advance`` (m,
+    the bit node's axial displacement from its start, + down-hole), ``bit_angle`` (rad, the bit's
+    own angle: string + rotor with a motor, as the bit law sees it), ``depth_of_cut`` (m per
+    revolution, the RGD law's N·(u − u(t*)); NaN for a law without one) and ``bit_wob`` (N)."""
+
+    name = "footage"
+
+    def __init__(self, prep, every: int = 1):
+        self.bit, self.every = prep.bit, max(1, int(every))
+        if self.bit is None:
+            raise CaseError("simulation.bit.law", "none", "a drilling run with a bit law for the footage")
+        nn = prep.model.n_nodes
+        self.iu, self.ith = 6 * (nn - 1), 6 * (nn - 1) + 3
+        self.u0 = None
+        self._row = np.zeros(5)
+
+    def dimensions(self):
+        return {"footage_sample": None}
+
+    def variables(self):
+        return [Variable("footage_time", ("footage_sample",), "s", "time of the footage sample"),
+                Variable("bit_advance", ("footage_sample",), "m", "axial advance of the bit from its start"),
+                Variable("bit_angle", ("footage_sample",), "rad", "angle of the bit (string + rotor)"),
+                Variable("depth_of_cut", ("footage_sample",), "m", "depth of cut per revolution (RGD law)"),
+                Variable("bit_wob", ("footage_sample",), "N", "weight on bit of the bit law")]
+
+    def sample(self, s):
+        if self.u0 is None:
+            self.u0 = float(s.qf[self.iu])
+        bit, r = self.bit, self._row
+        _, (mw, _) = bit.force_entries(s.t, s.qf, s.vf)      # W and, for RGD, the depth of cut now
+        angle = bit.bit_angle(s.t, s.qf) if hasattr(bit, "bit_angle") else float(s.qf[self.ith])
+        r[0], r[1], r[2] = s.t, s.qf[self.iu] - self.u0, angle
+        r[3] = bit.last_depth if hasattr(bit, "last_depth") else np.nan
+        r[4] = -mw
+        return r
+
+    def start(self, s, writer):
+        writer.append(self.name, "footage_sample", self.sample(s))
+
+    def step(self, s, writer):
+        if s.k % self.every == 0:
+            writer.append(self.name, "footage_sample", self.sample(s))
+
+    def state_dict(self):
+        return {"u0": self.u0}
+
+    def load_state(self, d):
+        self.u0 = d.get("u0")
+
+
+def dominant_period(t, y, f_min: float = 0.5):
+    """Period (s) of the strongest spectral line of ``y`` (uniform samples at times ``t``), above
+    ``f_min`` Hz (the start-up drift and the mean left out): a Hann-windowed FFT with the peak
+    refined by a parabola through its log-amplitude neighbours; NaN with too few samples."""
+    t, y = np.asarray(t, float), np.asarray(y, float)
+    if t.size < 16:
+        return math.nan
+    dt = float(np.median(np.diff(t)))
+    y = y - np.polyval(np.polyfit(t, y, 1), t)           # a trend (the ROP) is no line
+    a = np.abs(np.fft.rfft(y * np.hanning(y.size)))
+    f = np.fft.rfftfreq(y.size, dt)
+    ok = np.nonzero(f >= f_min)[0]
+    if ok.size < 3:
+        return math.nan
+    k = ok[int(np.argmax(a[ok]))]
+    if 0 < k < a.size - 1 and min(a[k - 1], a[k], a[k + 1]) > 0:
+        la, lb, lc = np.log(a[k - 1:k + 2])
+        den = la - 2 * lb + lc
+        k = k + (0.5 * (la - lc) / den if den != 0 else 0.0)
+    return 1.0 / (k / (dt * y.size))
+
+
+def footage_of_run(path, t0: float = 0.0):
+    """Footage of a results file with :class:`BitFootageObserver` after ``t0`` s: dict of the
+    samples (time, advance, angle, depth, wob) and ROP (m/s, mean slope), the dominant periods of
+    the WOB and of the bit's axial velocity (s), the bit's mean speed (rad/s) and the advance per
+    WOB period (m)."""
+    import xarray as xr
+    with xr.open_dataset(path, engine="h5netcdf") as ds:
+        if "bit_advance" not in ds:
+            raise CaseError("results", str(path), "a run with the footage observer")
+        t, x, ang = ds["footage_time"].values, ds["bit_advance"].values, ds["bit_angle"].values
+        d, w = ds["depth_of_cut"].values, ds["bit_wob"].values
+    keep = t >= t0
+    t, x, ang, d, w = t[keep], x[keep], ang[keep], d[keep], w[keep]
+    if t.size < 16:
+        raise CaseError("simulation.duration", f"{t.size} samples after {t0:g} s", "a longer run for the footage")
+    rop = float(np.polyfit(t, x, 1)[0])
+    v = np.gradient(x, t)
+    p_w, p_v = dominant_period(t, w), dominant_period(t, v)
+    return {"time": t, "advance": x, "angle": ang, "depth": d, "wob": w, "rop": rop,
+            "period_wob": p_w, "period_velocity": p_v, "bit_speed": float(np.polyfit(t, ang, 1)[0]),
+            "step": rop * p_w}
