@@ -243,9 +243,9 @@ def main_rgd(duration=2.0):
              "conventional (no motor)": (conventional(base), "rgd_conventional"),
              "fully rotary, rotor 90 rpm": (with_rotor(base, 90), "rgd_rotor_90"),
              "fully rotary, rotor 360 rpm": (with_rotor(base, 360), "rgd_rotor_360"),
-             # Table 2's 60 m of HWDP (the case models 100 m): the top of the model sets the torsion
-             "fully rotary, HWDP 60 m": (with_simulation(with_hwdp(raw, 60), duration, "rgd"), "rgd_fully_rotary_hwdp60"),
-             "conventional, HWDP 60 m": (with_simulation(with_hwdp(conventional(raw), 60), duration, "rgd"),
+             # the text's 60 m of HWDP (§2.2; Table 2 and the case: 100 m): the model's top sets the torsion
+             "fully rotary, HWDP 60 m (§2.2 text)": (with_simulation(with_hwdp(raw, 60), duration, "rgd"), "rgd_fully_rotary_hwdp60"),
+             "conventional, HWDP 60 m (§2.2 text)": (with_simulation(with_hwdp(conventional(raw), 60), duration, "rgd"),
                                          "rgd_conventional_hwdp60")}
     t0 = 0.25 * duration                       # start-up left out of the periods
     rows = {}
@@ -255,7 +255,8 @@ def main_rgd(duration=2.0):
         tic = time.perf_counter()
         path = run_transient(case, out_dir / f"{name}.nc", prepared=prep, observers=[BitFootageObserver(prep)])
         fo = footage_of_run(path, t0)
-        fo.update(wall=time.perf_counter() - tic, axial=pa, torsional=pt, blades=prep.spec.bit.blades)
+        fo.update(wall=time.perf_counter() - tic, axial=pa, torsional=pt, blades=prep.spec.bit.blades,
+                  depth_steady=prep.bit.depth_for(prep.info["wob_target"]))      # steady cut per revolution at 50 kN
         with xr.open_dataset(path, engine="h5netcdf") as ds:
             fo["spin_period"] = dominant_period(ds["time"].values[ds["time"].values >= t0],
                                                 ds["bit_spin"].values[ds["time"].values >= t0])
@@ -264,7 +265,7 @@ def main_rgd(duration=2.0):
              "conventional (no motor)": "6 cycles in 1–2 s: 0.167 s; max axial load 253.8 kN"}
     print(f"## C4.4 drilling footage, RGD law (N = {rows[next(iter(rows))]['blades']} blades, spec defaults), "
           f"{duration:g} s, periods after {t0:g} s\n")
-    print("| run | bit speed, rpm | ROP, m/h | WOB period, s | bit axial velocity period, s | blade delay 2π/(NΩ), s "
+    print("| run | bit speed, rpm | ROP, m/h (steady law) | WOB period, s | bit axial velocity period, s | blade delay 2π/(NΩ), s "
           "| axial natural period, s | torsional natural period, s | bit spin period, s | WOB min / max / mean, kN "
           "| advance per WOB period, mm | paper |")
     print("|---" * 12 + "|")
@@ -272,10 +273,14 @@ def main_rgd(duration=2.0):
         om = r["bit_speed"]
         tau = 2 * np.pi / (r["blades"] * om) if om > 0 else math.nan
         w = r["wob"]
-        print(f"| {label} | {om * 30 / np.pi:.1f} | {r['rop'] * 3600:.2f} | {r['period_wob']:.4f} | "
+        print(f"| {label} | {om * 30 / np.pi:.1f} | {r['rop'] * 3600:.1f} ({r['depth_steady'] * om / (2 * np.pi) * 3600:.1f}) | "
+              f"{r['period_wob']:.4f} | "
               f"{r['period_velocity']:.4f} | {tau:.4f} | {r['axial']:.4f} | {r['torsional']:.4f} | "
               f"{r['spin_period']:.4f} | {w.min() / 1e3:.1f} / {w.max() / 1e3:.1f} / {w.mean() / 1e3:.1f} | "
               f"{r['step'] * 1e3:.3f} | {paper.get(label, '')} |")
+    if any(r["rop"] < 0 for r in rows.values()):
+        print("\nA negative ROP: bit bounce, in which the one-delay law's bottom (the previous blade's "
+              "passage) follows a lifted bit up; the real bottom is the deepest passage (README, C4.4).")
     print("\n(wall time: " + ", ".join(f"{k} {r['wall']:.0f} s" for k, r in rows.items()) + ")")
     footage_figure(rows, out_dir / "footage.png")
     print(f"figure: {out_dir / 'footage.png'}")
