@@ -129,9 +129,14 @@ def test_a_killed_worker_loses_no_other_case(client, case, tmp_path):
 
 
 def test_cli_sweep_on_the_cluster_and_map(client, friction_sweep, tmp_path):
+    import typer
     from typer.testing import CliRunner
 
-    from drillstring.cli import app
+    from drillstring.commands import map as map_command
+    from drillstring.commands import sweep as sweep_command
+    app = typer.Typer()   # the two commands as the CLI registers them, without importing every other one
+    sweep_command.register(app)
+    map_command.register(app)
     addr = client.scheduler.address
     out = tmp_path / "grid"
     r = CliRunner().invoke(app, ["sweep", str(JINQIAN), "--vary", "hole.0.friction=0.2,0.3", "--vary",
