@@ -52,3 +52,41 @@ def test_a_non_finite_state_is_refused(prep):
     qf[6 * int(m.contact_nodes[0]) + 2] = np.nan
     with pytest.raises(StateLimitError):
         check_in_hole(m, qf, 0.01, prep.mesh.node_md)
+
+
+def _fail_at(n_first, always=False):
+    """A stand-in for check_in_hole that refuses its n-th call (or every call from it on)."""
+    from drillstring.transient import resume
+    calls = [0]
+
+    def check(model, qf, t, node_md):
+        calls[0] += 1
+        if calls[0] == n_first or (always and calls[0] >= n_first):
+            raise StateLimitError(f"test refusal at t = {t:g}", "penetration", 1, float(node_md[1]))
+        return resume.check_in_hole(model, qf, t, node_md)
+    return check
+
+
+def test_a_rejected_step_is_retried_in_substeps_then_stops_with_the_typed_error(tmp_path, monkeypatch):
+    import json
+
+    import xarray as xr
+
+    from drillstring.transient import run as runmod
+    from drillstring.transient import run_transient
+    sim = {"run": "off_bottom", "duration": "0.015 s", "monitor": {"md": [100, 300]}}
+    ref = run_transient(short_well(sim), tmp_path / "ref.nc")
+    # refused once (step 5): retried in substeps of dt/8 and accepted; the run completes
+    monkeypatch.setattr(runmod, "check_in_hole", _fail_at(5))
+    once = run_transient(short_well(sim), tmp_path / "once.nc")
+    with xr.open_dataset(ref) as a, xr.open_dataset(once) as b:
+        assert b.attrs["complete"] == 1 and b.sizes["time"] == a.sizes["time"] == 11
+        assert json.loads(b.attrs["run_summary_json"])["rejected_substeps"] >= 1
+        # the retried step is integrated in 8 substeps instead of 1: the same motion to the
+        # integrator's accuracy (second order in dt: (dt/8)^2 vs dt^2 on a smooth, 10-step run)
+        np.testing.assert_allclose(b["hook_load"].values, a["hook_load"].values, rtol=1e-4)
+    # refused again after the retry: the run stops with the typed error naming the limit
+    monkeypatch.setattr(runmod, "check_in_hole", _fail_at(5, always=True))
+    with pytest.raises(StateLimitError) as exc:
+        run_transient(short_well(sim), tmp_path / "stop.nc")
+    assert exc.value.limit == "penetration" and "test refusal" in str(exc.value)

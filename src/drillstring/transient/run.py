@@ -295,19 +295,38 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
     t_start = state.t
     k = k0
     complete = False
+    def _not_accepted(st, qf):
+        """Why the state of a step is not accepted (None: accepted): non-finite, or outside the hole."""
+        if not math.isfinite(st.q.dot(st.q) + st.v.dot(st.v)):   # any NaN/inf (or overflow)
+            return ConvergenceError(f"the state became non-finite at t = {st.t:.6g} s "
+                                    f"({spec.integrator}; an explicit run needs a smaller dt)")
+        try:
+            check_in_hole(model, qf, st.t, prep.mesh.node_md)
+        except StateLimitError as exc:
+            return exc
+        return None
+
     stop = StopSignals().__enter__()   # SIGTERM / SIGINT: stop after the step, flush, checkpoint
     try:
         while k < n_steps:
             if max_steps is not None and k - k0 >= max_steps:
                 break
+            prev = state
             state, status = solver.step(problem, state, dt)
-            if not math.isfinite(state.q.dot(state.q) + state.v.dot(state.v)):   # any NaN/inf (or overflow)
-                raise ConvergenceError(f"the state became non-finite at t = {state.t:.6g} s "
-                                       f"({spec.integrator}; an explicit run needs a smaller dt)")
+            qf, vf, af = problem.full_state(state.t, state.q, state.v, state.a)
+            bad = _not_accepted(state, qf)
+            if bad is not None and not isinstance(solver, CentralDifference):
+                # rejected: the step again from the accepted state, in substeps of dt/8 (the
+                # solver's own substepping, refactorized); still bad: the typed error stops the run
+                log.warning("step to t = %.6g s rejected (%s); retrying it in substeps of dt/8", state.t, bad)
+                stats[:3] += (status.n_iter, status.n_rejected + 1, status.n_factorizations)
+                state, status = solver.step(problem, replace(prev, h=dt / 8, n_ok=0, cache=None), dt)
+                qf, vf, af = problem.full_state(state.t, state.q, state.v, state.a)
+                bad = _not_accepted(state, qf)
+            if bad is not None:
+                raise bad
             k += 1
             stats[:3] += (status.n_iter, status.n_rejected, status.n_factorizations)
-            qf, vf, af = problem.full_state(state.t, state.q, state.v, state.a)
-            check_in_hole(model, qf, state.t, prep.mesh.node_md)   # a state outside the hole is not accepted
             for term in prep.terms:
                 term.force_entries(state.t, qf, vf)   # its ``last`` (W, T; τ) at the accepted state
                 term.commit(state.t, qf, vf)
