@@ -20,6 +20,7 @@ measured and what they do and do not show.
 from __future__ import annotations
 
 import argparse
+import importlib
 import logging
 import math
 import time
@@ -50,7 +51,7 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true", help="the four corners only (a smoke run)")
     args = ap.parse_args()
     logging.basicConfig(level=logging.WARNING)
-    import distributed  # noqa: F401  (its import sets its loggers' levels: quieten them after it)
+    importlib.import_module("distributed")   # its import sets its loggers' levels: quieten them after it
     logging.getLogger("distributed").setLevel(logging.ERROR)
 
     case = load_case(HERE / "case.toml")

@@ -9,6 +9,7 @@ done there and runs the rest. ``drillstring map DIR`` draws the operating-window
 """
 from __future__ import annotations
 
+import importlib
 import logging
 import math
 from pathlib import Path
@@ -79,7 +80,7 @@ def sweep(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
         raise CaseError("--workers", workers, "the cluster at --scheduler has its own workers; give one of the two")
     get_analysis(analysis)   # a missing plugin is refused before any work
     if logging.getLogger().getEffectiveLevel() > logging.INFO:   # dask's own INFO chatter only with -v
-        import distributed  # noqa: F401  (its import sets its loggers' levels: quieten them after it)
+        importlib.import_module("distributed")   # its import sets its loggers' levels: quieten them after it
         logging.getLogger("distributed").setLevel(logging.ERROR)
     case = load_case(case_file)
     options = _options(analysis, duration=duration, discard=discard, spacing=spacing, modes=modes,
