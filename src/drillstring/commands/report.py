@@ -54,15 +54,18 @@ def register(app: typer.Typer) -> None:
             raise CaseError("--transient", transient, "> 0 simulated seconds")
         if transient is not None and results is not None:
             raise CaseError("--results", str(results), "give either --transient (run now) or --results (a run made before)")
-        if results is not None and not results.is_file():
-            raise CaseError("--results", str(results), "no such results file")
+        from ..report import capture_warnings, html_report, open_results
+        if results is not None:
+            path = results
+            results = open_results(path)      # refused now, not after the stages
+            if "time" not in results.variables:
+                raise CaseError("--results", str(path), "is not the results file of a transient run (no time series)")
         if transient is not None and case.model != "fem":
             raise CaseError("--transient", transient, f"the report's transient is the FE run (model = 'fem'); this "
                                                       f"case has model = '{case.model}' (use drillstring run)")
         stages = [s for s in STAGES if s not in skipped]
         steps = ["check"] + stages + (["transient"] if transient is not None else []) + (["html"] if html else [])
 
-        from ..report import capture_warnings, html_report
         with capture_warnings() as caught, \
                 Progress(TextColumn("[bold]report[/] {task.completed}/{task.total}: {task.fields[step]}"), BarColumn(),
                          TimeElapsedColumn(), console=console, transient=False) as bar:

@@ -33,7 +33,7 @@ from . import figures as F
 from . import tables as T
 from .html import Section, render_page
 
-__all__ = ["html_report", "capture_warnings", "STEPS"]
+__all__ = ["html_report", "capture_warnings", "open_results", "STEPS"]
 
 log = logging.getLogger(__name__)
 
@@ -70,7 +70,8 @@ def capture_warnings():
                     handler.messages.append(msg)
 
 
-def _open_transient(transient):
+def open_results(transient):
+    """A transient results file (path) as a loaded Dataset; a Dataset or None passes through."""
     import xarray as xr
     if transient is None or isinstance(transient, xr.Dataset):
         return transient
@@ -134,7 +135,7 @@ def html_report(case, path, *, units: Optional[str] = None, tnd=None, broomstick
         ds = None
         if transient is not None:
             step("transient")
-            ds = _open_transient(transient)
+            ds = open_results(transient)
         step("page")
         t_end = float(ds["time"].values[-1]) if ds is not None and ds.sizes.get("time", 0) else 0.0
         t0 = (0.2 * t_end if t_from is None else float(t_from)) if ds is not None else 0.0
