@@ -24,7 +24,10 @@ blades. The depth of cut is the axial distance the bit advanced while it turned 
 read from a history buffer of the bit's axial position against its (forward) spin angle.
 W = ζ ε a h(d) + σ a l s(d), T = [ε a² h(d)/2 + μγ a σ a l s(d)/2] tanh(ω/ω_reg), zero for
 d ≤ 0 (lost contact). The delay makes the axial and torsional motions regenerative: a bit
-that bounced leaves a wavy bottom which the next blade meets.
+that bounced leaves a wavy bottom which the next blade meets. The spin angle θ_b is
+:meth:`RGDBit.bit_angle` (the bit node's θx; with a motor below it ``transient.build.RotorRGDBit``
+adds the rotor's turn). One delay only: the bottom a blade meets is the previous blade's passage,
+even where a bounce lifted that passage above a deeper earlier one.
 """
 from __future__ import annotations
 
