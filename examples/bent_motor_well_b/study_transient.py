@@ -292,15 +292,17 @@ def footage_figure(rows, path):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(9, 7), sharex=True)
-    for label, r in rows.items():
+    for k, (label, r) in enumerate(rows.items()):
         a1.plot(r["time"], r["advance"] * 1e3, lw=1, label=label)
-        a2.plot(r["time"], r["wob"] / 1e3, lw=0.7, label=label)
+        if k < 2:              # the paper's two runs only (its Fig. 7): the others crowd the panel
+            a2.plot(r["time"], r["wob"] / 1e3, lw=0.9, label=label, color=f"C{k}")
     a1.invert_yaxis()          # depth down
     a1.set_ylabel("bit advance, mm (down)")
     a1.set_title("Well B, RGD bit: drilling footage (after the start-up)")
     a1.legend(fontsize=8)
     a1.grid(alpha=0.3)
     a2.set_ylabel("WOB of the bit law, kN")
+    a2.legend(fontsize=8)
     a2.set_xlabel("time, s")
     a2.grid(alpha=0.3)
     fig.tight_layout()
