@@ -25,7 +25,7 @@ MAX_POINTS = 4000     # time series are decimated to this many samples (the brow
 
 
 def _pretty(name: str) -> str:
-    return name.replace("_", " ")
+    return {"wob": "WOB", "tob": "TOB"}.get(name, name.replace("_", " "))
 
 
 def _colour(name: str, k: int) -> str:
