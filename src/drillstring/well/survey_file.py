@@ -91,8 +91,10 @@ def _column_unit(header: str) -> str | None:
     return m.group(1) if m else None
 
 
-def _finish(path: Path, md, inc, azi, where) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Finite values and plausible ranges (same bounds as inline stations), SI arrays out."""
+def _finish(path: Path, md, inc, azi, where, raw=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Finite values and plausible ranges (same bounds as inline stations), SI arrays out.
+
+    ``raw``: ``{column: (values as written, unit)}`` so a refusal quotes the file's own number."""
     md, inc, azi = (np.asarray(a, float) for a in (md, inc, azi))
     if md.size < 2:
         raise CaseError(FIELD, str(path), "needs at least two stations")
@@ -104,7 +106,12 @@ def _finish(path: Path, md, inc, azi, where) -> tuple[np.ndarray, np.ndarray, np
                                  ("azi", azi, -4 * np.pi, 4 * np.pi, "within ±720°")):
         bad = np.flatnonzero((arr < lo) | (arr > hi))
         if bad.size:
-            raise CaseError(where(n, int(bad[0])), float(arr[bad[0]]), f"outside the plausible range {what} (SI value)")
+            k = int(bad[0])
+            if raw and n in raw:
+                value = f"{raw[n][0][k]:g} {raw[n][1]}"
+            else:
+                value = f"{arr[k]:g} {'m' if n == 'md' else 'rad'}"
+            raise CaseError(where(n, k), value, f"outside the plausible range {what}")
     return md, inc, azi
 
 
@@ -191,7 +198,8 @@ def _read_delimited(path: Path, text: str, given: dict[str, str], strict: bool =
                 raise CaseError(f"{path.name}: station {k + 1} (line {first_line + k} without comments), column "
                                 f"{header[j]!r}", cell, "expected a number") from None
     where = lambda n, k: f"{path.name}: station {k + 1}, column {header[index[n]]!r}"
-    return _finish(path, *(np.asarray(cols[n]) * scale[n] for n in ("md", "inc", "azi")), where)
+    raw = {n: (np.asarray(cols[n]), units[n] or "deg") for n in ("md", "inc", "azi")}
+    return _finish(path, *(np.asarray(cols[n]) * scale[n] for n in ("md", "inc", "azi")), where, raw)
 
 
 # ---------------------------------------------------------------- LAS 2.0
