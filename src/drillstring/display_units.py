@@ -39,6 +39,7 @@ Use::
 from __future__ import annotations
 
 import functools
+import re
 from dataclasses import dataclass
 
 import numpy as np
@@ -46,7 +47,7 @@ import numpy as np
 from .errors import CaseError
 from .units import ureg
 
-__all__ = ["SYSTEMS", "QUANTITIES", "DisplayUnits", "display_units", "resolve_system"]
+__all__ = ["SYSTEMS", "QUANTITIES", "CSV_UNITS", "DisplayUnits", "display_units", "resolve_system"]
 
 SYSTEMS = ("si", "field")
 
@@ -70,6 +71,18 @@ QUANTITIES: dict[str, tuple[str, tuple[str, str, str], tuple[str, str, str]]] = 
     "frequency": ("Hz", ("Hz", "Hz", "Hz"), ("Hz", "Hz", "Hz")),
     "time": ("s", ("s", "s", "s"), ("s", "s", "s")),
 }
+
+
+#: CSV column units (UDUNITS spelling, as the package writes them) → display quantity
+CSV_UNITS = {"m": "depth", "mm": "diameter", "N": "force", "N m": "torque", "N/m": "force_per_length",
+             "Pa": "stress", "kg/m": "linear_mass", "kg m-3": "density", "kg/m3": "density",
+             "degree/(30 m)": "dls", "rad/m": "dls", "m/s": "velocity"}
+_CSV_HEADER = re.compile(r"^(.*?)\s*\[([^\]]+)\]\s*$")
+
+
+def _pint_unit(unit: str) -> str:
+    """A UDUNITS spelling as pint reads it ("N m" → "N*m", "kg m-3" → "kg*m**-3")."""
+    return re.sub(r"([A-Za-z])(-?\d+)", r"\1**\2", unit.replace(" ", "*")) if "(" not in unit else unit
 
 
 @functools.lru_cache(maxsize=None)
@@ -134,6 +147,41 @@ class DisplayUnits:
     def column(self, name: str, quantity: str) -> str:
         """A CSV column name in the ``name_unit`` style: ``'hook_load_klbf'``."""
         return f"{name}_{self._entry(quantity)[3]}"
+
+    def csv_rows(self, rows):
+        """CSV rows keyed ``name [unit]`` (the package's CSV header style, SI or as written) in
+        this system: columns whose unit is one of :data:`CSV_UNITS` are converted and renamed
+        (``hook_load [N]`` → ``hook_load [klbf]``); others pass unchanged. SI rows come back
+        as they are when the system is ``"si"``."""
+        if self.system == "si":
+            return list(rows)
+        plan = {}
+        out = []
+        for r in rows:
+            new = {}
+            for k, v in r.items():
+                if k not in plan:
+                    plan[k] = self._csv_plan(k)
+                spec = plan[k]
+                if spec is None or not isinstance(v, (int, float)) or isinstance(v, bool):
+                    new[spec[0] if spec else k] = v
+                else:
+                    name, to_si, q = spec
+                    new[name] = self(v * to_si, q)
+            out.append(new)
+        return out
+
+    def _csv_plan(self, key: str):
+        m = _CSV_HEADER.match(key)
+        if not m or m.group(2).strip() not in CSV_UNITS:
+            return None
+        name, unit = m.group(1), m.group(2).strip()
+        q = CSV_UNITS[unit]
+        si_unit = QUANTITIES[q][0]
+        to_si = float((ureg.Quantity(_pint_unit(unit)) / ureg.Quantity(1.0, si_unit)).to("dimensionless").magnitude)
+        label = (self.unit(q).replace("·", " ").replace("°/100 ft", "degree/(100 ft)")
+                 .replace("°/30 m", "degree/(30 m)").replace("kg/m³", "kg m-3").replace("°", "degree"))
+        return f"{name} [{label}]", to_si, q
 
     def format(self, value, quantity: str, digits: int = 1) -> str:
         """``'8.75 in'``: a value with its unit, for messages and summaries."""

@@ -148,3 +148,17 @@ def test_operation_mode_is_the_transient_run_default(caplog):
     with caplog.at_level(logging.WARNING, logger="drillstring"):
         assert simulation_spec(case.replace(**{"operation.mode": "off_bottom"})).run == "drilling"
     assert "differs from operation.mode" in caplog.text
+
+
+def test_csv_rows_in_field_units():
+    rows = [{"load_case": "pick_up", "hook_load [N]": 30e3 * LBF, "surface_torque [N m]": 8000 * FT * LBF,
+             "md [m]": 1000 * FT, "od [mm]": 8.5 * IN * 1e3, "dls [degree/(30 m)]": 3.0, "iterations": 7}]
+    out = display_units("field").csv_rows(rows)[0]
+    # exact definitions on both sides (1e-12); the 30 m → 100 ft rate: 3°/30 m × 30.48/30
+    assert out["hook_load [klbf]"] == pytest.approx(30.0, rel=1e-12)
+    assert out["surface_torque [ft lbf]"] == pytest.approx(8000.0, rel=1e-12)
+    assert out["md [ft]"] == pytest.approx(1000.0, rel=1e-12)
+    assert out["od [in]"] == pytest.approx(8.5, rel=1e-12)
+    assert out["dls [degree/(100 ft)]"] == pytest.approx(3.0 * 30.48 / 30.0, rel=1e-12)
+    assert out["load_case"] == "pick_up" and out["iterations"] == 7
+    assert display_units("si").csv_rows(rows) == rows

@@ -51,8 +51,8 @@ def well(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
              (u.label("DLS", "dls"), traj.dls, "dls")]
     table_rows = [{name: float(u(v[i], q)) for name, v, q in shown} for i in range(traj.md.size)]
     print_table(f"{case.name}: trajectory (minimum curvature)", table_rows[::max(1, every)])
-    write_csv(out / "trajectory.csv", _headed(rows, _TRAJ))
-    write_csv(out / "string.csv", _headed(case.drillstring().summary(), _STRING))
+    write_csv(out / "trajectory.csv", u.csv_rows(_headed(rows, _TRAJ)))     # SI unless --units field
+    write_csv(out / "string.csv", u.csv_rows(_headed(case.drillstring().summary(), _STRING)))
     files = well_figures(case, out)
     console.print(f"wrote {out / 'trajectory.csv'}, {out / 'string.csv'} and {len(files)} figures to {out}/")
 
