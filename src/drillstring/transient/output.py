@@ -204,23 +204,27 @@ class ResultWriter:
 
     # -- creation and reopening
     def _create(self, dims, variables, constants, attrs, run_id):
-        if self.store.exists():      # an earlier run's store on this output (the lock is ours)
-            shutil.rmtree(self.store)
-        self.store.mkdir(parents=True)
-        hdr_tmp = self.store / "header.nc.tmp"
+        # the store is built under a temporary name and renamed once its manifest is written, so
+        # a store folder always has a manifest (a kill before leaves no store: nothing written yet)
+        building = self.store.with_name(self.store.name + ".tmp")
+        for old in (building, self.store):   # an earlier run's store on this output (the lock is ours)
+            if old.exists():
+                shutil.rmtree(old)
+        building.mkdir(parents=True)
+        hdr_tmp = building / "header.nc.tmp"
         with h5netcdf.File(hdr_tmp, "w") as f:
             f.dimensions = {d: n for d, n in dims.items() if n is not None}
             for v, values in constants:
                 values = np.asarray(values)
                 var = f.create_variable(v.name, v.dims, values.dtype, data=values, **_checked(values))
                 var.attrs.update(long_name=v.long_name, **({"units": v.units} if v.units else {}))
-        _commit(hdr_tmp, self.store / "header.nc")
+        _commit(hdr_tmp, building / "header.nc")
         self.manifest = {
             "format": FORMAT, "run_id": run_id, "dims": dims,
             "variables": [{"owner": o, "name": v.name, "dims": list(v.dims), "units": v.units,
                            "long_name": v.long_name} for o, v in variables],
             "constants": [v.name for v, _ in constants],
-            "header_sha256": _sha256(self.store / "header.nc"),
+            "header_sha256": _sha256(building / "header.nc"),
             "attrs": {k: _json_attr(val) for k, val in {**_cf_globals(attrs), **attrs, "run_id": run_id or ""}.items()},
             "segments": [],
         }
@@ -230,7 +234,9 @@ class ResultWriter:
         for o, v in variables:      # whole variables start at 0 (as the single file did)
             if not (v.dims and v.dims[0] in self._unlimited):
                 self._puts[v.name] = np.zeros(tuple(self._shapes[d] for d in v.dims))
-        _write_json(self.store / MANIFEST, self.manifest)
+        _write_json(building / MANIFEST, self.manifest)
+        os.replace(building, self.store)
+        _fsync_dir(self.store.parent)
 
     def _reopen(self, resume_counts, run_id):
         self.manifest = read_manifest(self.store)
