@@ -171,6 +171,29 @@ class DisplayUnits:
             out.append(new)
         return out
 
+    def convert_csv(self, path, digits: int = 6):
+        """Rewrite the CSV file at ``path`` (``name [unit]`` headers, SI) in this system, floats
+        to ``digits`` significant digits; nothing is done for ``"si"``. Returns the path."""
+        import csv
+        if self.system == "si":
+            return path
+
+        def num(text):
+            try:
+                return float(text)
+            except ValueError:
+                return text
+        with open(path, newline="") as fh:
+            rows = [{k: num(v) for k, v in r.items()} for r in csv.DictReader(fh)]
+        if not rows:
+            return path
+        rows = self.csv_rows(rows)
+        with open(path, "w", newline="") as fh:
+            w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+            w.writeheader()
+            w.writerows({k: (f"{v:.{digits}g}" if isinstance(v, float) else v) for k, v in r.items()} for r in rows)
+        return path
+
     def _csv_plan(self, key: str):
         m = _CSV_HEADER.match(key)
         if not m or m.group(2).strip() not in CSV_UNITS:

@@ -70,6 +70,8 @@ def test_tnd_table_in_field_units(tmp_path):
     r = CliRunner().invoke(app, ["tnd", str(CASE), "--out", str(tmp_path), "--depths", "0", "--units", "field"])
     assert r.exit_code == 0, r.output
     assert "klbf" in r.output and "ft·lbf" in r.output and "kN" not in r.output
+    header = (tmp_path / "tnd_summary.csv").read_text().splitlines()[0]
+    assert "hook_load [klbf]" in header and "surface_torque [ft lbf]" in header
 
 
 def test_replace_typo_and_bad_value_are_case_errors():

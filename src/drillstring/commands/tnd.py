@@ -55,7 +55,8 @@ def tnd(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
     else:
         claim(out, case)
     res.to_dataset().to_netcdf(out / "tnd.nc", engine="h5netcdf")
-    written = [out / "tnd.nc", res.to_csv(out / "tnd.csv"), res.summary_csv(out / "tnd_summary.csv")]
+    written = [out / "tnd.nc", u.convert_csv(res.to_csv(out / "tnd.csv")),
+               u.convert_csv(res.summary_csv(out / "tnd_summary.csv"))]      # SI unless --units field
     broom = None
     if not case.string.reaches_surface:
         console.print("the string does not reach surface (BHA-only case): 'hook load' is the force at its top; "
@@ -63,7 +64,7 @@ def tnd(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
     elif depths > 0:
         broom = broomstick_case(case, frictions=parse_floats(frictions, "--frictions"), n_depths=depths,
                                 helical_model=helical, helical_contact=helical_contact)
-        written.append(broom.to_csv(out / "broomstick.csv"))
+        written.append(u.convert_csv(broom.to_csv(out / "broomstick.csv")))
         broom.to_dataset().to_netcdf(out / "broomstick.nc", engine="h5netcdf")
         written.append(out / "broomstick.nc")
     written += save_all(res, out, broom, title=case.name)
