@@ -87,9 +87,11 @@ class _CDP:
         self.ws.close()
 
 
-def open_page(page: Path, probe_js: str, screenshot: Path, width: int = 1400, timeout: float = 90.0) -> PageRun:
-    """Load ``page`` in headless Chromium, run ``probe_js`` (an expression returning JSON-able
-    data) after the load event, and save a full-page screenshot to ``screenshot``."""
+def open_page(page: Path, probe_js: str, screenshot: Path, width: int = 1400, timeout: float = 90.0,
+              ready_js: str = "true") -> PageRun:
+    """Load ``page`` in headless Chromium, wait until ``ready_js`` is true (polled, at most
+    ``timeout`` s), run ``probe_js`` (an expression returning JSON-able data) and save a
+    full-page screenshot to ``screenshot``."""
     browser = find_browser()
     if browser is None:
         raise FileNotFoundError("no chromium on PATH (.ci/run installs Debian's chromium)")
@@ -123,7 +125,14 @@ def open_page(page: Path, probe_js: str, screenshot: Path, width: int = 1400, ti
             cdp.call("Emulation.setDeviceMetricsOverride", width=width, height=1000, deviceScaleFactor=1, mobile=False)
             cdp.call("Page.navigate", url=Path(page).resolve().as_uri())
             cdp.wait_event("Page.loadEventFired", timeout)
-            time.sleep(1.0)   # plotly finishes its layout in animation frames after the load event
+            # plotly finishes some of its drawing in animation frames after the load event
+            end = time.monotonic() + timeout
+            while time.monotonic() < end:
+                ok = cdp.call("Runtime.evaluate", expression=f"!!({ready_js})", returnByValue=True)
+                if ok.get("result", {}).get("value"):
+                    break
+                time.sleep(0.25)
+            time.sleep(0.5)
             res = cdp.call("Runtime.evaluate", expression=probe_js, returnByValue=True, awaitPromise=True)
             run.probe = res.get("result", {}).get("value")
             metrics = cdp.call("Page.getLayoutMetrics")

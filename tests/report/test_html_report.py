@@ -46,6 +46,12 @@ PROBE = """(() => {
 })()"""
 
 
+# every figure laid out, the 3-D one with its WebGL canvas
+READY = """[...document.querySelectorAll('.js-plotly-plot')].every(d => d._fullLayout)
+  && document.querySelectorAll('.js-plotly-plot').length > 0
+  && document.querySelectorAll('#fig-well-1 .gl-container canvas').length > 0"""
+
+
 @pytest.fixture(scope="module")
 def report(tmp_path_factory):
     """The report of the small case in field units, with a short transient and a warning."""
@@ -104,7 +110,7 @@ def test_renders_in_headless_chromium(report, tmp_path):
         pytest.skip("no chromium on PATH")
     path, _, _ = report
     shot = tmp_path / "report.png"
-    run = open_page(path, PROBE, shot)
+    run = open_page(path, PROBE, shot, ready_js=READY)
     keep = os.environ.get("DRILLSTRING_SCREENSHOTS")
     if keep:
         Path(keep).mkdir(parents=True, exist_ok=True)
