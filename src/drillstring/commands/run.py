@@ -55,6 +55,7 @@ def _run_lumped(case, out: Path, duration: float | None) -> Path:
     t_end = 20.0 if duration is None else duration
     with console.status(f"lumped model: {t_end:g} s simulated"):
         ds = run_lumped(params, t_end=t_end)
+    ds.attrs["case_name"] = case.name   # figures and reports name the case
     return save(ds, out)
 
 
