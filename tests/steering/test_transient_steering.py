@@ -65,11 +65,14 @@ def test_motor_turns_the_bit_faster_than_the_string(make_case):
         b.mu_bit * prep.info["bit_radius"] * prep.info["wob_target"] * g, rel=1e-9)
 
 
-def test_rgd_bit_with_a_motor_is_refused(make_case):
-    from drillstring.errors import CaseError
+def test_rgd_bit_with_a_motor_sees_the_rotor(make_case):
+    from drillstring.transient.build import RotorRGDBit
+    from drillstring.case.loader import case_from_dict
     case = make_case(inc_deg=30.0)
     data = case.model_dump(by_alias=True)
     data["simulation"] = {"bit": {"law": "rgd"}}
-    from drillstring.case.loader import case_from_dict
-    with pytest.raises(CaseError, match="simulation.bit.law"):
-        prepare(case_from_dict(data), duration=0.01)
+    prep = prepare(case_from_dict(data), duration=0.01)
+    assert isinstance(prep.bit, RotorRGDBit) and prep.bit.rotor == pytest.approx(180 * np.pi / 30)
+    # the seeded history is on the bit's total angle: string 60 + rotor 180 = 240 rpm
+    h = prep.bit.state_dict()
+    assert (h["p"][-1] - h["p"][-2]) / (h["t"][-1] - h["t"][-2]) == pytest.approx(240 * np.pi / 30, rel=1e-9)

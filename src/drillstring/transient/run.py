@@ -38,10 +38,10 @@ from ..errors import CaseError, ConvergenceError
 from ..fem import static as fem_static
 from ..integrators import CentralDifference, GeneralizedAlpha, NewtonOptions
 from ..integrators.base import IntegratorState
-from .bitrock import RateIndependentBit, RGDBit, weakening
+from .bitrock import RateIndependentBit, weakening
 from ..fem.build import bends_of, sections_of, wall_contact_of
 from ..fem.model import FEModel
-from .build import RotorBit, TopBottom, mesh_of, monitor_nodes, point_masses_top, rotor_speed_of, supports_of
+from .build import RotorBit, TopBottom, rgd_bit_of, mesh_of, monitor_nodes, point_masses_top, rotor_speed_of, supports_of
 from .observe import Observer, Observers, default_observers
 from .observe import _end_forces  # noqa: F401 (tests/fem reach the sampler here)
 from .output import (ResultWriter, StoreError, checkpoint_path, load_checkpoint, read_manifest, save_checkpoint,
@@ -122,12 +122,8 @@ def prepare(case, spec: SimulationSpec | None = None, duration: float | None = N
     rotor = rotor_speed_of(case)      # a motor turns the bit faster than the string (0 without one)
     if drilling and b.law == "rate_independent":
         tob0 = b.mu_bit * radius * wob * weakening(omega0 + rotor, b.weakening_ratio, b.omega_c, b.omega_reg)[0]
-    elif drilling and b.law == "rgd" and rotor:
-        raise CaseError("simulation.bit.law", "rgd", "'rate_independent' with a motor in the string (the "
-                        "depth-of-cut law's blade history follows the bit node, not the rotor below the bend)")
     elif drilling and b.law == "rgd":
-        bit = RGDBit(nn, b.blades, radius, b.epsilon, b.zeta, b.sigma, b.wear_flat, b.mu_gamma, b.omega_reg,
-                     b.d_smooth, b.history, spec.dt)
+        bit = rgd_bit_of(nn, b, radius, spec.dt, rotor)     # RotorRGDBit with a motor: the total angle
         depth0 = bit.depth_for(wob)
         tob0 = bit.wob_tob(depth0, omega0)[1]
     lumped = spec.integrator == "central_difference"
