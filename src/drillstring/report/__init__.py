@@ -141,7 +141,10 @@ def html_report(case, path, *, units: Optional[str] = None, tnd=None, broomstick
         t0 = (0.2 * t_end if t_from is None else float(t_from)) if ds is not None else 0.0
         sections = _sections(case, u, tnd, broomstick, static, modal, ds, t0, title)
     all_warnings = []
-    for w in given + logged + T.derived_warnings(case, u, tnd, modal, ds, t0):
+    derived = T.derived_warnings(case, u, tnd, modal, ds, t0)
+    if any("ω² < 0" in w for w in given + logged):    # the modal analysis said it already
+        derived = [w for w in derived if "ω² < 0" not in w]
+    for w in given + logged + derived:
         if w not in all_warnings:
             all_warnings.append(w)
     sections[1].warnings(all_warnings)

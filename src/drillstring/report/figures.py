@@ -59,7 +59,8 @@ def trajectory_figure(traj, u: DisplayUnits, string_md=None, title: str = "") ->
     fig = go.Figure(go.Scatter3d(
         x=n, y=e, z=z, mode="lines", customdata=np.column_stack([md, dls]), hovertemplate=hover,
         # plain lists: plotly.js reads a typed array as a colour here, not as values on the scale
-        line=dict(width=6, color=dls.tolist(), colorscale="Viridis", colorbar=dict(title=u.unit("dls"))),
+        line=dict(width=6, color=dls.tolist(), colorscale="Viridis", colorbar=dict(title=u.unit("dls")),
+                  cmin=0.0, cmax=max(float(dls.max()), 1.0)),    # a straight well: 0 on a 0–1 scale
         name="well path", showlegend=False))    # a legend entry of a colour-scaled 3-D line: plotly.js warns
     if string_md is not None:     # the BHA (below the drill pipe) drawn thicker in red
         pts = traj.at(np.asarray(string_md, float))
@@ -69,8 +70,10 @@ def trajectory_figure(traj, u: DisplayUnits, string_md=None, title: str = "") ->
     # look across the well's departure (from the side), not along it
     dn, de = n[-1] - n[0], e[-1] - e[0]
     h = float(np.hypot(dn, de))
-    side = (-de / h, dn / h) if h > 1e-9 * span else (1.0, 0.0)
-    camera = dict(eye=dict(x=1.9 * side[0], y=1.9 * side[1], z=0.5))
+    if h > 0.01 * span:
+        camera = dict(eye=dict(x=-1.9 * de / h, y=1.9 * dn / h, z=0.5))
+    else:   # a vertical well: the usual oblique view, so north and east both read
+        camera = dict(eye=dict(x=1.35, y=1.35, z=0.6))
     fig.update_layout(template=TEMPLATE, title=f"{title}: well path (equal scales)", height=620,
                       scene_camera=camera,
                       scene=dict(xaxis=dict(title=u.label("north", "depth"), range=rng[0]),
