@@ -185,6 +185,9 @@ def _sections(case, u, tnd, broom, static, modal, ds, t_from, title) -> list[Sec
     s.p("Stiff-string finite-element equilibrium with wall contact and friction. Contact force per length "
         "(node force over the string length it stands for), so it does not depend on the element length.")
     s.table("load cases (FE beside the soft string)", T.static_rows(static, u, tnd))
+    if not np.any(static.node["contact_force"] > 0):
+        s.p("No wall contact in any load case: the string stays off the wall (in a straight vertical hole "
+            "with no lateral load the static state is centred), so the contact force is zero everywhere.")
     s.figure(F.static_figure(static, u, bha_md=bha_top, title=title))
     sections.append(s)
 
@@ -196,7 +199,8 @@ def _sections(case, u, tnd, broom, static, modal, ds, t_from, title) -> list[Sec
     if unstable:
         m.p(f"{unstable} mode(s) have ω² < 0: the static state they are taken about is past buckling, so these "
             "modes and any critical speed from them are not physical.")
-    m.table("modes of the whole string", T.modal_rows(modal))
+    m.table("modes of the whole string" + (" — NOT PHYSICAL (state past buckling)" if unstable else ""),
+            T.modal_rows(modal))
     bha_rows = T.bha_rows(modal)
     if bha_rows and not unstable:
         top = modal.attrs.get("bha_top_md")
@@ -207,7 +211,8 @@ def _sections(case, u, tnd, broom, static, modal, ds, t_from, title) -> list[Sec
         m.table("critical speeds (order × spin = natural frequency)", crit)
     elif not crit:
         m.p(f"No critical speed between {modal.rpm[0]:g} and {modal.rpm[-1]:g} rpm.")
-    m.figure(F.campbell_figure(modal, u, rpm_op if rpm_op > 0 else 60.0, title=title))
+    m.figure(F.campbell_figure(modal, u, rpm_op if rpm_op > 0 else 60.0,
+                               title=title + (" — NOT PHYSICAL (state past buckling)" if unstable else "")))
     sections.append(m)
 
     if ds is not None:

@@ -269,9 +269,15 @@ def transient_surface_figure(ds, u: DisplayUnits, title: str = "") -> go.Figure:
     fig = make_subplots(rows=len(panels), cols=1, shared_xaxes=True, vertical_spacing=0.04,
                         subplot_titles=[_pretty(n) for n, _ in panels])
     for r, (n, q) in enumerate(panels, start=1):
-        fig.add_trace(go.Scatter(x=t[::s], y=u(ds[n].values[::s], q), name=_pretty(n), showlegend=False,
+        y = u(ds[n].values[::s], q)
+        fig.add_trace(go.Scatter(x=t[::s], y=y, name=_pretty(n), showlegend=False,
                                  line=dict(width=1)), row=r, col=1)
-        fig.update_yaxes(title_text=u.label(_pretty(n), q), row=r, col=1, exponentformat="none")
+        fig.update_yaxes(title_text=u.label(_pretty(n), q), row=r, col=1, exponentformat="none", tickformat="~g")
+        # a series steady to round-off would get ticks of 15 digits: show it flat in a ±0.1 % band
+        mid = float(np.nanmean(y)) if y.size else 0.0
+        half = max(1e-3 * abs(mid), 1e-9)
+        if y.size and float(np.nanmax(y) - np.nanmin(y)) < 1e-2 * half:
+            fig.update_yaxes(range=[mid - half, mid + half], row=r, col=1)
     fig.update_xaxes(title_text="time (s)", row=len(panels), col=1)
     fig.update_layout(template=TEMPLATE, title=f"{title}: hook load, torque, WOB and TOB", height=200 * len(panels) + 120)
     return fig
