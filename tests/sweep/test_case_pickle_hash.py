@@ -88,3 +88,13 @@ def test_hash_ignores_key_order_comments_and_the_file_location(tmp_path):
     csv.write_text("\n".join(lines[:-1] + [",".join(last)]) + "\n")
     assert case_hash(load_case(d1 / "case.toml")) != case_hash(load_case(src / "case.toml"))
     assert "survey_file" in canonical_content(load_case(src / "case.toml"))["well"]
+
+
+def test_hash_ignores_what_changes_no_result():
+    """Display units and the description change how results are shown, not the results: a run
+    resumed with ``display_units = "field"`` continues the same run."""
+    case = load_case(ROOT / "examples" / "jinqian_511_7_h1" / "case.toml")
+    h = case_hash(case)
+    assert case_hash(case.model_copy(update={"display_units": "field"})) == h
+    assert case_hash(case.model_copy(update={"description": "another text"})) == h
+    assert case_hash(apply_values(case, {"operation.rpm": "61 rpm"})) != h

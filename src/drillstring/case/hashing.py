@@ -6,8 +6,8 @@ matter, and a survey read from ``well.survey_file`` enters through its stations 
 azimuth), so editing the CSV changes the hash while moving it does not.
 
 Canonical form: ``case.model_dump(mode="json", by_alias=True)`` with the survey file replaced by
-its stations and the ``sweep`` table (thresholds of an operating-window map, which do not change
-any result) left out, written as JSON with sorted keys and no whitespace; floats are written by
+its stations and what changes no result left out: the ``sweep`` table (thresholds of an
+operating-window map), ``display_units`` (how tables and figures are shown) and ``description``, written as JSON with sorted keys and no whitespace; floats are written by
 ``repr`` (shortest round-trip form), so equal floats give equal text. SHA-256 of its UTF-8 bytes.
 
 The open tables (``simulation``, ``lumped``, ``torsion``) are hashed as written in the case (they
@@ -22,7 +22,7 @@ import json
 __all__ = ["case_hash", "canonical_content", "HASH_EXCLUDED"]
 
 #: Top-level tables that do not change any result and stay out of the hash.
-HASH_EXCLUDED = ("sweep",)
+HASH_EXCLUDED = ("sweep", "display_units", "description")
 
 
 def canonical_content(case) -> dict:
