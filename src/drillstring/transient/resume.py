@@ -21,6 +21,7 @@ import threading
 import uuid
 
 import numpy as np
+from numba import njit
 
 from .. import __version__
 from ..errors import ConvergenceError, DrillstringError
@@ -149,6 +150,22 @@ class StopSignals:
         return False
 
 
+@njit(cache=True)
+def _worst_excess(qf, idx, clearance, lim):
+    """Position in ``idx`` of the node furthest beyond its penetration limit, or −1 when every
+    node is within it; a non-finite state counts as beyond (compiled: it runs every step)."""
+    worst, wv = -1, 0.0
+    for k in range(idx.size):
+        b = 6 * idx[k]
+        over = np.hypot(qf[b + 1], qf[b + 2]) - clearance[k] - lim[k]
+        if not over <= 0.0:                    # NaN too
+            if not np.isfinite(over):
+                return k
+            if worst < 0 or over > wv:
+                worst, wv = k, over
+    return worst
+
+
 def check_in_hole(model, qf: np.ndarray, t: float, node_md: np.ndarray) -> None:
     """Refuse a state whose string penetrates the wall by more than :data:`PENETRATION_LIMIT`
     of its contact radius at any contact node (a diverged or unresolved step: the rpm 1e5 run
@@ -158,16 +175,16 @@ def check_in_hole(model, qf: np.ndarray, t: float, node_md: np.ndarray) -> None:
     idx = model.contact_nodes
     if idx.size == 0:
         return
-    x = qf.reshape(-1, 6)[idx]
-    pen = np.hypot(x[:, 1], x[:, 2]) - model.contact_clearance
+    clearance = model.contact_clearance
     radius = np.asarray(model.contact.radius, float) * np.ones(model.n_nodes)
     lim = PENETRATION_LIMIT * radius[idx]
-    over = pen - lim
-    if not np.all(over <= 0):   # NaN included
-        k = int(np.nanargmax(np.where(np.isfinite(over), over, np.inf)))
+    k = _worst_excess(qf, np.ascontiguousarray(idx, np.int64), np.ascontiguousarray(clearance, float), lim)
+    if k >= 0:
         n = int(idx[k])
+        x = qf.reshape(-1, 6)[n]
+        pen = float(np.hypot(x[1], x[2]) - clearance[k])
         raise StateLimitError(
-            f"the step to t = {t:.6g} s left the hole: node {n} (MD {node_md[n]:.1f} m) is {pen[k] * 1e3:.4g} mm "
+            f"the step to t = {t:.6g} s left the hole: node {n} (MD {node_md[n]:.1f} m) is {pen * 1e3:.4g} mm "
             f"into the wall, beyond the limit of the contact law ({lim[k] * 1e3:.3g} mm = {PENETRATION_LIMIT:g} x "
             f"the contact radius); the step is rejected. Reduce simulation.dt or check the operating values",
             "penetration", n, float(node_md[n]))
