@@ -26,7 +26,13 @@ def test_modal_dataset_is_cf_with_modes_and_critical_speeds_as_variables(tmp_pat
     assert "critical_speeds" not in ds.attrs
     assert ds.sizes["critical"] == len(res.critical)
     back = type(res).load(res.save(tmp_path / "m.nc"))
-    assert back.critical == pytest.approx(res.critical) if res.critical else back.critical == []
+    # each critical speed a record (order, mode, kind, whirl, rpm, frequency_hz): the floats go
+    # through float64 variables, exact up to representation (pytest.approx refuses nested records)
+    assert len(back.critical) == len(res.critical)
+    for b, r in zip(back.critical, res.critical):
+        assert b.keys() == r.keys()
+        for k, v in r.items():
+            assert b[k] == (pytest.approx(v, rel=1e-12) if isinstance(v, float) else v), k
     np.testing.assert_allclose(back.bha_energy, res.bha_energy)
 
 

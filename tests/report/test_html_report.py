@@ -8,6 +8,7 @@ plotly figure is checked to have laid out and drawn, and a full-page screenshot 
 """
 from __future__ import annotations
 
+import json
 import os
 import re
 import shutil
@@ -78,13 +79,23 @@ def test_page_is_self_contained(report):
     assert text.count("class='figure'") == EXPECTED_FIGURES
 
 
+def _json_text(s: str) -> str:
+    """A JSON string's content with its escapes decoded (as it was when a match cut it short)."""
+    try:
+        return json.loads(f'"{s}"')
+    except ValueError:
+        return s
+
+
 def test_field_units_and_summary(report):
     _, text, case = report
     # field units throughout: the case says display_units = "field"
     # (membership tested outside assert: pytest would diff a 7 MB page on failure)
     main = text.split("<main>")[1]
     visible = re.sub(r"<script.*?</script>", "", main, flags=re.S)          # tables and text
-    titles = " ".join(re.findall(r'"(?:title|text)":\{?"?(?:text":")?([^"]*)"', main)).replace("\\u002f", "/")
+    # figure titles as plotly's JSON wrote them: with orjson installed non-ASCII stays as is, with
+    # the standard library's encoder it is \uXXXX-escaped ("ft\u00b7lbf"): decode either way
+    titles = " ".join(_json_text(t) for t in re.findall(r'"(?:title|text)":\{?"?(?:text":")?([^"]*)"', main))
     missing = [unit for unit in ("(ft)", "(klbf)", "(ft·lbf)", "ppg", "°/100 ft", "(in)") if unit not in visible]
     assert not missing
     missing = [unit for unit in ("(ft)", "(klbf)", "(ft·lbf)", "(lbf/ft)", "(in)") if unit not in titles]
