@@ -1,4 +1,5 @@
-"""Reading the files a user names (case, survey): regular files only, of bounded size."""
+"""Files: reading the files a user names (case, survey: regular files only, of bounded size), and
+the directory fsync that makes an atomic rename durable (results store, sweep records)."""
 from __future__ import annotations
 
 import os
@@ -7,7 +8,7 @@ from pathlib import Path
 
 from .errors import CaseError
 
-__all__ = ["read_regular_file"]
+__all__ = ["read_regular_file", "fsync_dir"]
 
 
 def read_regular_file(path: Path, what: str, max_bytes: int) -> bytes:
@@ -44,5 +45,20 @@ def read_regular_file(path: Path, what: str, max_bytes: int) -> bytes:
         return b"".join(chunks)
     except OSError as exc:
         raise CaseError(what, str(path), f"cannot be read ({exc.strerror})") from None
+    finally:
+        os.close(fd)
+
+
+def fsync_dir(folder: Path) -> None:
+    """fsync a directory so a rename inside it survives a power cut (best effort: some file
+    systems refuse to open or sync a directory, and then the rename is as durable as they make it)."""
+    try:
+        fd = os.open(folder, os.O_RDONLY)
+    except OSError:
+        return
+    try:
+        os.fsync(fd)
+    except OSError:
+        pass
     finally:
         os.close(fd)

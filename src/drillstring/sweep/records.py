@@ -24,6 +24,8 @@ import os
 import tempfile
 from pathlib import Path
 
+from ..files import fsync_dir as _fsync_dir
+
 log = logging.getLogger(__name__)
 
 __all__ = ["record_key", "atomic_write_bytes", "atomic_write_json", "load_record", "record_path",
@@ -46,19 +48,6 @@ def record_path(sweep_dir: Path, key: str) -> Path:
 
 def result_path(sweep_dir: Path, key: str, suffix: str) -> Path:
     return Path(sweep_dir) / CASES_DIR / f"{key}{suffix}"
-
-
-def _fsync_dir(folder: Path) -> None:
-    try:
-        fd = os.open(folder, os.O_RDONLY)
-    except OSError:
-        return
-    try:
-        os.fsync(fd)
-    except OSError:
-        pass
-    finally:
-        os.close(fd)
 
 
 def atomic_write_bytes(path: Path, data: bytes) -> Path:

@@ -48,6 +48,7 @@ import h5py
 import numpy as np
 
 from ..errors import CaseError
+from ..files import fsync_dir as _fsync_dir
 from ..output_guard import STORE_MARKER, lock_output
 
 log = logging.getLogger(__name__)
@@ -89,19 +90,6 @@ def store_path(results: Path) -> Path:
     """The store folder of the results file ``results``."""
     results = Path(results)
     return results.with_name(results.name + ".store")
-
-
-def _fsync_dir(path: Path) -> None:
-    try:
-        fd = os.open(path, os.O_RDONLY)
-    except OSError:
-        return
-    try:
-        os.fsync(fd)
-    except OSError:
-        pass
-    finally:
-        os.close(fd)
 
 
 def _sha256(path: Path) -> str:
