@@ -1,5 +1,5 @@
 """Files: reading the files a user names (case, survey: regular files only, of bounded size), and
-the directory fsync that makes an atomic rename durable (results store, sweep records)."""
+the durable atomic replacement of a finished file (results store, checkpoints, sweep records)."""
 from __future__ import annotations
 
 import os
@@ -8,7 +8,7 @@ from pathlib import Path
 
 from .errors import CaseError
 
-__all__ = ["read_regular_file", "fsync_dir"]
+__all__ = ["read_regular_file", "fsync_dir", "commit_file"]
 
 
 def read_regular_file(path: Path, what: str, max_bytes: int) -> bytes:
@@ -62,3 +62,17 @@ def fsync_dir(folder: Path) -> None:
         pass
     finally:
         os.close(fd)
+
+
+def commit_file(tmp: Path, final: Path) -> Path:
+    """Atomically replace ``final`` by the finished, closed file ``tmp``: fsync its data, rename
+    it (atomic on POSIX) and fsync the folder, so a kill or power cut leaves the old file or the new one."""
+    tmp, final = Path(tmp), Path(final)
+    fd = os.open(tmp, os.O_RDONLY)
+    try:
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+    os.replace(tmp, final)
+    fsync_dir(final.parent)
+    return final

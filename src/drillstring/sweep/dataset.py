@@ -20,9 +20,10 @@ import numpy as np
 import xarray as xr
 
 from ..errors import CaseError
+from ..files import commit_file
 from .analyses import get_analysis
 from .grid import Grid
-from .records import MANIFEST, atomic_rename, atomic_write_bytes, load_record
+from .records import MANIFEST, atomic_write_bytes, load_record
 
 __all__ = ["gather", "write_summary", "read_manifest", "display_values"]
 
@@ -133,7 +134,7 @@ def write_summary(ds: xr.Dataset, sweep_dir) -> list[Path]:
     sweep_dir = Path(sweep_dir)
     tmp = sweep_dir / f".summary.{os.getpid()}.tmp.nc"
     ds.to_netcdf(tmp, engine="h5netcdf")
-    paths = [atomic_rename(tmp, sweep_dir / "summary.nc")]
+    paths = [commit_file(tmp, sweep_dir / "summary.nc")]
     fields = [k for k in ds.coords if k != "case" and "display_unit" in ds[k].attrs]
     metric_vars = [k for k in ds.data_vars if k not in ("status", "error", "case_hash", "result_file", "attempts",
                                                         "wall_time_s")]

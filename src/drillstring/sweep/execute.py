@@ -29,9 +29,10 @@ import dask
 from .. import __version__
 from ..case.hashing import case_hash, canonical_content
 from ..errors import CaseError
+from ..files import commit_file
 from .analyses import Analysis, check_options, get_analysis
 from .grid import Grid, apply_values
-from .records import (CASES_DIR, MANIFEST, atomic_rename, atomic_write_json, load_record, record_key,
+from .records import (CASES_DIR, MANIFEST, atomic_write_json, load_record, record_key,
                       record_path, result_path)
 
 log = logging.getLogger(__name__)
@@ -81,7 +82,7 @@ def run_case(case, analysis: Analysis | str, options: dict, sweep_dir: str, key:
         if set(metrics) != set(an.metrics):
             raise RuntimeError(f"analysis {analysis} returned metrics {sorted(set(metrics) ^ set(an.metrics))} "
                                "outside its declared set")
-        atomic_rename(tmp, final)
+        commit_file(tmp, final)
         _remove_siblings(tmp)
         rec.update(status="ok", error="", error_type="", metrics={k: float(v) for k, v in metrics.items()},
                    result_file=f"{CASES_DIR}/{final.name}")

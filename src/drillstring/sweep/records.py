@@ -76,16 +76,6 @@ def atomic_write_json(path: Path, obj) -> Path:
     return atomic_write_bytes(path, json.dumps(obj, indent=1, sort_keys=True, allow_nan=True).encode())
 
 
-def atomic_rename(tmp: Path, path: Path) -> Path:
-    """Move a finished file (already closed) into place atomically, after an fsync of its data."""
-    fd = os.open(tmp, os.O_RDONLY)
-    try:
-        os.fsync(fd)
-    finally:
-        os.close(fd)
-    os.replace(tmp, path)
-    _fsync_dir(Path(path).parent)
-    return Path(path)
 
 
 def load_record(sweep_dir: Path, key: str, case_hash: str | None = None) -> dict | None:

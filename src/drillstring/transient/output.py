@@ -48,7 +48,7 @@ import h5py
 import numpy as np
 
 from ..errors import CaseError
-from ..files import fsync_dir as _fsync_dir
+from ..files import commit_file, fsync_dir as _fsync_dir
 from ..output_guard import STORE_MARKER, lock_output
 
 log = logging.getLogger(__name__)
@@ -100,28 +100,11 @@ def _sha256(path: Path) -> str:
     return h.hexdigest()
 
 
-def _commit(tmp: Path, final: Path) -> None:
-    """fsync ``tmp``, rename it to ``final`` and fsync the folder (atomic replacement)."""
-    fd = os.open(tmp, os.O_RDONLY)
-    try:
-        os.fsync(fd)
-    finally:
-        os.close(fd)
-    os.replace(tmp, final)
-    _fsync_dir(final.parent)
-
-
-def commit_file(tmp: Path, final: Path) -> Path:
-    """Atomically replace ``final`` by the finished file ``tmp`` (fsync, rename, fsync folder)."""
-    _commit(Path(tmp), Path(final))
-    return Path(final)
-
-
 def _write_json(path: Path, data: dict) -> None:
     tmp = path.with_name(path.name + ".tmp")
     with open(tmp, "w", encoding="utf-8") as f:
         json.dump(data, f)
-    _commit(tmp, path)
+    commit_file(tmp, path)
 
 
 def _checked(values) -> dict:
@@ -206,7 +189,7 @@ class ResultWriter:
                 values = np.asarray(values)
                 var = f.create_variable(v.name, v.dims, values.dtype, data=values, **_checked(values))
                 var.attrs.update(long_name=v.long_name, **({"units": v.units} if v.units else {}))
-        _commit(hdr_tmp, building / "header.nc")
+        commit_file(hdr_tmp, building / "header.nc")
         self.manifest = {
             "format": FORMAT, "run_id": run_id, "dims": dims,
             "variables": [{"owner": o, "name": v.name, "dims": list(v.dims), "units": v.units,
@@ -324,7 +307,7 @@ class ResultWriter:
                         f.create_dataset(vname, data=data, **_checked(data))
             for vname, values in self._puts.items():
                 f.create_dataset(vname, data=values, **_checked(values))
-        _commit(tmp, self.store / name)
+        commit_file(tmp, self.store / name)
         seg = {"file": name, "sha256": _sha256(self.store / name),
                "rows": {d: k for d, (_, k) in rows.items()}, "puts": sorted(self._puts)}
         self.manifest["segments"].append(seg)
@@ -447,7 +430,7 @@ def consolidate(store: Path, out: Path) -> Path:
     tmp = out.with_name(out.name + ".tmp")
     enc = {name: {"fletcher32": True} for name, v in ds.variables.items() if v.ndim and v.size}
     ds.to_netcdf(tmp, engine="h5netcdf", encoding=enc)
-    _commit(tmp, out)
+    commit_file(tmp, out)
     return out
 
 
@@ -494,7 +477,7 @@ def save_checkpoint(results: Path, data: dict) -> Path:
     tmp = path.with_name(path.name + ".tmp")
     with open(tmp, "wb") as f:
         np.savez(f, **flat)
-    _commit(tmp, path)
+    commit_file(tmp, path)
     return path
 
 
