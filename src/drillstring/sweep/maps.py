@@ -19,6 +19,7 @@ import json
 import logging
 import math
 import re
+import textwrap
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -160,6 +161,23 @@ def _grid_values(ds, name, y):
     return v if y else v[None, :]
 
 
+def _wrapped(fig, fontsize: float, *lines: str) -> str:
+    """Title lines wrapped to the figure's width (a narrow grid of two columns would clip them)."""
+    chars = max(20, int(fig.get_figwidth() * 72 / (0.6 * fontsize)))   # ~0.6 em per character
+    return "\n".join(textwrap.fill(line, chars) for line in lines)
+
+
+def _label_grid(ax, xv, yv, xl, yl, y) -> None:
+    """Ticks at the swept values and the axis labels; no y axis for a one-parameter sweep."""
+    ax.set_xticks(xv)
+    ax.set_xlabel(xl)
+    if y:
+        ax.set_yticks(yv)
+        ax.set_ylabel(yl)
+    else:
+        ax.set_yticks([])
+
+
 def plot_maps(ds, outdir, limits: list[Limit], metrics=None) -> list[Path]:
     """One heatmap per metric (``map_<metric>.png``) and ``safe_window.png``; returns the paths."""
     import matplotlib
@@ -201,14 +219,8 @@ def plot_maps(ds, outdir, limits: list[Limit], metrics=None) -> list[Path]:
                 s = 1e3 if unit in ("N", "N m") else (1e6 if unit == "Pa" else 1.0)
                 if y and len(xv) > 1 and len(yv) > 1 and lo < lim.value / s < hi:
                     ax.contour(xv, yv, vals, levels=[lim.value / s], colors="red", linewidths=1.5)
-        ax.set_xticks(xv)
-        ax.set_xlabel(xl)
-        if y:
-            ax.set_yticks(yv)
-            ax.set_ylabel(yl)
-        else:
-            ax.set_yticks([])
-        ax.set_title(f"{title0}\n{ds[m].attrs.get('long_name', m)}", fontsize=9)
+        _label_grid(ax, xv, yv, xl, yl, y)
+        ax.set_title(_wrapped(fig, 9, title0, ds[m].attrs.get("long_name", m)), fontsize=9)
         p = outdir / f"map_{m}.png"
         fig.savefig(p, dpi=110)
         plt.close(fig)
@@ -229,15 +241,9 @@ def plot_maps(ds, outdir, limits: list[Limit], metrics=None) -> list[Path]:
             else:
                 txt = "".join(letters[lab] for lab, ok in per.items() if not (ok if y else ok[None, :])[i, j])
             ax.text(xx, yy, txt, ha="center", va="center", fontsize=9)
-    ax.set_xticks(xv)
-    ax.set_xlabel(xl)
-    if y:
-        ax.set_yticks(yv)
-        ax.set_ylabel(yl)
-    else:
-        ax.set_yticks([])
+    _label_grid(ax, xv, yv, xl, yl, y)
     legend = "; ".join(f"{letters[lab]}: breaks {lab}" for lab in per) or "no limits: every finished case is safe"
-    ax.set_title(f"{title0}: safe window (green)\n{legend}", fontsize=8)
+    ax.set_title(_wrapped(fig, 8, f"{title0}: safe window (green)", legend), fontsize=8)
     p = outdir / "safe_window.png"
     fig.savefig(p, dpi=110)
     plt.close(fig)
