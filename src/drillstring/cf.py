@@ -5,9 +5,14 @@ netCDF results follow the CF conventions (``Conventions = "CF-1.10"``): every va
 revolutions per minute), ``standard_name`` where the CF table has one (``time``, ``depth``),
 coordinates are coordinates, and data is never a JSON string in an attribute.
 
-CSV tables use one header style: ``name [unit]``, where ``name`` is the Dataset variable's
-name and ``unit`` its UDUNITS ``units`` (no brackets for dimensionless and text columns), and
-floats are written rounded to :data:`CSV_DIGITS` significant digits.
+CSV tables use one header style, ``name_unit`` (:func:`header`): ``name`` is the Dataset
+variable's name and ``unit`` a token spelling its units (:func:`unit_token`: ``md_m``,
+``surface_torque_N_m``, ``contact_force_per_length_N_per_m``, ``dls_deg_per_30m``,
+``frequency_Hz``); dimensionless and text columns carry the bare name. It is the style the
+contracts of the stability and steering tables spell (``max_collision_force_N``,
+``toolface_deg``), so every table uses it. Floats are written rounded to :data:`CSV_DIGITS`
+significant digits. :func:`parse_header` reads a header back (this style, and ``name [unit]`` /
+``name (unit)`` on input). docs/outputs.md lists the tokens.
 """
 from __future__ import annotations
 
@@ -57,9 +62,87 @@ def scalar_attrs(info: dict, prefix: str = "") -> dict:
     return out
 
 
+#: UDUNITS spellings whose token the generic rule of :func:`unit_token` would not give well
+_TOKEN_SPECIAL = {"min-1": "rpm", "rpm": "rpm", "9.80665 m s-2": "g0", "degree/(30 m)": "deg_per_30m",
+                  "degree/(100 ft)": "deg_per_100ft", "percent": "pct", "%": "pct", "1/m": "per_m",
+                  "m-1": "per_m", "1/s": "per_s", "s-1": "per_s"}
+#: tokens of the units the package writes, with the UDUNITS units they stand for (for reading back)
+_KNOWN_UNITS = ("m", "mm", "m2", "m3", "s", "Hz", "rad", "degree", "N", "kN", "N m", "kN m", "N/m", "N m/m",
+                "Pa", "MPa", "kg", "kg/m", "kg m-3", "m/s", "m s-2", "rad/s", "rad/m", "min-1", "9.80665 m s-2",
+                "degree/(30 m)", "degree/(100 ft)", "1/m", "1/s", "percent",
+                # field display units (drillstring.display_units)
+                "ft", "in", "klbf", "ft lbf", "lbf/ft", "ppg", "lb/ft", "ksi", "ft/min", "ft/h", "m/h")
+
+
+def _term(t: str) -> tuple[str, bool]:
+    """One factor of a UDUNITS product (``m``, ``s-2``, ``m2``) as (token text, in denominator)."""
+    import re
+    m = re.fullmatch(r"([A-Za-z]+)(-?\d*)", t)
+    if not m:
+        return t.replace(".", "p"), False
+    base, exp = m.group(1), m.group(2)
+    base = "deg" if base == "degree" else base
+    if exp.startswith("-"):
+        return base + ("" if exp == "-1" else exp[1:]), True
+    return base + exp, False
+
+
+def unit_token(units: str | None) -> str:
+    """The CSV token of a UDUNITS ``units`` string: ``"N m"`` → ``N_m``, ``"N/m"`` → ``N_per_m``,
+    ``"kg m-3"`` → ``kg_per_m3``, ``"degree"`` → ``deg``, ``"min-1"`` → ``rpm``,
+    ``"9.80665 m s-2"`` → ``g0``; empty for dimensionless (``None``, ``""``, ``"1"``).
+
+    Rule: factors of the numerator joined by ``_``, each factor of the denominator (after ``/``
+    or with a negative exponent) prefixed by ``per_``, exponents as trailing digits (``m2``).
+    """
+    if units in (None, "", "1"):
+        return ""
+    u = str(units).strip()
+    if u in _TOKEN_SPECIAL:
+        return _TOKEN_SPECIAL[u]
+    num_txt, _, den_txt = u.partition("/")
+    num, den = [], []
+    for t in num_txt.split():
+        tok, below = _term(t)
+        (den if below else num).append(tok)
+    for t in den_txt.strip("()").split():
+        tok, below = _term(t)
+        (num if below else den).append(tok)
+    out = "_".join(num) if num else ""
+    for d in den:
+        out += ("_per_" if out else "per_") + d
+    return out.replace(" ", "")
+
+
+_TOKENS = {unit_token(u): u for u in _KNOWN_UNITS}
+
+
 def header(name: str, units: str | None) -> str:
-    """The CSV column header of a variable: ``name [unit]`` (bare ``name`` if dimensionless)."""
-    return name if units in (None, "", "1") else f"{name} [{units}]"
+    """The CSV column header of a variable: ``name_unit`` (:func:`unit_token`), bare ``name`` if
+    dimensionless. A name that already ends with its token is not suffixed again (``rpm``)."""
+    tok = unit_token(units)
+    if not tok or name == tok or name.endswith("_" + tok):
+        return name
+    return f"{name}_{tok}"
+
+
+def parse_header(text: str) -> tuple[str, str | None]:
+    """(name, UDUNITS units or None) of a CSV header: ``name_unit`` with a token this package
+    writes (longest token wins), or ``name [unit]`` / ``name (unit)`` (units returned as given)."""
+    import re
+    h = text.strip()
+    m = re.fullmatch(r"(?P<name>[^\[\(]+?)\s*[\[\(]\s*(?P<unit>[^\]\)]+?)\s*[\]\)]", h)
+    if m:
+        return m["name"].strip(), m["unit"]
+    if h in ("rpm",):
+        return h, "min-1"
+    best = None
+    for tok, unit in _TOKENS.items():
+        if h.endswith("_" + tok) and len(h) > len(tok) + 1 and (best is None or len(tok) > len(best[0])):
+            best = (tok, unit)
+    if best is None:
+        return h, None
+    return h[: -len(best[0]) - 1], best[1]
 
 
 def _fmt(v):

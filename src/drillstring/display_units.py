@@ -35,6 +35,10 @@ Use::
     u(traj.md, "depth")                 # array in ft
     u.label("MD", "depth")              # 'MD (ft)'   — axis labels and table headers
     u.column("md", "depth")             # 'md_ft'     — CSV column names (name_unit style)
+
+CSV files are written in SI with the Dataset's units (``hook_load_N``, :func:`drillstring.cf.header`);
+:meth:`DisplayUnits.csv_rows` / :meth:`DisplayUnits.convert_csv` turn such columns into the
+field units (``hook_load_klbf``, ``md_ft``, ``dls_deg_per_100ft``).
 """
 from __future__ import annotations
 
@@ -77,7 +81,6 @@ QUANTITIES: dict[str, tuple[str, tuple[str, str, str], tuple[str, str, str]]] = 
 CSV_UNITS = {"m": "depth", "mm": "diameter", "N": "force", "N m": "torque", "N/m": "force_per_length",
              "Pa": "stress", "kg/m": "linear_mass", "kg m-3": "density", "kg/m3": "density",
              "degree/(30 m)": "dls", "rad/m": "dls", "m/s": "velocity"}
-_CSV_HEADER = re.compile(r"^(.*?)\s*\[([^\]]+)\]\s*$")
 
 
 def _pint_unit(unit: str) -> str:
@@ -149,10 +152,10 @@ class DisplayUnits:
         return f"{name}_{self._entry(quantity)[3]}"
 
     def csv_rows(self, rows):
-        """CSV rows keyed ``name [unit]`` (the package's CSV header style, SI or as written) in
-        this system: columns whose unit is one of :data:`CSV_UNITS` are converted and renamed
-        (``hook_load [N]`` → ``hook_load [klbf]``); others pass unchanged. SI rows come back
-        as they are when the system is ``"si"``."""
+        """CSV rows keyed ``name_unit`` (the package's CSV header style, SI; ``name [unit]`` is
+        read too) in this system: columns whose unit is one of :data:`CSV_UNITS` are converted
+        and renamed (``hook_load_N`` → ``hook_load_klbf``); others pass unchanged. SI rows come
+        back as they are when the system is ``"si"``."""
         if self.system == "si":
             return list(rows)
         plan = {}
@@ -172,7 +175,7 @@ class DisplayUnits:
         return out
 
     def convert_csv(self, path, digits: int = 6):
-        """Rewrite the CSV file at ``path`` (``name [unit]`` headers, SI) in this system, floats
+        """Rewrite the CSV file at ``path`` (``name_unit`` headers, SI) in this system, floats
         to ``digits`` significant digits; nothing is done for ``"si"``. Returns the path."""
         import csv
         if self.system == "si":
@@ -195,16 +198,15 @@ class DisplayUnits:
         return path
 
     def _csv_plan(self, key: str):
-        m = _CSV_HEADER.match(key)
-        if not m or m.group(2).strip() not in CSV_UNITS:
+        from .cf import parse_header
+        name, unit = parse_header(key)
+        if unit is None or unit.strip() not in CSV_UNITS:
             return None
-        name, unit = m.group(1), m.group(2).strip()
+        unit = unit.strip()
         q = CSV_UNITS[unit]
         si_unit = QUANTITIES[q][0]
         to_si = float((ureg.Quantity(_pint_unit(unit)) / ureg.Quantity(1.0, si_unit)).to("dimensionless").magnitude)
-        label = (self.unit(q).replace("·", " ").replace("°/100 ft", "degree/(100 ft)")
-                 .replace("°/30 m", "degree/(30 m)").replace("kg/m³", "kg m-3").replace("°", "degree"))
-        return f"{name} [{label}]", to_si, q
+        return self.column(name, q), to_si, q
 
     def format(self, value, quantity: str, digits: int = 1) -> str:
         """``'8.75 in'``: a value with its unit, for messages and summaries."""

@@ -6,6 +6,7 @@ import pytest
 
 import output_cases as oc
 from cf_check import assert_cf, check
+from drillstring.cf import header, parse_header, unit_token
 
 
 def test_static_dataset_is_cf():
@@ -75,9 +76,47 @@ def test_csv_headers_are_dataset_names_with_units(tmp_path):
         head = next(csv.reader(fh))
         row = next(csv.reader(fh))
     for h in head:
-        name = h.split(" [")[0]
+        name, unit = parse_header(h)
+        if name not in ds.variables:          # a name ending with its own token is not suffixed twice
+            name, unit = h, None
         assert name in ds.variables, h
-        unit = ds[name].attrs.get("units")
-        assert h == (f"{name} [{unit}]" if unit not in (None, "1") else name)
+        assert h == header(name, ds[name].attrs.get("units")), h
+    assert head[:4] == ["load_case", "md_m", "tvd_m", "inclination_deg"]
+    assert "torque_N_m" in head and "normal_force_per_length_N_per_m" in head
     # values rounded to 6 significant digits (drillstring.cf.CSV_DIGITS)
     assert all(len(v.replace("-", "").replace(".", "").split("e")[0].lstrip("0")) <= 6 for v in row[1:-1])
+
+
+@pytest.mark.parametrize("units, token", [
+    ("m", "m"), ("N", "N"), ("N m", "N_m"), ("N/m", "N_per_m"), ("N m/m", "N_m_per_m"), ("m2", "m2"),
+    ("kg m-3", "kg_per_m3"), ("degree", "deg"), ("degree/(30 m)", "deg_per_30m"), ("min-1", "rpm"),
+    ("rad/s", "rad_per_s"), ("m s-2", "m_per_s2"), ("9.80665 m s-2", "g0"), ("Hz", "Hz"), ("1", ""),
+    (None, "")])
+def test_unit_tokens(units, token):
+    # the spelling docs/outputs.md documents; the contract columns of issues 10 and 12 follow it
+    assert unit_token(units) == token
+    if token:
+        assert parse_header(header("x", units)) == ("x", units)
+
+
+def test_contract_columns_are_the_one_style():
+    # stability.csv (issue 10) and steering.csv (issue 12) name these columns
+    assert header("max_collision_force", "N") == "max_collision_force_N"
+    assert header("contact_area", "m2") == "contact_area_m2"
+    assert header("collisions_per_m", "m-1") == "collisions_per_m"     # not suffixed twice
+    assert header("toolface", "degree") == "toolface_deg"
+    assert parse_header("distance_from_bit_m") == ("distance_from_bit", "m")
+    assert parse_header("component") == ("component", None)
+
+
+def test_measured_csv_in_both_header_styles(tmp_path):
+    from drillstring.post.compare import G, read_measured
+    rows = ["0,1,9.80665", "0.01,2,0", "0.02,3,0"]
+    a = tmp_path / "a.csv"
+    a.write_text("\n".join(["time_s,radial_g,tangential_m_per_s2"] + rows))
+    b = tmp_path / "b.csv"
+    b.write_text("\n".join(["time [s],radial [g],tangential [m/s2]"] + rows))
+    ma, mb = read_measured(a), read_measured(b)
+    assert set(ma.channels) == set(mb.channels) == {"radial", "tangential"}
+    np.testing.assert_array_equal(ma.channels["radial"], mb.channels["radial"])
+    assert ma.channels["radial"][0] == G and ma.channels["tangential"][0] == 9.80665

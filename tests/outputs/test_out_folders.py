@@ -16,7 +16,7 @@ def test_default_folder_per_case_and_another_case_refused(tmp_path, monkeypatch)
     assert (folder / "well" / "trajectory.csv").exists()
     with (folder / "well" / "trajectory.csv").open() as fh:
         head = next(csv.reader(fh))
-    assert head[:2] == ["md [m]", "inclination [degree]"]
+    assert head[:2] == ["md_m", "inclination_deg"]
     # the same case again is fine; another case file into that folder is refused in one line
     assert CliRunner().invoke(app, ["well", str(riser)]).exit_code == 0
     other = CliRunner().invoke(app, ["well", str(oc.EX / "jinqian_511_7_h1" / "case.toml"), "--out", str(folder)])

@@ -52,7 +52,7 @@ def test_riser_command_writes_its_tables_and_figures(tmp_path):
                  "riser_modes.png"):
         assert (tmp_path / name).stat().st_size > 0
     head = (tmp_path / "riser_profile.csv").read_text().splitlines()[0]
-    assert head.startswith("md [m],elevation [m],static_north [m]")
+    assert head.startswith("md_m,elevation_m,static_north_m")   # name_unit (drillstring.cf.header)
     # the modes the command reports are the riser's: 0.0685 Hz first (README)
     modes = (tmp_path / "riser_modes.csv").read_text().splitlines()
     assert abs(float(modes[1].split(",")[1]) - 0.0685) < 5e-4

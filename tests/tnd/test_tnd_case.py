@@ -100,7 +100,7 @@ def test_tidy_csv_round_trip(case, tmp_path):
     assert tuple(rows[0]) == CSV_COLUMNS
     assert len(rows) == res.md.size * len(res.cases)
     pu = [r for r in rows if r["load_case"] == "pick_up"]
-    assert float(pu[0]["axial_force [N]"]) == pytest.approx(res["pick_up"].hook_load, rel=1e-5)  # 6 digits
+    assert float(pu[0]["axial_force_N"]) == pytest.approx(res["pick_up"].hook_load, rel=1e-5)  # 6 digits
     assert path.with_suffix(".json").exists()
 
 

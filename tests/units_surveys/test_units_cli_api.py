@@ -71,7 +71,7 @@ def test_tnd_table_in_field_units(tmp_path):
     assert r.exit_code == 0, r.output
     assert "klbf" in r.output and "ft·lbf" in r.output and "kN" not in r.output
     header = (tmp_path / "tnd_summary.csv").read_text().splitlines()[0]
-    assert "hook_load [klbf]" in header and "surface_torque [ft lbf]" in header
+    assert "hook_load_klbf" in header and "surface_torque_ft_lbf" in header and "md_ft" not in header
 
 
 def test_replace_typo_and_bad_value_are_case_errors():
@@ -153,14 +153,16 @@ def test_operation_mode_is_the_transient_run_default(caplog):
 
 
 def test_csv_rows_in_field_units():
-    rows = [{"load_case": "pick_up", "hook_load [N]": 30e3 * LBF, "surface_torque [N m]": 8000 * FT * LBF,
-             "md [m]": 1000 * FT, "od [mm]": 8.5 * IN * 1e3, "dls [degree/(30 m)]": 3.0, "iterations": 7}]
+    rows = [{"load_case": "pick_up", "hook_load_N": 30e3 * LBF, "surface_torque_N_m": 8000 * FT * LBF,
+             "md_m": 1000 * FT, "od_mm": 8.5 * IN * 1e3, "dls_deg_per_30m": 3.0, "iterations": 7}]
     out = display_units("field").csv_rows(rows)[0]
     # exact definitions on both sides (1e-12); the 30 m → 100 ft rate: 3°/30 m × 30.48/30
-    assert out["hook_load [klbf]"] == pytest.approx(30.0, rel=1e-12)
-    assert out["surface_torque [ft lbf]"] == pytest.approx(8000.0, rel=1e-12)
-    assert out["md [ft]"] == pytest.approx(1000.0, rel=1e-12)
-    assert out["od [in]"] == pytest.approx(8.5, rel=1e-12)
-    assert out["dls [degree/(100 ft)]"] == pytest.approx(3.0 * 30.48 / 30.0, rel=1e-12)
+    assert out["hook_load_klbf"] == pytest.approx(30.0, rel=1e-12)
+    assert out["surface_torque_ft_lbf"] == pytest.approx(8000.0, rel=1e-12)
+    assert out["md_ft"] == pytest.approx(1000.0, rel=1e-12)
+    assert out["od_in"] == pytest.approx(8.5, rel=1e-12)
+    assert out["dls_deg_per_100ft"] == pytest.approx(3.0 * 30.48 / 30.0, rel=1e-12)
     assert out["load_case"] == "pick_up" and out["iterations"] == 7
     assert display_units("si").csv_rows(rows) == rows
+    # the bracket style is still read on input
+    assert display_units("field").csv_rows([{"md [m]": 1000 * FT}])[0]["md_ft"] == pytest.approx(1000.0, rel=1e-12)

@@ -26,7 +26,7 @@ def print_table(title: str, rows: Sequence[dict], floatfmt: str = "{:.2f}") -> N
 
 
 def write_csv(path: Path, rows: Sequence[dict]) -> Path:
-    """Write dict rows as CSV (keys are the headers, ``name [unit]``; floats to 6 significant
+    """Write dict rows as CSV (keys are the headers, ``name_unit``; floats to 6 significant
     digits): :func:`drillstring.commands._files.write_csv`."""
     from ._files import write_csv as _write
     return _write(path, rows)

@@ -5,7 +5,7 @@ being the case's ``name`` made into a folder name (``Jinqian 511-7-H1`` -> ``jin
 The case folder holds a marker (:data:`MARKER`) naming the case file whose results it holds; a
 run of another case file into the same folder is refused, never written over silently.
 
-CSV tables: one header style, ``name [unit]`` (:func:`drillstring.cf.header`), floats rounded to
+CSV tables: one header style, ``name_unit`` (:func:`drillstring.cf.header`), floats rounded to
 :data:`drillstring.cf.CSV_DIGITS` significant digits.
 """
 from __future__ import annotations
@@ -55,7 +55,7 @@ def claim(folder: Path, case) -> None:
 
 
 def write_csv(path: Path, rows: Sequence[dict]) -> Path:
-    """Write dict rows whose keys are the headers (``name [unit]``); floats rounded to
+    """Write dict rows whose keys are the headers (``name_unit``); floats rounded to
     :data:`drillstring.cf.CSV_DIGITS` significant digits."""
     rows = list(rows)
     heads = list(rows[0]) if rows else []

@@ -10,7 +10,6 @@ tangential [g]``; :mod:`drillstring.post.compare`). Each measured column is matc
 """
 from __future__ import annotations
 
-import csv
 import json
 from pathlib import Path
 
@@ -62,10 +61,8 @@ def compare_cmd(result: Path = typer.Argument(..., help="Results file of `drills
                      "fs_Hz": r["fs"], "pearson_r": r["r"], "best_r": r["r_best"], "best_lag_s": r["lag_s"],
                      "rms_simulated_g": r["rms_sim"] / G, "rms_measured_g": r["rms_meas"] / G,
                      "rms_difference_g": r["rms_diff"] / G})
-    with (out / "compare.csv").open("w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
+    from ..cf import write_rows   # name_unit headers, floats to 6 significant digits
+    write_rows(out / "compare.csv", list(rows[0]), ([r[k] for k in rows[0]] for r in rows))
     fig, axes = plt.subplots(len(res), 2, figsize=(11, 3.2 * len(res)), squeeze=False)
     for (name, r), (a1, a2) in zip(res.items(), axes):
         a1.plot(r["t"], r["meas"] / G, lw=0.7, color="0.3", label="measured")

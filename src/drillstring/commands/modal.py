@@ -70,7 +70,7 @@ def modal(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
         claim(out, case)
     ds = res.to_dataset()
     written = [res.save(out / "modal.nc")]
-    # CSVs straight from the Dataset: its names and units (name [unit]), tidy over (mode, rpm)
+    # CSVs straight from the Dataset: its names and units (name_unit), tidy over (mode, rpm)
     from ..cf import dataset_csv
     keep = [v for v in ("frequency", "kind", "whirl", "mac", "bha_energy_fraction") if v in ds]
     written.append(dataset_csv(ds, out / "modes.csv", keep, ("mode", "rpm")))

@@ -68,22 +68,22 @@ def riser(case_file: Path = typer.Argument(..., help="Case file (TOML) with [ris
     tension = r.tension()
     tn = np.interp(r.md, 0.5 * (r.md[1:] + r.md[:-1]), tension)
     written = [write_csv(out / "riser_profile.csv", [
-        {"md [m]": float(r.md[i]), "elevation [m]": float(r.z[i]),
-         "static_north [m]": float(res.static_displacement[i, 0]), "static_east [m]": float(res.static_displacement[i, 1]),
-         "envelope [m]": float(res.envelope[i]), "static_stress [MPa]": float(res.static_stress[i] / 1e6),
-         "stress_max [MPa]": float(res.stress_max[i] / 1e6), "tension [kN]": float(tn[i] / 1e3)}
+        {"md_m": float(r.md[i]), "elevation_m": float(r.z[i]),
+         "static_north_m": float(res.static_displacement[i, 0]), "static_east_m": float(res.static_displacement[i, 1]),
+         "envelope_m": float(res.envelope[i]), "static_stress_MPa": float(res.static_stress[i] / 1e6),
+         "stress_max_MPa": float(res.stress_max[i] / 1e6), "tension_kN": float(tn[i] / 1e3)}
         for i in range(r.n_nodes)])]
-    written.append(write_csv(out / "riser_modes.csv", [{"mode": j + 1, "frequency [Hz]": float(f)}
+    written.append(write_csv(out / "riser_modes.csv", [{"mode": j + 1, "frequency_Hz": float(f)}
                                                         for j, f in enumerate(freqs)]))
     picks = [int(np.argmin(np.abs(r.md - f * r.spec.length))) for f in (0.25, 0.5, 0.75)]
     rows = []
     for n, t in enumerate(res.t):
-        row = {"time [s]": float(t), "top_tension [kN]": float(res.top_tension[n] / 1e3),
-               "top_angle [deg]": float(np.degrees(res.joint_angles[n, 0])),
-               "bottom_angle [deg]": float(np.degrees(res.joint_angles[n, 1]))}
+        row = {"time_s": float(t), "top_tension_kN": float(res.top_tension[n] / 1e3),
+               "top_angle_deg": float(np.degrees(res.joint_angles[n, 0])),
+               "bottom_angle_deg": float(np.degrees(res.joint_angles[n, 1]))}
         for k in picks:
-            row[f"north_md{r.md[k]:.0f} [m]"] = float(res.displacement[n, k, 0])
-            row[f"east_md{r.md[k]:.0f} [m]"] = float(res.displacement[n, k, 1])
+            row[f"north_md{r.md[k]:.0f}_m"] = float(res.displacement[n, k, 0])
+            row[f"east_md{r.md[k]:.0f}_m"] = float(res.displacement[n, k, 1])
         rows.append(row)
     written.append(write_csv(out / "riser_time.csv", rows))
     written.append(envelope_figure(res, tension, r.air_gap, out / "riser_envelope.png", case.name))

@@ -106,10 +106,10 @@ def stability(case_file: Path = typer.Argument(..., help="Case file (TOML) whose
     rows = [{"from (m from bit)": r["from_distance_m"], "to (m from bit)": r["to_distance_m"],
              "MD top (m)": r["md_top_m"], "MD bottom (m)": r["md_bottom_m"],
              "max n": r["max_instability_coefficient"], "components": r["components"]} for r in st.intervals]
-    iv_path = out / "dangerous_intervals.csv"
-    _write_table(iv_path, {k: [r[k] for r in rows] for k in rows[0]} if rows else
-                 {k: [] for k in ("from (m from bit)", "to (m from bit)", "MD top (m)", "MD bottom (m)", "max n",
-                                  "components")})
+    iv_path = out / "dangerous_intervals.csv"     # name_unit headers like stability.csv (drillstring.cf)
+    iv_cols = ("from_distance_m", "to_distance_m", "md_top_m", "md_bottom_m", "max_instability_coefficient",
+               "components")
+    _write_table(iv_path, {k: [r[k] for r in st.intervals] for k in iv_cols})
     figs = [collision_figure(st, out / "stability_collisions.png", f"{case.name}: collisions ({window:g} s simulated)"),
             instability_figure(st, out / "stability_instability.png", f"{case.name}: instability coefficient")]
     t = st.table

@@ -52,19 +52,19 @@ def static(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
     for i, name in enumerate(res.load_cases):
         row = {"load case": name, u.label("hook load", "force"): u(res.hook_load[i], "force"),
                u.label("surface torque", "torque"): u(res.surface_torque[i], "torque")}
-        # the CSV: the Dataset's names and units (name [unit]), SI
-        crow = {"load_case": name, "hook_load [N]": float(res.hook_load[i]),
-                "surface_torque [N m]": float(res.surface_torque[i])}
+        # the CSV: the Dataset's names and units (name_unit), SI
+        crow = {"load_case": name, "hook_load_N": float(res.hook_load[i]),
+                "surface_torque_N_m": float(res.surface_torque[i])}
         if soft is not None and name in soft.cases:
             row[u.label("soft-string hook", "force")] = u(soft[name].hook_load, "force")
             row[u.label("soft-string torque", "torque")] = u(soft[name].surface_torque, "torque")
-            crow["soft_string_hook_load [N]"] = soft[name].hook_load
-            crow["soft_string_surface_torque [N m]"] = soft[name].surface_torque
+            crow["soft_string_hook_load_N"] = soft[name].hook_load
+            crow["soft_string_surface_torque_N_m"] = soft[name].surface_torque
         row[u.label("max contact", "force_per_length")] = u(float(q[i].max()), "force_per_length")
         row[u.label("max von Mises", "stress")] = u(float(res.elem["von_mises"][i].max()), "stress")
         row["Newton its"] = int(res.iterations[i])
-        crow["max_contact_force_per_length [N/m]"] = float(q[i].max())
-        crow["max_von_mises [Pa]"] = float(res.elem["von_mises"][i].max())
+        crow["max_contact_force_per_length_N_per_m"] = float(q[i].max())
+        crow["max_von_mises_Pa"] = float(res.elem["von_mises"][i].max())
         crow["iterations"] = int(res.iterations[i])
         rows.append(row)
         csv_rows.append(crow)

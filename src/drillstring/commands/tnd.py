@@ -2,7 +2,7 @@
 
 Prints hook loads and surface torques per load case (rich table) and writes into ``--out``
 (default ``out/<case>/tnd/``): ``tnd.nc`` (the CF Dataset of :meth:`TndResult.to_dataset`),
-``tnd.csv`` (tidy: one row per MD per load case, headers ``name [unit]`` as in the Dataset),
+``tnd.csv`` (tidy: one row per MD per load case, headers ``name_unit`` as in the Dataset),
 ``tnd_summary.csv``, ``broomstick.csv`` / ``broomstick.nc`` and the figures ``force_torque.png``,
 ``side_force.png``, ``broomstick.png``.
 """

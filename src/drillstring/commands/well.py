@@ -25,7 +25,7 @@ _STRING = {"#": ("index", None), "component": ("component", None), "kind": ("kin
 
 
 def _headed(rows, names):
-    """Rows keyed ``name [unit]`` (the CSV header style) from rows keyed by the tables' own keys."""
+    """Rows keyed ``name_unit`` (the CSV header style) from rows keyed by the tables' own keys."""
     from ..cf import header
     return [{header(*names.get(k, (k, None))): v for k, v in r.items()} for r in rows]
 

@@ -7,9 +7,10 @@ filter: ``highpass``/``lowpass`` in Hz, either may be omitted), and compared: Pe
 zero lag, the largest r over lags within ``max_lag`` and that lag (a clock offset between the
 tool and the model shows up here), RMS of each and of their difference, Welch spectra.
 
-Measured files: CSV with a header naming each column with its unit, ``name [unit]`` or
-``name (unit)`` (e.g. ``time [s], radial [g], tangential [m/s2]``); the first column is time.
-``g`` is the standard gravity 9.80665 m/s² (not the gram).
+Measured files: CSV with a header naming each column with its unit, in the package's own
+``name_unit`` style (``time_s, radial_g, tangential_m_per_s2``, docs/outputs.md) or as
+``name [unit]`` / ``name (unit)`` (e.g. ``time [s], radial [g], tangential [m/s2]``); the first
+column is time. ``g`` (or ``g0``) is the standard gravity 9.80665 m/s² (not the gram).
 """
 from __future__ import annotations
 
@@ -27,6 +28,21 @@ G = 9.80665
 _HEAD = re.compile(r"^\s*(?P<name>[^\[\(]+?)\s*[\[\(]\s*(?P<unit>[^\]\)]+?)\s*[\]\)]\s*$")
 _ACC = {"g": G, "g0": G, "gn": G, "m/s2": 1.0, "m/s^2": 1.0, "m/s**2": 1.0, "ft/s2": 0.3048, "ft/s^2": 0.3048}
 _TIME = {"s": 1.0, "ms": 1e-3, "us": 1e-6, "min": 60.0}
+# the same units as name_unit tokens (drillstring.cf.unit_token spelling)
+_ACC_TOKENS = {"g": G, "g0": G, "gn": G, "m_per_s2": 1.0, "ft_per_s2": 0.3048}
+
+
+def _split_header(h: str, first: bool):
+    """(name, unit scale) of a header ``name [unit]``, ``name (unit)`` or ``name_unit``; None if
+    it names no unit."""
+    m = _HEAD.match(h)
+    if m is not None:
+        return m["name"].strip(), m["unit"].replace(" ", "").lower()
+    tokens = _TIME if first else _ACC_TOKENS
+    for tok in sorted(tokens, key=len, reverse=True):
+        if h.strip().lower().endswith("_" + tok.lower()) and len(h.strip()) > len(tok) + 1:
+            return h.strip()[: -len(tok) - 1], tok.lower()
+    return None
 
 
 @dataclass
@@ -48,15 +64,16 @@ def read_measured(path) -> Measured:
         raise CaseError("MEASURED", str(path), "a header and at least two rows of samples")
     cols = []
     for k, h in enumerate(rows[0]):
-        m = _HEAD.match(h)
-        if m is None:
-            raise CaseError(f"MEASURED column {k + 1}", h, "a header 'name [unit]' (e.g. 'radial [g]')")
-        unit = m["unit"].replace(" ", "").lower()
-        table = _TIME if k == 0 else _ACC
+        split = _split_header(h, k == 0)
+        if split is None:
+            raise CaseError(f"MEASURED column {k + 1}", h, "a header 'name_unit' or 'name [unit]' "
+                            "(e.g. 'radial_g', 'radial [g]')")
+        name, unit = split
+        table = _TIME if k == 0 else {**_ACC, **_ACC_TOKENS}
         if unit not in table:
-            raise CaseError(f"MEASURED column '{h}'", m["unit"], "one of " + ", ".join(table)
+            raise CaseError(f"MEASURED column '{h}'", unit, "one of " + ", ".join(_TIME if k == 0 else _ACC)
                             + (" (the first column is time)" if k == 0 else " (accelerations)"))
-        cols.append((m["name"].strip().lower(), table[unit]))
+        cols.append((name.lower(), table[unit]))
     try:
         data = np.array([[float(x) for x in r] for r in rows[1:] if r], float)
     except ValueError as exc:

@@ -66,7 +66,7 @@ class Broomstick:
         return ds
 
     def to_csv(self, path: str | Path) -> Path:
-        """Tidy table: one row per friction, load case and bit depth (headers ``name [unit]``)."""
+        """Tidy table: one row per friction, load case and bit depth (headers ``name_unit``)."""
         from ..cf import dataset_csv
         return dataset_csv(self.to_dataset(), path, ("hook_load", "surface_torque", "lockup"),
                            ("friction", "load_case", "bit_depth"))

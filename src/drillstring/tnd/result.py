@@ -33,9 +33,9 @@ PROFILE_VARS = ("tvd", "inclination", "axial_force", "torque", "normal_force_per
 #: variables of the summary table (:meth:`TndResult.summary_csv`), over load_case
 SUMMARY_VARS = ("wob", "tob", "hook_load", "surface_torque", "drag", "sinusoidal_buckled_length",
                 "helical_buckled_length", "lockup")
-#: headers of the tidy table: the Dataset's names with their units (``name [unit]``)
-CSV_COLUMNS = ("load_case", "md [m]", "tvd [m]", "inclination [degree]", "axial_force [N]", "torque [N m]",
-               "normal_force_per_length [N/m]", "sinusoidal_limit [N]", "helical_limit [N]", "buckling")
+#: headers of the tidy table: the Dataset's names with their units (``name_unit``, drillstring.cf.header)
+CSV_COLUMNS = ("load_case", "md_m", "tvd_m", "inclination_deg", "axial_force_N", "torque_N_m",
+               "normal_force_per_length_N_per_m", "sinusoidal_limit_N", "helical_limit_N", "buckling")
 
 
 @dataclass(frozen=True)
@@ -190,7 +190,7 @@ class TndResult:
     def to_csv(self, path: str | Path) -> Path:
         """Write the tidy table (one row per MD per load case) from :meth:`to_dataset`.
 
-        Headers ``name [unit]`` as in the Dataset (:data:`CSV_COLUMNS`), floats to 6
+        Headers ``name_unit`` as in the Dataset (:data:`CSV_COLUMNS`), floats to 6
         significant digits. The attributes (case, spacing, helical model, ...) go to a JSON
         file beside it (``path`` with suffix ``.json``).
         """
