@@ -200,7 +200,7 @@ def kill_half_written(n: int, suffix: str):
     the checkpoint's temporary file), cut the temporary file in half and SIGKILL (a kill while
     its bytes were being written)."""
     def hook():
-        orig = output._commit
+        orig = output.commit_file     # the store's atomic commit (files.commit_file, as output calls it)
         count = [0]
 
         def wrapped(tmp, final):
@@ -213,7 +213,7 @@ def kill_half_written(n: int, suffix: str):
                     os.kill(os.getpid(), signal.SIGKILL)
             return orig(tmp, final)
 
-        output._commit = wrapped
+        output.commit_file = wrapped
     return hook
 
 

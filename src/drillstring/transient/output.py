@@ -38,7 +38,9 @@ import hashlib
 import json
 import logging
 import os
+import queue
 import shutil
+import threading
 import zipfile
 from dataclasses import dataclass
 from pathlib import Path
@@ -54,7 +56,8 @@ from ..output_guard import STORE_MARKER, lock_output
 log = logging.getLogger(__name__)
 
 MANIFEST = STORE_MARKER          # the store's manifest is also its marker (output_guard)
-FORMAT = "drillstring-segments-1"
+FORMAT = "drillstring-segments-2"
+FORMATS = ("drillstring-segments-1", FORMAT)    # format 1: one dataset per variable (read still)
 
 
 class StoreError(CaseError):
@@ -123,54 +126,96 @@ def _json_attr(v):
 
 
 # ---------------------------------------------------------------------------- the writer
+#: Largest row buffer of one group (floats, 8 MiB): a group flushes when it is full even between
+#: checkpoints, so the memory stays bounded however long the checkpoint interval is.
+BUFFER_FLOATS = 2 ** 20
+
+
+def _group_columns(variables, dims) -> dict:
+    """(owner, dim) -> (columns [(name, first, end, shape)], width) of the groups of a store:
+    the variables an owner has along an unlimited dimension, flattened into one row in the
+    order declared. ``variables``: the manifest's records (owner, name, dims); ``dims``: sizes."""
+    unlimited = {d for d, n in dims.items() if n is None}
+    out: dict = {}
+    for v in variables:
+        vd = tuple(v["dims"])
+        if not (vd and vd[0] in unlimited):
+            continue
+        cols, width = out.get((v["owner"], vd[0]), ([], 0))
+        shape = tuple(dims[d] for d in vd[1:])
+        size = int(np.prod(shape)) if shape else 1
+        cols.append((v["name"], width, width + size, shape))
+        out[(v["owner"], vd[0])] = (cols, width + size)
+    return out
+
+
+def _group_dataset(key) -> str:
+    """Name of a group's row block in a segment (``rows.<owner>.<dim>``)."""
+    return f"rows.{key[0]}.{key[1]}"
+
+
 class ResultWriter:
     """Streams the observers' samples into the results store (see the module docstring).
 
     ``dims``: name -> size (None: unlimited). ``variables``: (owner, Variable) pairs, in file
     order; the variables an owner has along one unlimited dimension form its *group*, appended
     one flat row at a time (:meth:`append`: the variables' values, each flattened, in the order
-    declared). Groups along the same unlimited dimension must be appended at the same samples.
+    declared) or a block of rows (:meth:`append_rows`). Groups along the same unlimited
+    dimension must be appended at the same samples.
     ``constants``: (Variable, values) written once when the file is created (coordinates).
     ``resume_counts``: dimension -> samples kept, to reopen a store at a checkpoint (the segments
     after it are dropped). ``run_id`` names the run (kept in the manifest and the attributes).
     The writer holds the output's lock (:func:`~drillstring.output_guard.lock_output`) until
     :meth:`close`.
+
+    Rows are buffered (at most ``flush_every`` per group and :data:`BUFFER_FLOATS` floats) and
+    written as one segment when a buffer is full, at :meth:`flush` (the run's checkpoints) and at
+    :meth:`close`. With ``background`` (the default) a segment whose buffer filled up is written
+    by the writer's own thread (HDF5, fsync, SHA-256, manifest) while the run goes on; the
+    segments and manifests are written by that one thread in the order they were handed over.
+    :meth:`flush` returns only when every segment handed over is durable and named by the
+    manifest, so a checkpoint written after it never names rows that are not on disk; rows not
+    yet flushed when a run is killed are recomputed from the last checkpoint on resume (the
+    store is reopened at the checkpoint's counts).
     """
 
     def __init__(self, path, *, dims=None, variables=(), constants=(), attrs=None, flush_every=1000,
-                 resume_counts=None, run_id=None):
+                 resume_counts=None, run_id=None, background=True):
         self.path = Path(path)
         self.store = store_path(self.path)
         self.flush_every = int(flush_every)
         variables = list(variables)
-        self._unlimited = [d for d, n in (dims or {}).items() if n is None]
-        self._groups: dict[tuple, list] = {}
-        shapes = self._shapes = {d: n for d, n in (dims or {}).items()}
-        for owner, v in variables:
-            if v.dims and v.dims[0] in self._unlimited:
-                self._groups.setdefault((owner, v.dims[0]), []).append(v)
+        dims = dict(dims or {})
+        self._unlimited = [d for d, n in dims.items() if n is None]
+        self._shapes = dict(dims)
+        meta = [{"owner": o, "name": v.name, "dims": list(v.dims)} for o, v in variables]
         self._layout = {}
-        for key, vs in self._groups.items():
-            o, cols = 0, []
-            for v in vs:
-                shape = tuple(shapes[d] for d in v.dims[1:])
-                size = int(np.prod(shape)) if shape else 1
-                cols.append((v.name, o, o + size, shape))
-                o += size
-            cap = max(1, min(self.flush_every, 2 ** 17 // max(o, 1)))
-            self._layout[key] = (cols, o, cap)
+        for key, (cols, width) in _group_columns(meta, dims).items():
+            cap = max(1, min(self.flush_every, BUFFER_FLOATS // max(width, 1)))
+            self._layout[key] = (cols, width, cap)
+        self._groups = list(self._layout)
         self._rows = {key: None for key in self._groups}
+        self._free = {key: [] for key in self._groups}   # buffers the writer thread has written, for reuse
         self._k = {key: 0 for key in self._groups}
+        self._background = bool(background)
+        self._queue: queue.Queue | None = None
+        self._thread: threading.Thread | None = None
+        self._error: BaseException | None = None
+        self._error_raised = False
         self._lock = lock_output(self.path)
         self._lock.__enter__()
         try:
             if resume_counts is None:
-                self._create(dims or {}, variables, constants, attrs or {}, run_id)
+                self._create(dims, variables, constants, attrs or {}, run_id)
             else:
                 self._reopen(resume_counts, run_id)
         except BaseException:
             self._lock.__exit__(None, None, None)
             raise
+        # from here on the manifest is written by _write_segment only (one thread, in order); the
+        # loop's thread keeps the attributes and the segment numbering
+        self._attrs = dict(self.manifest["attrs"])
+        self._n_seg = len(self.manifest["segments"])
         self._closed = False
 
     # -- creation and reopening
@@ -232,9 +277,10 @@ class ResultWriter:
         for seg in self.manifest["segments"][len(kept):]:   # written after the checkpoint: repeated now
             (self.store / seg["file"]).unlink(missing_ok=True)
         self.manifest["segments"] = kept
+        self.manifest["format"] = FORMAT     # a format-1 store goes on with format-2 segments (both read)
         self.counts = counts
         self._puts = {}
-        last = _last_puts(self.store, kept)
+        last = _last_puts(self.store, kept, self.manifest)
         self._puts.update(last)
         for v in self.manifest["variables"]:
             if v["name"] not in self._puts and not (v["dims"] and v["dims"][0] in self._unlimited):
@@ -252,6 +298,11 @@ class ResultWriter:
         return self.counts.get("snapshot", 0)
 
     # -- the observers' interface
+    def _buffer(self, key, cap, width):
+        free = self._free[key]
+        buf = self._rows[key] = free.pop() if free else np.empty((cap, width))
+        return buf
+
     def append(self, owner: str, dim: str, row):
         """Buffer one sample of ``owner``'s group along ``dim``: a flat row (its variables in the
         order declared, each flattened) or a dict name -> value."""
@@ -259,7 +310,7 @@ class ResultWriter:
         cols, width, cap = self._layout[key]
         buf = self._rows[key]
         if buf is None:
-            buf = self._rows[key] = np.empty((cap, width))
+            buf = self._buffer(key, cap, width)
         k = self._k[key]
         if isinstance(row, dict):
             for name, a, b, _ in cols:
@@ -268,7 +319,26 @@ class ResultWriter:
             buf[k] = row
         self._k[key] = k + 1
         if k + 1 >= cap:
-            self.flush()
+            self.flush(wait=False)
+
+    def append_rows(self, owner: str, dim: str, rows):
+        """Buffer a block of samples of ``owner``'s group along ``dim`` (rows (n, width): flat
+        rows as :meth:`append` takes them), the same as appending them one at a time."""
+        key = (owner, dim)
+        cols, width, cap = self._layout[key]
+        rows = np.asarray(rows, float).reshape(-1, width)
+        i = 0
+        while i < rows.shape[0]:
+            buf = self._rows[key]
+            if buf is None:
+                buf = self._buffer(key, cap, width)
+            k = self._k[key]
+            n = min(cap - k, rows.shape[0] - i)
+            buf[k:k + n] = rows[i:i + n]
+            self._k[key] = k + n
+            i += n
+            if k + n >= cap:
+                self.flush(wait=False)
 
     def put(self, name: str, values):
         """Write a variable without an unlimited dimension whole (e.g. a profile along MD); it
@@ -277,46 +347,92 @@ class ResultWriter:
         self._dirty = True
 
     def set_attrs(self, attrs: dict):
-        self.manifest["attrs"].update({k: _json_attr(v) for k, v in attrs.items()})
+        self._attrs.update({k: _json_attr(v) for k, v in attrs.items()})
         self._dirty = True
 
     # -- writing
-    def flush(self):
-        """Write what is buffered as one new segment (temporary name, fsync, rename), then the
-        manifest naming it (the same way)."""
+    def flush(self, wait: bool = True):
+        """Hand what is buffered over as one new segment; with ``wait`` (the default: a
+        checkpoint follows) return when every segment handed over is durable and named by the
+        manifest. A segment write that failed raises here (or at the next flush)."""
+        self._raise_error()
         rows = {}
         for dim in self._unlimited:
             keys = [key for key in self._groups if key[1] == dim and self._k[key] > 0]
             if keys:
                 rows[dim] = (keys, max(self._k[key] for key in keys))
-        if not rows and not self._dirty:
-            return
-        n = len(self.manifest["segments"]) + 1
-        name = f"seg-{n:06d}.h5"
-        tmp = self.store / (name + ".tmp")
-        # plain HDF5 through h5py (h5netcdf's dimension bookkeeping costs ~17 ms per variable);
-        # names, dimensions and units are the manifest's, the netCDF file is written at the end
-        with h5py.File(tmp, "w") as f:
+        if rows or self._dirty:
+            self._n_seg += 1
+            blocks = []
             for dim, (keys, k) in rows.items():
                 for key in keys:
-                    cols, _, _ = self._layout[key]
-                    buf, kk = self._rows[key], self._k[key]
-                    for vname, a, b, shape in cols:
-                        data = np.full((k,) + shape, np.nan)
-                        data[:kk] = buf[:kk, a:b].reshape((kk,) + shape)
-                        f.create_dataset(vname, data=data, **_checked(data))
-            for vname, values in self._puts.items():
-                f.create_dataset(vname, data=values, **_checked(values))
+                    blocks.append((key, self._rows[key], self._k[key], k))
+                    self._rows[key] = None           # the buffer is the segment's now
+                    self._k[key] = 0
+                self.counts[dim] += k
+            job = (f"seg-{self._n_seg:06d}.h5", blocks, {d: k for d, (_, k) in rows.items()}, dict(self._puts),
+                   dict(self._attrs))
+            self._dirty = False
+            if self._background:
+                self._submit(job)
+            else:
+                self._write_segment(*job)
+        if wait and self._queue is not None:
+            self._queue.join()
+        self._raise_error()
+
+    def _submit(self, job):
+        if self._thread is None:
+            self._queue = queue.Queue()
+            self._thread = threading.Thread(target=self._work, name=f"results-store:{self.path.name}", daemon=True)
+            self._thread.start()
+        self._queue.put(job)
+
+    def _work(self):
+        """The writer thread: segments in the order handed over; after a failure none more (the
+        manifest must never name a segment after a missing one)."""
+        while True:
+            job = self._queue.get()
+            try:
+                if job is None:
+                    return
+                if self._error is None:
+                    self._write_segment(*job)
+            except BaseException as exc:   # noqa: BLE001 (raised in the loop's thread at the next flush)
+                self._error = exc
+            finally:
+                self._queue.task_done()
+
+    def _raise_error(self):
+        """Raise a failed segment write once (it stays recorded: the thread writes no more)."""
+        if self._error is not None and not self._error_raised:
+            self._error_raised = True
+            raise self._error
+
+    def _write_segment(self, name, blocks, rows, puts, attrs):
+        """Write one segment (temporary name, fsync, rename), then the manifest naming it (the same
+        way). Format 2: one dataset per group (``rows.<owner>.<dim>``: its rows, NaN-padded to
+        the dimension's rows of the segment) and one for the whole variables (``puts``: their
+        values flattened in the order the segment record lists them)."""
+        tmp = self.store / (name + ".tmp")
+        # plain HDF5 through h5py, one dataset per group (h5netcdf's bookkeeping costs ~17 ms per
+        # variable, one h5py dataset ~0.4 ms); names, dimensions and units are the manifest's
+        put_names = sorted(puts)
+        flat = (np.concatenate([np.ravel(puts[n]) for n in put_names]) if put_names else np.zeros(0))
+        with h5py.File(tmp, "w") as f:
+            for key, buf, kk, k in blocks:
+                data = buf[:k] if kk == k else np.concatenate([buf[:kk], np.full((k - kk, buf.shape[1]), np.nan)])
+                f.create_dataset(_group_dataset(key), data=data, **_checked(data))
+            f.create_dataset("puts", data=flat, **_checked(flat))
         commit_file(tmp, self.store / name)
-        seg = {"file": name, "sha256": _sha256(self.store / name),
-               "rows": {d: k for d, (_, k) in rows.items()}, "puts": sorted(self._puts)}
+        for key, buf, _, _ in blocks:
+            self._free[key].append(buf)        # written: the loop may fill it again
+        seg = {"file": name, "sha256": _sha256(self.store / name), "rows": rows, "layout": "group-rows",
+               "groups": [list(key) for key, _, _, _ in blocks], "puts": put_names,
+               "put_shapes": [list(np.shape(puts[n])) for n in put_names]}
         self.manifest["segments"].append(seg)
+        self.manifest["attrs"] = attrs
         _write_json(self.store / MANIFEST, self.manifest)
-        for dim, (keys, k) in rows.items():
-            for key in keys:
-                self._k[key] = 0
-            self.counts[dim] += k
-        self._dirty = False
 
     def _var_meta(self, name):
         for v in self.manifest["variables"]:
@@ -324,15 +440,24 @@ class ResultWriter:
                 return v
         raise KeyError(f"variable {name!r} was not declared")
 
+    def _stop_thread(self):
+        if self._thread is not None:
+            self._queue.put(None)
+            self._thread.join()
+            self._thread = None
+
     def close(self, complete=False):
         """Flush, write the results file from the store (atomically) and release the lock. The
         store and the checkpoint stay: ``--resume --duration`` may extend a complete run."""
         if self._closed:
             return
         try:
-            self.manifest["attrs"]["complete"] = int(bool(complete))
+            self._attrs["complete"] = int(bool(complete))
             self._dirty = True
-            self.flush()
+            try:
+                self.flush()
+            finally:
+                self._stop_thread()
             consolidate(self.store, self.path)
         finally:
             self._closed = True
@@ -347,7 +472,7 @@ def read_manifest(store: Path) -> dict:
         m = json.loads(path.read_text(encoding="utf-8"))
     except (OSError, ValueError) as exc:
         raise StoreError("results", str(store), f"has no readable manifest ({exc})") from None
-    if m.get("format") != FORMAT:
+    if m.get("format") not in FORMATS:
         raise StoreError("results", str(store), f"is not a results store of this version (format {m.get('format')!r})")
     return m
 
@@ -361,7 +486,7 @@ def verify_segment(store: Path, seg: dict) -> None:
 
 
 def _read_nc(path: Path) -> dict:
-    """name -> array of a segment (Fletcher-32 checked on every chunk)."""
+    """name -> array of a segment file's datasets (Fletcher-32 checked on every chunk)."""
     out = {}
     try:
         with h5py.File(path, "r") as f:
@@ -372,12 +497,37 @@ def _read_nc(path: Path) -> dict:
     return out
 
 
-def _last_puts(store: Path, segments: list) -> dict:
+def _read_segment(store: Path, seg: dict, m: dict) -> dict:
+    """Variable name -> values of one segment: its rows of the variables along an unlimited
+    dimension and the whole variables it carries (format 1: one dataset per variable; format 2:
+    one per group and one for the whole variables, see :meth:`ResultWriter._write_segment`)."""
+    path = Path(store) / seg["file"]
+    data = _read_nc(path)
+    if seg.get("layout") != "group-rows":
+        return data
+    out = {}
+    try:
+        layout = _group_columns(m["variables"], m["dims"])
+        for owner, dim in seg.get("groups", []):
+            block = data[_group_dataset((owner, dim))]
+            for name, a, b, shape in layout[(owner, dim)][0]:
+                out[name] = block[:, a:b].reshape((block.shape[0],) + shape)
+        flat, o = np.asarray(data.get("puts", np.zeros(0)), float), 0
+        for name, shape in zip(seg["puts"], seg["put_shapes"]):
+            size = int(np.prod(shape)) if shape else 1
+            out[name] = flat[o:o + size].reshape(shape)
+            o += size
+    except (KeyError, ValueError, IndexError) as exc:
+        raise StoreError("results", str(path), f"does not match the manifest ({type(exc).__name__}: {exc})") from None
+    return out
+
+
+def _last_puts(store: Path, segments: list, m: dict) -> dict:
     """The whole variables as of the last segment (each segment carries their current values)."""
     if not segments:
         return {}
     seg = segments[-1]
-    data = _read_nc(Path(store) / seg["file"])
+    data = _read_segment(store, seg, m)
     return {k: np.asarray(data[k], float) for k in seg["puts"] if k in data}
 
 
@@ -393,11 +543,16 @@ def store_dataset(store: Path):
     for seg in m["segments"]:
         verify_segment(store, seg)
     for seg in m["segments"]:
-        data = _read_nc(store / seg["file"])
+        data = _read_segment(store, seg, m)
         for v in m["variables"]:
-            if v["dims"] and v["dims"][0] in unlimited and v["dims"][0] in seg["rows"]:
-                parts.setdefault(v["name"], []).append(data[v["name"]])
-    puts = _last_puts(store, m["segments"])
+            d = v["dims"][0] if v["dims"] else None
+            if d in unlimited and d in seg["rows"]:
+                if v["name"] in data:
+                    part = data[v["name"]]
+                else:   # a group with no samples in this segment (groups along d are appended together)
+                    part = np.full((seg["rows"][d],) + tuple(m["dims"][x] for x in v["dims"][1:]), np.nan)
+                parts.setdefault(v["name"], []).append(part)
+    puts = _last_puts(store, m["segments"], m)
     try:
         with h5netcdf.File(store / "header.nc", "r") as f:
             header = {n: v[...] for n, v in f.variables.items()}
@@ -419,7 +574,8 @@ def store_dataset(store: Path):
         variables[name] = xr.Variable(dims, header[name], attrs)
     attrs = dict(m["attrs"])
     attrs = {k: (json.dumps(v) if isinstance(v, (list, dict)) else ("" if v is None else v)) for k, v in attrs.items()}
-    return xr.Dataset(variables, attrs=attrs)
+    from ..cf import labels_coordinate   # monitor names as a coordinate, not a JSON attribute (CF)
+    return labels_coordinate(xr.Dataset(variables, attrs=attrs))
 
 
 def consolidate(store: Path, out: Path) -> Path:
@@ -428,7 +584,8 @@ def consolidate(store: Path, out: Path) -> Path:
     ds = store_dataset(store)
     out = Path(out)
     tmp = out.with_name(out.name + ".tmp")
-    enc = {name: {"fletcher32": True} for name, v in ds.variables.items() if v.ndim and v.size}
+    from ..cf import netcdf_encoding     # text (monitor_label) as CF char arrays: HDF5 filters refuse vlen strings
+    enc = netcdf_encoding(ds, fletcher32=True)
     ds.to_netcdf(tmp, engine="h5netcdf", encoding=enc)
     commit_file(tmp, out)
     return out
