@@ -187,3 +187,38 @@ def dataset_csv(ds, path, variables: Sequence[str], dims: Sequence[str]) -> Path
         cols.append(vals)
         heads.append(header(v, da.attrs.get("units")))
     return write_rows(path, heads, zip(*cols))
+
+
+def labels_coordinate(ds, attr: str = "monitor_labels", name: str = "monitor_label", dim: str = "monitor",
+                      long_name: str = "name of the monitor node"):
+    """``ds`` with the JSON list attribute ``attr`` (an older file's, or a results store's
+    internal one) turned into the text coordinate ``name`` along ``dim`` (CF: no data as JSON in
+    attributes). Returned unchanged when ``attr`` is absent or does not fit ``dim``."""
+    import json
+    text = ds.attrs.get(attr)
+    if text is None:
+        return ds
+    try:
+        labels = [str(x) for x in (json.loads(text) if isinstance(text, str) else list(text))]
+    except ValueError:
+        return ds
+    if ds.sizes.get(dim, -1) != len(labels):
+        return ds
+    ds = ds.assign_coords({name: (dim, np.array(labels, dtype=str), var(None, long_name))})
+    ds.attrs.pop(attr, None)
+    return ds
+
+
+def netcdf_encoding(ds, **extra) -> dict:
+    """Per-variable encoding for writing ``ds``: ``extra`` (e.g. ``fletcher32=True``) on every
+    non-empty array; text arrays as CF character arrays (``S1``), which HDF5 filters accept
+    (variable-length strings are not suitable for filters)."""
+    enc = {}
+    for n, v in ds.variables.items():
+        if not (v.ndim and v.size):
+            continue
+        e = dict(extra)
+        if v.dtype.kind in "UO":
+            e["dtype"] = "S1"
+        enc[n] = e
+    return enc

@@ -19,7 +19,7 @@ from cf_xarray.units import units as ureg
 STANDARD_NAMES = {"time": "s", "depth": "m"}
 #: attributes that may hold JSON: provenance (the inputs and settings a result was made from),
 #: named ``*_json``; any other JSON attribute is data that belongs in a variable
-PROVENANCE_JSON = {"monitor_labels"}
+PROVENANCE_JSON: set[str] = set()   # monitor names are the coordinate monitor_label
 
 
 def _dimension(u: str):

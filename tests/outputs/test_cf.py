@@ -54,7 +54,18 @@ def test_torsion_dataset_is_cf():
 
 
 def test_transient_file_is_cf():
-    assert_cf(oc.transient())
+    ds = oc.transient()
+    assert_cf(ds)
+    # monitor names are a text coordinate along monitor, not a JSON attribute
+    assert "monitor_labels" not in ds.attrs
+    lab = ds["monitor_label"]
+    assert lab.dims == ("monitor",) and "monitor_label" in ds.coords and lab.attrs["long_name"]
+    assert all(isinstance(x, str) and x for x in lab.values.tolist())
+    from drillstring.transient.postprocess import monitor_labels
+    assert monitor_labels(ds) == lab.values.tolist()
+    # a file written before (the JSON attribute) still reads
+    old = ds.drop_vars("monitor_label").assign_attrs(monitor_labels='["a", "b"]').isel(monitor=slice(0, 2))
+    assert monitor_labels(old) == ["a", "b"]
 
 
 def test_the_check_finds_what_the_issue_named():

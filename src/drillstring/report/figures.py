@@ -303,9 +303,9 @@ def transient_spin_figure(ds, u: DisplayUnits, title: str = "") -> go.Figure:
 
 def _labels(ds, u: DisplayUnits | None = None) -> list[str]:
     """Monitor names with their MD (in the display unit)."""
-    import json
+    from ..transient.postprocess import monitor_labels
     try:
-        labels = json.loads(ds.attrs.get("monitor_labels", "[]"))
+        labels = monitor_labels(ds)
     except ValueError:
         labels = []
     n = ds.sizes.get("monitor", 0)

@@ -16,6 +16,10 @@ def _after(ds: xr.Dataset, t_from: float) -> xr.Dataset:
 
 
 def monitor_labels(ds: xr.Dataset) -> list[str]:
+    """Names of the monitor nodes: the ``monitor_label`` coordinate (the JSON attribute
+    ``monitor_labels`` of files written before it is read too)."""
+    if "monitor_label" in ds.variables:
+        return [str(x) for x in ds["monitor_label"].values]
     return json.loads(ds.attrs.get("monitor_labels", "[]"))
 
 
