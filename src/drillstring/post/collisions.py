@@ -16,8 +16,9 @@ length it stands for, so N per node depends on the element length and N/m does n
 longest duration, the fraction of time on the wall, and a histogram of the peak forces.
 
 The same compiled step (:func:`collision_step`) runs in the transient's observer
-(``transient.observe.CollisionObserver``) every step and in :func:`count_collisions` on a
-recorded history (tests, results files).
+(``transient.observe.CollisionObserver``: one step, or a batch of steps through
+:func:`collision_batch_nodes`, whose state carries across batches) and in
+:func:`count_collisions` on a recorded history (tests, results files).
 """
 from __future__ import annotations
 
@@ -109,6 +110,27 @@ def collision_step_nodes(t, dt, qf, idx, clearance, C, h, st, hist, edges, delta
     collision_step(t, dt, delta, force, h, st, hist, edges)
 
 
+@njit(cache=True)
+def collision_batch_nodes(t, qf, idx, clearance, C, h, st, hist, edges, delta, force, clock, start_time):
+    """:func:`collision_step_nodes` over a batch of accepted steps (leading axis: step), the
+    event state carried in place from the batch before (so any split of the steps into
+    batches gives the same events as one step at a time).
+
+    t (B,): times (s); qf (B, 6 nn): full displacements; C (B, 3, nn): wall forces (C[:, 0]:
+    normal force, N); clock (3,): time of the previous step (s), observed window (s), length
+    of the last observed step (s), advanced in place; steps before ``start_time`` (s) are not
+    observed (their time still advances the clock).
+    """
+    for b in range(t.size):
+        dt = t[b] - clock[0]
+        clock[0] = t[b]
+        if t[b] < start_time - 1e-12 or idx.size == 0:
+            continue
+        clock[1] += dt
+        clock[2] = dt
+        collision_step_nodes(t[b], dt, qf[b], idx, clearance, C[b], h, st, hist, edges, delta, force)
+
+
 def summary(st: np.ndarray, hist: np.ndarray, window: float, tributary: np.ndarray, dt: float,
             edges: np.ndarray = FORCE_BIN_EDGES) -> dict:
     """Per-node statistics from the state after the last step (events still open count, with
@@ -148,5 +170,6 @@ def count_collisions(t, delta, force, hysteresis: float = DEFAULT_HYSTERESIS, tr
     return summary(st, hist, window, trib, float(dts[-1]))
 
 
-__all__ = ["DEFAULT_HYSTERESIS", "FORCE_BIN_EDGES", "collision_step", "collision_step_nodes", "count_collisions",
+__all__ = ["DEFAULT_HYSTERESIS", "FORCE_BIN_EDGES", "collision_step", "collision_step_nodes", "collision_batch_nodes",
+           "count_collisions",
            "new_state", "summary"]

@@ -56,14 +56,15 @@ class StepState:
     C (3, nn): wall normal force (N), friction force magnitude (N) and friction torque
     resisting the spin (N·m) at every node (0 off the wall), also as ``contact_force``,
     ``friction_force``, ``friction_torque``; n_iter, n_substeps: Newton iterations and
-    substeps of the step.
+    substeps of the step; terms: (top-drive torque N·m, WOB N, TOB N·m) of the step when it
+    comes from a batch (None: read them from the run's terms, which are at this step).
     """
 
-    __slots__ = ("k", "t", "qf", "vf", "af", "C", "n_iter", "n_substeps")
+    __slots__ = ("k", "t", "qf", "vf", "af", "C", "n_iter", "n_substeps", "terms")
 
-    def __init__(self, k, t, qf, vf, af, C, n_iter=0, n_substeps=1):
+    def __init__(self, k, t, qf, vf, af, C, n_iter=0, n_substeps=1, terms=None):
         self.k, self.t, self.qf, self.vf, self.af, self.C = k, t, qf, vf, af, C
-        self.n_iter, self.n_substeps = n_iter, n_substeps
+        self.n_iter, self.n_substeps, self.terms = n_iter, n_substeps, terms
 
     @property
     def contact_force(self):
@@ -78,15 +79,42 @@ class StepState:
         return self.C[2]
 
 
+class BatchState:
+    """A batch of consecutive accepted steps, leading axis the step (arrays are the run's
+    buffers: read them, copy what you keep).
+
+    k (B,): step numbers; t (B,): times (s); qf, vf, af (B, 6 nn): full displacement, velocity
+    and acceleration vectors; C (B, 3, nn): wall normal force, friction force (N) and friction
+    torque (N·m) at every node; n_iter, n_substeps (B,); terms (B, 3): top-drive torque (N·m),
+    WOB (N), TOB (N·m) of each step (0 without a top drive / bit law).
+    """
+
+    __slots__ = ("k", "t", "qf", "vf", "af", "C", "n_iter", "n_substeps", "terms")
+
+    def __init__(self, k, t, qf, vf, af, C, n_iter, n_substeps, terms):
+        self.k, self.t, self.qf, self.vf, self.af, self.C = k, t, qf, vf, af, C
+        self.n_iter, self.n_substeps, self.terms = n_iter, n_substeps, terms
+
+    def __len__(self):
+        return len(self.t)
+
+    def state(self, i: int) -> StepState:
+        """Step i of the batch as a :class:`StepState` (views into the batch)."""
+        return StepState(int(self.k[i]), float(self.t[i]), self.qf[i], self.vf[i], self.af[i], self.C[i],
+                         int(self.n_iter[i]), int(self.n_substeps[i]), self.terms[i])
+
+
 class Observer:
     """Base class of the observer protocol (every method has a do-nothing default).
 
     ``name``: the owner of its variables in the file (unique in a run). The writer calls:
     :meth:`dimensions` and :meth:`variables` (and :meth:`coordinates`, :meth:`attributes`)
     once, to create the file; :meth:`start` at the initial state of a fresh run; :meth:`step`
-    after every accepted step; :meth:`write` at every checkpoint and at the end (the
-    accumulated outputs, e.g. profiles along MD); :meth:`state_dict` / :meth:`load_state`
-    carry what it accumulated through a checkpoint, so a resumed run repeats the uninterrupted one.
+    after every accepted step, or :meth:`observe_batch` after a batch of them (a loop that
+    runs many steps per call: the same result as :meth:`step` on each, in order);
+    :meth:`write` at every checkpoint and at the end (the accumulated outputs, e.g. profiles
+    along MD); :meth:`state_dict` / :meth:`load_state` carry what it accumulated through a
+    checkpoint, so a resumed run repeats the uninterrupted one.
     """
 
     name = "observer"
@@ -110,6 +138,12 @@ class Observer:
 
     def step(self, s: StepState, writer) -> None:
         pass
+
+    def observe_batch(self, b: BatchState, writer) -> None:
+        """A batch of accepted steps (:class:`BatchState`). By default :meth:`step` on each in
+        turn; the standard observers reduce a batch in one compiled call."""
+        for i in range(len(b)):
+            self.step(b.state(i), writer)
 
     def write(self, writer) -> None:
         pass
@@ -135,6 +169,13 @@ def _scatter_contact(fc, fn, idx, radius, C):
             C[2, i] = -fc[k, 3]
 
 
+@njit(cache=True)
+def _scatter_contact_batch(fc, fn, idx, radius, C):
+    """:func:`_scatter_contact` for a batch: fc (B, nc, 4), fn (B, nc) -> C (B, 3, nn)."""
+    for b in range(fn.shape[0]):
+        _scatter_contact(fc[b], fn[b], idx, radius, C[b])
+
+
 # rows of the profile accumulator (Profiles.acc)
 ACC_ROWS = ("sum_fn", "max_fn", "sum_ff", "max_ff", "sum_tf", "max_tf", "impacts", "in_contact")
 
@@ -155,6 +196,19 @@ def _accumulate(C, acc):
         acc[1, i] = max(acc[1, i], fn)
         acc[3, i] = max(acc[3, i], ff)
         acc[5, i] = max(acc[5, i], tf)
+
+
+@njit(cache=True)
+def _accumulate_batch(t, C, acc, start_time):
+    """:func:`_accumulate` over a batch (C (B, 3, nn)) for the steps from ``start_time`` on;
+    returns how many it added."""
+    n = 0
+    for b in range(t.size):
+        if t[b] < start_time - 1e-12:
+            continue
+        _accumulate(C[b], acc)
+        n += 1
+    return n
 
 
 @njit(cache=True)
@@ -301,6 +355,28 @@ def _fill_row(row, qf, vf, af, mon, C, sel, props, axial_top, extra, dofs, TK, O
             o += 1
 
 
+@njit(cache=True)
+def _fill_rows(rows, k, every, t, qf, vf, af, mon, C, sel, props, axial_top, terms, n_iter, n_sub, dofs, TK, OF,
+               PTM):
+    """:func:`_fill_row` for the steps of a batch whose number k is a multiple of ``every``:
+    rows (≥ their count, width) filled from the top; returns their count. terms (B, 3):
+    top-drive torque, WOB, TOB; n_iter, n_sub (B,)."""
+    extra = np.empty(6)
+    j = 0
+    for b in range(t.size):
+        if k[b] % every != 0:
+            continue
+        extra[0] = t[b]
+        extra[1] = terms[b, 0]
+        extra[2] = terms[b, 1]
+        extra[3] = terms[b, 2]
+        extra[4] = n_iter[b]
+        extra[5] = n_sub[b]
+        _fill_row(rows[j], qf[b], vf[b], af[b], mon, C[b], sel, props, axial_top, extra, dofs, TK, OF, PTM)
+        j += 1
+    return j
+
+
 def element_forces(model, qf, elems=None):
     """Tension, torque and bending moment (N, N·m) of the elements (all by default).
 
@@ -346,6 +422,7 @@ class Monitors(Observer):
         self._axial_top = np.ascontiguousarray(m.axial_row[0], float)
         self._row = np.empty(len(TIME_VARS) + len(MONITOR_ROWS) * self.mon.size)
         self._extra = np.zeros(6)
+        self._rows = None         # rows of a batch (observe_batch)
         self.props = np.ascontiguousarray(np.stack([el.area[e], el.od[e] / 2, el.inertia[e], el.polar[e]]), float)
         self.nn = nn
 
@@ -371,8 +448,11 @@ class Monitors(Observer):
         """One row of the ``time`` group (:data:`TIME_VARS`, then the :data:`MONITOR` blocks)."""
         prep, x = self.prep, self._extra
         x[0] = s.t
-        x[1] = prep.top_drive.last if prep.top_drive is not None else 0.0
-        x[2], x[3] = prep.bit.last if prep.bit is not None else (0.0, 0.0)
+        if s.terms is not None:
+            x[1], x[2], x[3] = s.terms
+        else:
+            x[1] = prep.top_drive.last if prep.top_drive is not None else 0.0
+            x[2], x[3] = prep.bit.last if prep.bit is not None else (0.0, 0.0)
         x[4], x[5] = s.n_iter, s.n_substeps
         ef = self._ef
         if ef is None:      # a bent housing among the sampled elements: the general path
@@ -388,6 +468,17 @@ class Monitors(Observer):
     def step(self, s, writer):
         if s.k % self.every == 0:
             writer.append(self.name, "time", self.row(s))
+
+    def observe_batch(self, b, writer):
+        if self._ef is None:      # a bent housing among the sampled elements: the general path per step
+            return super().observe_batch(b, writer)
+        n = len(b)
+        if self._rows is None or self._rows.shape[0] < n:
+            self._rows = np.empty((n, self._row.size))
+        m = _fill_rows(self._rows, b.k, self.every, b.t, b.qf, b.vf, b.af, self.mon, b.C, self.sel, self.props,
+                       self._axial_top, b.terms, b.n_iter, b.n_substeps, *self._ef, self._PTM)
+        if m:
+            writer.append_rows(self.name, "time", self._rows[:m])
 
 
 SNAPSHOT = {
@@ -431,6 +522,10 @@ class Snapshots(Observer):
     def step(self, s, writer):
         if s.k % self.every == 0:
             writer.append(self.name, "snapshot", self.sample(s))
+
+    def observe_batch(self, b, writer):
+        for i in np.flatnonzero(np.asarray(b.k) % self.every == 0):   # a few per batch at most
+            self.step(b.state(int(i)), writer)
 
 
 PROFILE = {
@@ -481,6 +576,9 @@ class Profiles(Observer):
             return
         _accumulate(s.C, self.acc)
         self.n += 1
+
+    def observe_batch(self, b, writer):
+        self.n += _accumulate_batch(b.t, b.C, self.acc, self.start_time)
 
     def profiles(self) -> dict:
         a = dict(zip(ACC_ROWS, self.acc))
@@ -567,6 +665,10 @@ class CollisionObserver(Observer):
         col.collision_step_nodes(s.t, dt, s.qf, self.idx, self.clearance, s.C, self.h, self.st, self.hist,
                                  self.edges, self._d, self._f)
 
+    def observe_batch(self, b, writer):
+        col.collision_batch_nodes(b.t, b.qf, self.idx, self.clearance, b.C, self.h, self.st, self.hist, self.edges,
+                                  self._d, self._f, self.clock, self.start_time)
+
     def write(self, writer):
         out = col.summary(self.st, self.hist, self.clock[1], self.ltrib[self.idx], self.clock[2], self.edges)
         for k, v in out.items():
@@ -611,6 +713,8 @@ class Observers:
             self.radius = np.ascontiguousarray((np.asarray(m.contact.radius, float) * np.ones(nn))[self.idx])
         self.C = np.zeros((3, nn))
         self._s = StepState(0, 0.0, None, None, None, self.C)
+        self.prep = prep
+        self._Cb = np.zeros((0, 3, nn))     # the wall forces of a batch (step_batch)
 
     # what the writer needs to create the file
     def layout(self) -> dict:
@@ -630,12 +734,12 @@ class Observers:
             attrs.update(o.attributes())
         return {"dims": dims, "variables": variables, "constants": constants, "attrs": attrs}
 
-    def state(self, k, t, qf, vf, af, n_iter=0, n_substeps=1) -> StepState:
+    def state(self, k, t, qf, vf, af, n_iter=0, n_substeps=1, terms=None) -> StepState:
         if self.idx.size:
             fc, fn = self.m.contact_node_forces(qf, vf, copy=False)
             _scatter_contact(fc, fn, self.idx, self.radius, self.C)
         s = self._s     # one state object for the run, refilled (observers must not keep it)
-        s.k, s.t, s.qf, s.vf, s.af, s.n_iter, s.n_substeps = k, t, qf, vf, af, n_iter, n_substeps
+        s.k, s.t, s.qf, s.vf, s.af, s.n_iter, s.n_substeps, s.terms = k, t, qf, vf, af, n_iter, n_substeps, terms
         return s
 
     def start(self, writer, k, t, qf, vf, af):
@@ -643,10 +747,49 @@ class Observers:
         for o in self.list:
             o.start(s, writer)
 
-    def step(self, writer, k, t, qf, vf, af, n_iter, n_substeps):
-        s = self.state(k, t, qf, vf, af, n_iter, n_substeps)
+    def step(self, writer, k, t, qf, vf, af, n_iter, n_substeps, terms=None):
+        """One accepted step; terms: (top-drive torque, WOB, TOB) of the step (None: the run's
+        terms, which are at this step)."""
+        s = self.state(k, t, qf, vf, af, n_iter, n_substeps, terms)
         for o in self.list:
             o.step(s, writer)
+
+    def terms_now(self) -> np.ndarray:
+        """(top-drive torque N·m, WOB N, TOB N·m) of the run's terms at the step they last
+        committed (0 without them): what a batch records per step in ``terms``."""
+        p = self.prep
+        td = p.top_drive.last if p.top_drive is not None else 0.0
+        wob, tob = p.bit.last if p.bit is not None else (0.0, 0.0)
+        return np.array([td, wob, tob], float)
+
+    def step_batch(self, writer, k, t, qf, vf, af, n_iter, n_substeps, terms, contact=None):
+        """A batch of B consecutive accepted steps, leading axis the step: k, t, n_iter,
+        n_substeps (B,); qf, vf, af (B, 6 nn) full vectors; terms (B, 3) (:meth:`terms_now`
+        of each step); contact: (fc (B, nc, 4), F_n (B, nc)) at :attr:`idx`, the forces the
+        steps' last residuals computed (as ``FEModel.contact_node_forces``), or None to compute
+        them here. Every observer gets one :class:`BatchState` (:meth:`Observer.observe_batch`);
+        the result equals :meth:`step` on each step in turn."""
+        t = np.ascontiguousarray(t, float)
+        B = t.size
+        qf, vf, af = (np.ascontiguousarray(np.reshape(x, (B, -1)), float) for x in (qf, vf, af))
+        if self._Cb.shape[0] < B:
+            self._Cb = np.zeros((B,) + self.C.shape)
+        C = self._Cb[:B]
+        if self.idx.size:
+            if contact is None:
+                fc = np.empty((B, self.idx.size, 4))
+                fn = np.empty((B, self.idx.size))
+                for i in range(B):
+                    fc[i], fn[i] = self.m.contact_node_forces(qf[i], vf[i], copy=False)
+            else:
+                fc, fn = (np.ascontiguousarray(x, float) for x in contact)
+            _scatter_contact_batch(fc, fn, self.idx, self.radius, C)
+        else:
+            C[...] = 0.0
+        b = BatchState(np.ascontiguousarray(k, np.int64), t, qf, vf, af, C, np.asarray(n_iter, float),
+                       np.asarray(n_substeps, float), np.ascontiguousarray(np.reshape(terms, (B, 3)), float))
+        for o in self.list:
+            o.observe_batch(b, writer)
 
     def write(self, writer):
         for o in self.list:
@@ -667,7 +810,7 @@ class Observers:
         raise KeyError(name)
 
 
-__all__ = ["Observer", "Observers", "StepState", "Monitors", "Snapshots", "Profiles", "CollisionObserver",
+__all__ = ["Observer", "Observers", "StepState", "BatchState", "Monitors", "Snapshots", "Profiles", "CollisionObserver",
            "default_observers", "COLLISIONS",
            "Variable", "SERIES", "MONITOR", "SNAPSHOT", "PROFILE", "TIME_VARS", "tributary_length",
            "element_forces"]

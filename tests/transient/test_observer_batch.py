@@ -1,0 +1,187 @@
+"""Observers fed a batch of steps (``Observers.step_batch``, what a compiled stepping loop calls
+after each batch) give exactly what they give one step at a time, at any split of the steps
+into batches; collision events carry their state (and the ±h hysteresis) across batches."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from drillstring.post import collisions as col
+from drillstring.transient import prepare, run_transient
+from drillstring.transient.observe import Observer, Observers, default_observers
+
+from transient_cases import short_well
+
+# 60 steps of 1.5 ms; monitors every 2nd step, snapshots every 10th, profiles and collisions from
+# step 7 on (so the batches cross every "is it sampled / observed yet" boundary); the unbalance
+# makes the collars whirl onto the wall
+SIM = {"run": "drilling", "duration": "0.09 s", "unbalance": "2 mm", "monitor": {"md": [120, 400]},
+       "output": {"monitor_interval": "3 ms", "snapshot_interval": "0.015 s", "profile_start": "0.01 s"}}
+
+
+class Recorder(Observer):
+    """Keeps every accepted state of the run and what the loop would hand a batch."""
+
+    name = "recorder"
+
+    def __init__(self, prep, obs_terms):
+        self.m, self.terms_now = prep.model, obs_terms
+        self.rec = {k: [] for k in ("k", "t", "qf", "vf", "af", "n_iter", "n_sub", "terms", "fc", "fn")}
+
+    def step(self, s, writer):
+        r = self.rec
+        fc, fn = self.m.contact_node_forces(s.qf, s.vf)       # the converged residual's, copied
+        for key, val in (("k", s.k), ("t", s.t), ("qf", s.qf.copy()), ("vf", s.vf.copy()), ("af", s.af.copy()),
+                         ("n_iter", s.n_iter), ("n_sub", s.n_substeps), ("terms", self.terms_now()),
+                         ("fc", fc), ("fn", fn)):
+            r[key].append(val)
+
+
+class MemoryWriter:
+    """The writer interface the observers use, in memory."""
+
+    def __init__(self):
+        self.rows, self.puts = {}, {}
+
+    def append(self, owner, dim, row):
+        self.rows.setdefault((owner, dim), []).append(np.array(row if not isinstance(row, dict) else
+                                                               np.concatenate([np.ravel(v) for v in row.values()])))
+
+    def append_rows(self, owner, dim, rows):
+        for r in rows:
+            self.append(owner, dim, r)
+
+    def put(self, name, values):
+        self.puts[name] = np.array(values, float)
+
+
+@pytest.fixture(scope="module")
+def recorded(tmp_path_factory):
+    case = short_well(SIM)
+    prep = prepare(case)
+    holder = Observers(prep, [])
+    rec = Recorder(prep, holder.terms_now)
+    out = run_transient(case, tmp_path_factory.mktemp("batch") / "run.nc", prepared=prep, observers=[rec])
+    return prep, {k: np.array(v) for k, v in rec.rec.items()}, out
+
+
+def _replay(prep, r, splits, contact=True):
+    """The standard observers over the recorded steps, in batches ending at ``splits``
+    (None: one step at a time through Observers.step); their rows and whole variables."""
+    obs = Observers(prep, default_observers(prep))
+    w = MemoryWriter()
+    n = r["t"].size
+    if splits is None:
+        for i in range(n):
+            prep.model.note_contact(r["qf"][i], r["vf"][i], r["fc"][i], r["fn"][i])   # as after its residual
+            obs.step(w, int(r["k"][i]), float(r["t"][i]), r["qf"][i], r["vf"][i], r["af"][i], int(r["n_iter"][i]),
+                     int(r["n_sub"][i]), terms=r["terms"][i])
+    else:
+        a = 0
+        for b in list(splits) + [n]:
+            if b <= a:
+                continue
+            sl = slice(a, b)
+            obs.step_batch(w, r["k"][sl], r["t"][sl], r["qf"][sl], r["vf"][sl], r["af"][sl], r["n_iter"][sl],
+                           r["n_sub"][sl], r["terms"][sl], (r["fc"][sl], r["fn"][sl]) if contact else None)
+            a = b
+    obs.write(w)
+    return w
+
+
+def _same(a, b):
+    assert a.rows.keys() == b.rows.keys()
+    for key in a.rows:
+        np.testing.assert_array_equal(np.array(a.rows[key]), np.array(b.rows[key]), err_msg=str(key))
+    assert a.puts.keys() == b.puts.keys()
+    for key in a.puts:
+        np.testing.assert_array_equal(a.puts[key], b.puts[key], err_msg=key)
+
+
+def test_batched_observers_equal_per_step_at_any_split(recorded):
+    prep, r, _ = recorded
+    n = r["t"].size
+    assert n == 60
+    one = _replay(prep, r, None)
+    # the case exercises what is compared: wall contact, collisions, sampled rows of both groups
+    assert one.puts["collision_count"].sum() > 0 and one.puts["contact_force_max"].max() > 0
+    assert len(one.rows[("monitors", "time")]) == 30 and len(one.rows[("snapshots", "snapshot")]) == 6
+    rng = np.random.default_rng(7)
+    layouts = [[], list(range(1, n)), [7, 8], [6, 10, 11, 50]] + [sorted(rng.choice(np.arange(1, n), 5, replace=False))
+                                                                 for _ in range(3)]
+    for splits in layouts:
+        _same(one, _replay(prep, r, splits))
+    # the forces computed by the observers from the states equal the residuals' (same kernel)
+    _same(one, _replay(prep, r, [13, 29], contact=False))
+
+
+def test_the_run_file_equals_the_per_step_replay(recorded):
+    """The replay is the run: its rows equal what the run wrote (so the batches above are
+    compared against the real thing)."""
+    import xarray as xr
+    prep, r, out = recorded
+    one = _replay(prep, r, None)
+    with xr.open_dataset(out) as ds:
+        rows = np.array(one.rows[("monitors", "time")])
+        # row 0 is the initial state (Observers.start); then every 2nd step, bit for bit
+        for j, name in enumerate(("time", "hook_load", "surface_torque", "top_drive_torque", "wob", "tob")):
+            np.testing.assert_array_equal(ds[name].values[1:], rows[:, j], err_msg=name)
+        for name in ("collision_count", "collision_force_max", "contact_force_mean", "impacts"):
+            np.testing.assert_array_equal(ds[name].values, one.puts[name], err_msg=name)
+
+
+def _synthetic(nt=400, seed=3):
+    """Lateral displacements of 3 contact nodes: one with impacts, one resting on the wall with
+    1e-9 m chatter, one with chatter of 0.9 h around the wall (below the hysteresis)."""
+    rng = np.random.default_rng(seed)
+    c = np.array([0.01, 0.01, 0.01])          # clearance (m)
+    h = col.DEFAULT_HYSTERESIS
+    t = np.arange(1, nt + 1) * 1e-3
+    rho = np.empty((nt, 3))
+    rho[:, 0] = c[0] + 5e-6 * np.sin(2 * np.pi * 13 * t)                       # 5 µm in and out: impacts
+    rho[:, 1] = c[1] + 2e-6 + 1e-9 * rng.standard_normal(nt)                   # resting, 1 nm chatter
+    rho[:, 2] = c[2] + 0.9 * h * np.sign(np.sin(2 * np.pi * 50 * t))           # ±0.9 h: no event after the first
+    nn = 4
+    qf = np.zeros((nt, 6 * nn))
+    idx = np.array([1, 2, 3])
+    qf[:, 6 * idx + 1] = rho               # all of it in v
+    C = np.zeros((nt, 3, nn))
+    C[:, 0, idx] = np.where(rho > c, 2e8 * (rho - c), 0.0)
+    return t, qf, idx, c, C, h
+
+
+def _collide(t, qf, idx, c, C, h, splits):
+    st = col.new_state(idx.size)
+    hist = np.zeros((idx.size, col.FORCE_BIN_EDGES.size - 1))
+    clock = np.array([0.0, 0.0, 0.0])
+    d, f = np.zeros(idx.size), np.zeros(idx.size)
+    a = 0
+    for b in list(splits) + [t.size]:
+        col.collision_batch_nodes(t[a:b], qf[a:b], idx, c, C[a:b], h, st, hist, col.FORCE_BIN_EDGES, d, f, clock,
+                                  0.0)
+        a = b
+    return st, hist, clock
+
+
+def test_collision_events_identical_at_every_split():
+    t, qf, idx, c, C, h = _synthetic()
+    ref = _collide(t, qf, idx, c, C, h, list(range(1, t.size)))       # one step per batch
+    # the history has what the hysteresis is for: impacts counted, 1 nm chatter not, ±0.9 h not
+    count = ref[0][col.COUNT]
+    assert count[0] == 6 and count[1] == 1 and count[2] == 0      # 6 lobes of 5 µm > h in 5.2 periods
+    # and the per-step kernel (the observer's step) gives the same
+    st = col.new_state(idx.size)
+    hist = np.zeros_like(ref[1])
+    d, f = np.zeros(idx.size), np.zeros(idx.size)
+    prev = 0.0
+    for i in range(t.size):
+        col.collision_step_nodes(t[i], t[i] - prev, qf[i], idx, c, C[i], h, st, hist, col.FORCE_BIN_EDGES, d, f)
+        prev = t[i]
+    np.testing.assert_array_equal(st, ref[0])
+    for k in range(1, t.size):                  # every split into two batches
+        got = _collide(t, qf, idx, c, C, h, [k])
+        for a, b in zip(got, ref):
+            np.testing.assert_array_equal(a, b)
+    got = _collide(t, qf, idx, c, C, h, [])     # all in one batch
+    for a, b in zip(got, ref):
+        np.testing.assert_array_equal(a, b)
