@@ -1,6 +1,8 @@
 """Benchmark of the transient FE run: the Jinqian 511-7-H1 case (seed 000), dt = 1.5 ms.
 
     PYTHONPATH=src python benchmarks/bench_transient.py [--duration 10] [--no-profile] [--repeat 3]
+    python benchmarks/bench_transient.py --save-reference ref.npz      # states of the first 1000 steps
+    python benchmarks/bench_transient.py --compare-reference ref.npz   # this code's against them
 
 Prints the mesh size, the time to prepare (mesh + static equilibrium), the real-time factor
 (simulated seconds per wall second) of the whole ``run_transient`` call (results file created,
@@ -25,15 +27,91 @@ import pstats  # noqa: E402
 import resource  # noqa: E402
 import tempfile  # noqa: E402
 import time  # noqa: E402
+import tracemalloc  # noqa: E402
 from pathlib import Path  # noqa: E402
 
+import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 
 from drillstring.case import load_case  # noqa: E402
 from drillstring.transient import prepare, run_transient  # noqa: E402
+from drillstring.integrators.linalg import Factorization, _bt_solve6  # noqa: E402
+from drillstring.transient.build import mesh_of  # noqa: E402
+from drillstring.transient.observe import Observer  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 CASE = ROOT / "examples" / "jinqian_511_7_h1" / "case.toml"
+
+
+def bench_case(duration, dt, elements=None):
+    """The Jinqian case with the benchmark's [simulation] table; ``elements``: about that many
+    elements (every element length of the case's mesh scaled by one factor)."""
+    sim = {"run": "drilling", "duration": duration, "dt": dt, "unbalance": "2 mm",
+           "monitor": {"md": [1360, 1730, 1900, 2330, 2690]}, "output": {"snapshot_interval": "0.5 s"}}
+    case = load_case(CASE).replace(simulation=sim)
+    if elements:
+        f = 1.0
+        for _ in range(6):     # the count is not quite proportional (zone ends, BHA components)
+            ms = case.mesh
+            mesh = {"element_length": ms.element_length * f, "bha_element_length": ms.bha_element_length * f,
+                    "zone": [{"md_top": z.md_top, "md_bottom": z.md_bottom, "element_length": z.element_length * f}
+                             for z in ms.zone]}
+            trial = case.replace(mesh=mesh)
+            n = mesh_of(trial).n_nodes - 1
+            if abs(n - elements) <= 0.02 * elements:
+                return trial
+            f *= n / elements
+        return trial
+    return case
+
+
+class Recorder(Observer):
+    """Keeps the full q and v of every accepted step (the reference comparison's samples)."""
+
+    name = "reference_recorder"
+
+    def __init__(self):
+        self.t, self.q, self.v = [], [], []
+
+    def step(self, s, writer):
+        self.t.append(s.t)
+        self.q.append(s.qf.copy())
+        self.v.append(s.vf.copy())
+
+
+def recorded_states(n_steps, dt):
+    """(t, q, v) (n_steps,), (n_steps, 6 nn) of the first ``n_steps`` accepted steps of the benchmark run."""
+    case = bench_case(n_steps * dt, dt)
+    rec = Recorder()
+    with tempfile.TemporaryDirectory() as tmp:
+        run_transient(case, Path(tmp) / "ref.nc", observers=[rec])
+    return np.array(rec.t), np.array(rec.q), np.array(rec.v)
+
+
+def reference(args) -> None:
+    """--save-reference / --compare-reference: the states of the first --reference-steps steps."""
+    t, q, v = recorded_states(args.reference_steps, args.dt)
+    if args.save_reference:
+        np.savez_compressed(args.save_reference, t=t, q=q, v=v, dt=args.dt)
+        print(f"saved the states of {len(t)} steps (t = {t[0]:.4g}..{t[-1]:.4g} s) to {args.save_reference}")
+        return
+    ref = np.load(args.compare_reference)
+    n = min(len(t), len(ref["t"]))
+    if n < len(ref["t"]):
+        print(f"note: comparing the first {n} of the reference's {len(ref['t'])} steps")
+    worst = {}
+    for name in ("q", "v"):
+        a, b = locals()[name][:n], ref[name][:n]
+        # relative to each step's largest entry (|q| ~ the string's rotation, |v| ~ its spin speed)
+        scale = np.maximum(np.abs(b).max(axis=1), 1e-300)
+        dev = np.abs(a - b).max(axis=1) / scale
+        k = int(np.argmax(dev))
+        worst[name] = float(dev[k])
+        print(f"{name}: max deviation {dev[k]:.3e} relative (step {k + 1}, t = {ref['t'][k]:.4f} s); "
+              f"at steps 100/500/{n}: {dev[min(99, n - 1)]:.2e} / {dev[min(499, n - 1)]:.2e} / {dev[n - 1]:.2e}")
+    ok = max(worst.values()) <= 1e-10
+    print(f"{'EQUAL' if ok else 'DIFFERENT'} to the reference to 1e-10 relative over {n} steps")
+    raise SystemExit(0 if ok else 1)
 
 
 def main() -> None:
@@ -42,23 +120,99 @@ def main() -> None:
     ap.add_argument("--dt", type=float, default=1.5e-3)
     ap.add_argument("--no-profile", action="store_true")
     ap.add_argument("--repeat", type=int, default=1, help="runs (without the profiler after the first)")
+    ap.add_argument("--elements", type=int, nargs="*", help="also the cost per step at about these element counts")
+    ap.add_argument("--memory", action="store_true", help="sample the resident memory along the run (slope)")
+    ap.add_argument("--save-reference", metavar="FILE", help="save the states of the first steps (.npz)")
+    ap.add_argument("--compare-reference", metavar="FILE", help="compare this code's first steps to FILE")
+    ap.add_argument("--reference-steps", type=int, default=1000)
     args = ap.parse_args()
-    best = None
+    if args.save_reference or args.compare_reference:
+        return reference(args)
+    if args.elements:
+        return scaling(args)
+    runs = []
     for k in range(max(1, args.repeat)):
         res = run_once(args, profile=not args.no_profile and k == 0, verbose=k == 0)
-        print(f"run {k + 1}: real-time factor {res[0]:.2f}x ({res[1]:.2f}x in the stepping loop), "
-              f"{res[2] * 1e3:.3f} ms per step")
-        best = res if best is None or res[0] > best[0] else best
+        runs.append(res)
+        print(f"run {k + 1}: real-time factor {res['rtf']:.2f}x ({res['rtf_loop']:.2f}x in the stepping loop), "
+              f"{res['ms_step']:.3f} ms per step, {res['solves_per_step_cost']:.2f} banded solves' worth per step "
+              f"(one solve {res['t_solve'] * 1e6:.1f} µs)")
     if args.repeat > 1:
-        print(f"best of {args.repeat}: real-time factor {best[0]:.2f}x ({best[1]:.2f}x in the stepping loop), "
-              f"{best[2] * 1e3:.3f} ms per step")
+        med = {k: float(np.median([r[k] for r in runs])) for k in runs[0]}
+        print(f"median of {args.repeat}: real-time factor {med['rtf']:.2f}x ({med['rtf_loop']:.2f}x in the stepping "
+              f"loop), {med['ms_step']:.3f} ms per step, {med['solves_per_step_cost']:.2f} solves' worth per step")
 
 
-def run_once(args, profile, verbose):
-    """One benchmark run; returns (real-time factor, loop real-time factor, wall s per step)."""
-    sim = {"run": "drilling", "duration": args.duration, "dt": args.dt, "unbalance": "2 mm",
-           "monitor": {"md": [1360, 1730, 1900, 2330, 2690]}, "output": {"snapshot_interval": "0.5 s"}}
-    case = load_case(CASE).replace(simulation=sim)
+def _median_time(f, n=200):
+    """Median wall time (s) of n calls of f() (after one warm-up call)."""
+    f()
+    ts = np.empty(n)
+    for i in range(n):
+        t0 = time.perf_counter()
+        f()
+        ts[i] = time.perf_counter() - t0
+    return float(np.median(ts))
+
+
+def unit_costs(prep, q, v):
+    """Median times (s) of one banded solve, one residual (the Newton iterate's whole compiled
+    evaluation) and one tangent + factorization, at the state (q, v) (free DOFs) of this model."""
+    pb, solver = prep.problem, prep.solver
+    h = prep.spec.dt
+    am, af, beta, gamma = solver.alpha_m, solver.alpha_f, solver.beta, solver.gamma
+    cM, cC, cK = (1 - am) / (beta * h * h), (1 - af) * gamma / (beta * h), 1 - af
+    t = 0.5
+
+    def factor():
+        return Factorization(pb.iteration_matrix(t, q, v, cM, cC, cK))
+
+    fact = factor()
+    b = np.random.default_rng(0).standard_normal(q.size)
+    if fact._kind == "block":
+        G, H, Pinv, index = fact._lu
+        t_solve = _median_time(lambda: _bt_solve6(G, H, Pinv, index, b), 400)
+    else:
+        t_solve = _median_time(lambda: fact.solve(b), 400)
+    n = q.size
+    z = np.zeros(n)
+    bal = pb._balance
+    if bal is not None:
+        x = 1e-6 * b
+        t_res = _median_time(lambda: bal(t, x, z, q, v, beta * h * h, gamma * h, z, z, 1 - am, 1 - af), 200)
+    else:
+        t_res = _median_time(lambda: prep.model.residual_inertia(t, q, v, z), 200)
+    t_fac = _median_time(factor, 50)
+    return t_solve, t_res, t_fac
+
+
+class _Final(Observer):
+    """Keeps the last accepted state (free DOFs) for the unit costs."""
+
+    name = "bench_final"
+
+    def __init__(self, model):
+        self.model, self.qf, self.vf = model, None, None
+
+    def step(self, s, writer):
+        self.qf, self.vf = s.qf, s.vf
+
+    def state(self):
+        f = self.model.free
+        return self.qf[f].copy(), self.vf[f].copy()
+
+
+def _rss_mib():
+    """Resident memory now (MiB), from /proc (ru_maxrss is the peak, not the current size)."""
+    try:
+        with open("/proc/self/statm") as fh:
+            return int(fh.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") / 2**20
+    except OSError:
+        return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+
+
+def run_once(args, profile, verbose, elements=None):
+    """One benchmark run; returns its figures (dict)."""
+    case = bench_case(args.duration, args.dt, elements)
     t0 = time.perf_counter()
     prep = prepare(case)
     t_prep = time.perf_counter() - t0
@@ -66,52 +220,91 @@ def run_once(args, profile, verbose):
         print(f"case: {case.name}; {prep.model.n_nodes} nodes, {prep.model.n_elements} elements, "
               f"{prep.model.n} unknowns; dt = {args.dt * 1e3:g} ms, {args.duration:g} s simulated")
         print(f"prepare (mesh, static equilibrium, models): {t_prep:.2f} s")
+    final = _Final(prep.model)
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "bench.nc"
         prof = cProfile.Profile()
-        rss = []     # peak resident memory (MiB) as the run goes: flat if nothing accumulates
+        rss = []     # (simulated t, resident MiB) as the run goes: flat if nothing accumulates
 
         def progress(info):
-            rss.append((info["t"], resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024))
+            rss.append((info["t"], _rss_mib()))
 
+        if args.memory:
+            tracemalloc.start()
         t0 = time.perf_counter()
         if not profile:
-            run_transient(case, out, prepared=prep, progress=progress)
+            run_transient(case, out, prepared=prep, progress=progress, observers=[final])
         else:
             prof.enable()
-            run_transient(case, out, prepared=prep, progress=progress)
+            run_transient(case, out, prepared=prep, progress=progress, observers=[final])
             prof.disable()
         wall = time.perf_counter() - t0
+        traced = tracemalloc.get_traced_memory() if args.memory else None
+        if args.memory:
+            tracemalloc.stop()
         with xr.open_dataset(out) as ds:
             summ = json.loads(ds.attrs["run_summary_json"])
     steps = summ["steps"]
     nit = summ["newton_iterations"]
+    nfac = summ["factorizations"]
     pb = prep.problem
+    loop = args.duration / summ["real_time_factor"]     # wall time of the stepping loop (s)
+    t_solve, t_res, t_fac = unit_costs(prep, *final.state())
+    res = {"rtf": args.duration / wall, "rtf_loop": summ["real_time_factor"], "ms_step": loop / steps * 1e3,
+           "ms_step_call": wall / steps * 1e3, "t_solve": t_solve,
+           "solves_per_step_cost": loop / steps / t_solve, "newton_per_step": nit / steps}
     if not verbose:
-        return args.duration / wall, summ["real_time_factor"], wall / steps
+        return res
+    per = loop / steps
+    n_res = (pb.n_force + summ.get("compiled_residuals", 0)) / steps
     print(f"wall {wall:.2f} s for {steps} steps: real-time factor {args.duration / wall:.2f}x, "
           f"{summ['real_time_factor']:.2f}x in the stepping loop ({'with' if profile else 'without'} the profiler)")
-    print(f"cost per step {wall / steps * 1e3:.3f} ms; Newton iterations {nit:.0f} "
-          f"({nit / steps:.2f} per step), cost per Newton iteration {wall / max(nit, 1) * 1e3:.3f} ms; "
-          f"{summ['factorizations']:.0f} factorizations, {summ['rejected_substeps']:.0f} rejected substeps")
-    obs = summ.get("observer_wall_s")
-    if obs is not None:   # the observers (monitors, snapshots, profiles, ...) inside the stepping loop
-        print(f"observers: {obs / steps * 1e3:.3f} ms per step, "
-              f"{obs / (args.duration / summ['real_time_factor']) * 100:.1f} % of the stepping loop")
+    print(f"per step: {per * 1e3:.3f} ms in the stepping loop ({wall / steps * 1e3:.3f} ms for the whole call); "
+          f"Newton iterations {nit / steps:.3f}, factorizations {nfac / steps:.4f}, banded solves {nit / steps:.3f}, "
+          f"residuals {n_res:.3f}; {summ['rejected_substeps']:.0f} rejected substeps; "
+          f"{summ.get('compiled_steps', 0) / steps * 100:.1f} % of the steps in compiled batches")
+    print(f"units timed in this run (median): one banded solve of the {prep.model.n} unknowns {t_solve * 1e6:.1f} µs, "
+          f"one residual {t_res * 1e6:.1f} µs ({t_res / t_solve:.2f} solves), one tangent + factorization "
+          f"{t_fac * 1e6:.1f} µs ({t_fac / t_solve:.2f} solves)")
+    print(f"COST PER STEP: {per / t_solve:.2f} banded solves in the stepping loop "
+          f"({wall / steps / t_solve:.2f} for the whole call); real-time factor {summ['real_time_factor']:.2f}x")
+    obs = summ.get("observer_wall_s") or 0.0
+    parts = [("residuals", n_res * t_res), ("solves", nit / steps * t_solve), ("tangent + factorization", nfac / steps * t_fac),
+             ("observers", obs / steps)]
+    rest = per - sum(v for _, v in parts)
+    print("breakdown per step (µs | solves): " + ", ".join(f"{k} {v * 1e6:.0f} | {v / t_solve:.2f}" for k, v in parts)
+          + f", rest (Python of the integrator and loop, file) {rest * 1e6:.0f} | {rest / t_solve:.2f}")
     if summ.get("observer_cpu_s") is not None:   # CPU time: not inflated by other processes on a shared machine
         print(f"observers (CPU time): {summ['observer_cpu_s'] / steps * 1e3:.3f} ms per step, "
-              f"{summ['observer_cpu_s'] / summ['loop_cpu_s'] * 100:.1f} % of the stepping loop's CPU time")
-    print(f"model residuals: {pb.n_force} calls, {pb.t_force:.2f} s ({pb.t_force / wall * 100:.0f} %); "
-          f"tangents: {pb.n_tangent} calls, {pb.t_tangent:.2f} s")
-    if rss:
-        k = max(0, len(rss) // 4 - 1)
-        print(f"peak memory {rss[k][1]:.0f} MiB at t = {rss[k][0]:.2f} s, {rss[-1][1]:.0f} MiB at the end")
+              f"{summ['observer_cpu_s'] / summ['loop_cpu_s'] * 100:.1f} % of the stepping loop's CPU time; "
+              f"the loop's CPU time {summ['loop_cpu_s'] / steps * 1e3:.3f} ms per step "
+              f"({summ['loop_cpu_s'] / loop * 100:.0f} % of its wall time: the rest waited for a core)")
+    if len(rss) >= 4:
+        t_s, m_s = np.array(rss).T
+        half = t_s >= t_s[len(t_s) // 4]      # after the warm-up (caches, buffers, first flush)
+        slope = np.polyfit(t_s[half], m_s[half], 1)[0] if half.sum() >= 2 else float("nan")
+        print(f"resident memory {m_s[0]:.0f} MiB at t = {t_s[0]:.2f} s, {m_s[-1]:.0f} MiB at t = {t_s[-1]:.2f} s; "
+              f"slope after the first quarter {slope:+.3f} MiB per simulated s")
+    if traced is not None:
+        print(f"tracemalloc: {traced[0] / 2**20:.2f} MiB held at the end, peak {traced[1] / 2**20:.2f} MiB")
     if profile:
         s = io.StringIO()
         pstats.Stats(prof, stream=s).sort_stats("tottime").print_stats(18)
         print("\ncProfile, sorted by own time (top 18):")
         print("\n".join(s.getvalue().splitlines()[4:]))
-    return args.duration / wall, summ["real_time_factor"], wall / steps
+    return res
+
+
+def scaling(args):
+    """--elements: cost per step against the element count (same run, mesh scaled)."""
+    print(f"{'elements':>8} {'unknowns':>8} {'ms/step':>8} {'solve µs':>9} {'solves/step':>11} {'µs/element':>10} "
+          f"{'Newton/step':>11}")
+    for ne in args.elements:
+        case = bench_case(args.duration, args.dt, ne)
+        n_el = mesh_of(case).n_nodes - 1
+        r = run_once(args, profile=False, verbose=False, elements=ne)
+        print(f"{n_el:8d} {6 * (n_el + 1):8d} {r['ms_step']:8.3f} {r['t_solve'] * 1e6:9.1f} "
+              f"{r['solves_per_step_cost']:11.2f} {r['ms_step'] * 1e3 / n_el:10.3f} {r['newton_per_step']:11.3f}")
 
 
 if __name__ == "__main__":

@@ -22,8 +22,10 @@ from numba import njit
 
 from ..controls import pi_torque
 from ..fem.kernels import dynamic_forces, expand_free, reduce_forces
-from ..integrators.generalized_alpha import balance, kinematics
+from ..integrators.generalized_alpha import _predict, _update, balance, kinematics
+from ..integrators.linalg import _bt_solve6
 from .bitrock import LAW_PI_TOP_DRIVE, LAW_RATE_INDEPENDENT_BIT, rate_independent_law
+from .resume import _worst_excess
 
 _N_PAR = 9   # parameters per point law (the longest: the rate-independent bit)
 
@@ -141,4 +143,216 @@ def fused_balance(model):
     return _FusedBalance(model, list(model.extra_terms))
 
 
-__all__ = ["balance_kernel", "fused_balance"]
+
+
+
+# ---- many steps in one compiled call ----------------------------------------------------------
+#: why :func:`run_steps` returned: the batch is full, or the next step needs Python (a fresh
+#: tangent, a rejection, a substep, a state the run does not accept)
+BATCH_FULL, BATCH_NEEDS_PYTHON = 0, 1
+
+
+@njit(cache=True)
+def _dot(x):
+    """x·x as numpy's ``x.dot(x)`` computes it (BLAS ddot), for the same convergence test."""
+    return np.dot(x, x)
+
+
+@njit(cache=True)
+def run_steps(q, v, a, g, Ma, a_prev, G, H, Pinv, index, ts, PQ, PV, PA, PAR, am, af, beta, gamma, h,
+              max_iter, rtol_q, atol_q, rtol_r, atol_r, refactor_ratio, hole_idx, clearance, lim,
+              free, pdof, red_idx, kind, dofs, Mfp, grav, loads, Pfix, geo, ray_a, ray_b, Tb, dmis, EAL, rp, col,
+              ev, grp, gcol, gv, cidx, cpar, me, ub, dcoef, sdof, sk, bnode, bM, bG, cplane, cbars, cG,
+              Q, V, A, Gs, Ms, QF, VF, AF, FC, FN, NIT):
+    """Up to ``ts.size`` full steps of size h of the generalized-α solver's modified Newton, with the
+    factorization (G, H, Pinv, index) of its iteration matrix kept throughout.
+
+    The same iteration as :meth:`~drillstring.integrators.generalized_alpha.GeneralizedAlpha._attempt`
+    with a reused factorization and the extrapolated predictor, evaluated by :func:`balance_kernel`,
+    and the run's acceptance tests (finite state, :func:`~.resume._worst_excess` in the hole), step
+    by step: where ``_attempt`` would refactorize (a stale tangent that raised ‖R‖, a slow
+    contraction) or give up, or the state is not accepted, it stops before that step and returns,
+    and the caller takes that step in Python, which repeats the same iterations up to there.
+
+    State of the last accepted step in: q, v, a, g (its force), Ma (its M a), a_prev (the
+    acceleration before it). Per step m of the batch: ts[m] its end time, PQ/PV/PA[m] the
+    prescribed motions, PAR[m] the point laws' parameters at ts[m]. Accepted steps go to rows m
+    of Q, V, A, Gs, Ms (free DOFs: q, v, a, g, M a), QF, VF, AF (full q, v, a), FC, FN (contact
+    forces at the contact nodes), NIT (Newton iterations). Returns (accepted steps, reason:
+    BATCH_FULL or BATCH_NEEDS_PYTHON).
+    """
+    n = q.shape[0]
+    cm, cf = 1.0 - am, 1.0 - af
+    bh2, gh = beta * h * h, gamma * h
+    q_n, v_n, a_n, g_n, Ma_last, a_p = q, v, a, g, Ma, a_prev
+    for m in range(ts.shape[0]):
+        t1 = ts[m]
+        c0, v_tilde, x = _predict(v_n, a_n, h, beta, gamma, a_p)
+        Ma_n = am * Ma_last
+        f_n = af * g_n
+        red, nR, ref, full, fc, Fn = balance_kernel(
+            x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, free, pdof, PQ[m], PV[m], PA[m], red_idx, kind, dofs,
+            PAR[m], Mfp, grav, loads, Pfix, geo, ray_a, ray_b, Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, cidx, cpar,
+            me, ub, dcoef, sdof, sk, bnode, bM, bG, cplane, cbars, cG)
+        if not np.isfinite(nR):
+            return m, BATCH_NEEDS_PYTHON
+        prev = np.inf
+        it = 0
+        done = False
+        while it < max_iter:
+            it += 1
+            d_neg = _bt_solve6(G, H, Pinv, index, red[0])
+            x_new, nd = _update(x, d_neg, 1.0)
+            if not np.isfinite(nd):
+                return m, BATCH_NEEDS_PYTHON
+            red2, nR2, ref2, full2, fc2, Fn2 = balance_kernel(
+                x_new, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, free, pdof, PQ[m], PV[m], PA[m], red_idx, kind,
+                dofs, PAR[m], Mfp, grav, loads, Pfix, geo, ray_a, ray_b, Tb, dmis, EAL, rp, col, ev, grp, gcol, gv,
+                cidx, cpar, me, ub, dcoef, sdof, sk, bnode, bM, bG, cplane, cbars, cG)
+            if nR2 > nR:               # _attempt rebuilds the stale tangent here: Python's step
+                return m, BATCH_NEEDS_PYTHON
+            x = x_new
+            red, nR, ref, full, fc, Fn = red2, nR2, ref2, full2, fc2, Fn2
+            if nd <= rtol_q * np.sqrt(_dot(red[4])) + atol_q and nR <= rtol_r * ref + atol_r:
+                done = True
+                break
+            ratio = nd / prev if np.isfinite(prev) and prev > 0.0 else 0.0
+            prev = nd
+            if ratio > refactor_ratio:   # slow contraction: _attempt refactorizes here
+                return m, BATCH_NEEDS_PYTHON
+        if not done:
+            return m, BATCH_NEEDS_PYTHON
+        qm, vm = red[4], red[3]
+        if not np.isfinite(_dot(qm) + _dot(vm)):
+            return m, BATCH_NEEDS_PYTHON
+        if hole_idx.shape[0] > 0 and _worst_excess(full[0], hole_idx, clearance, lim) >= 0:
+            return m, BATCH_NEEDS_PYTHON
+        Q[m] = qm
+        V[m] = vm
+        A[m] = red[2]
+        Gs[m] = red[1]
+        Ms[m] = red[5]
+        QF[m] = full[0]
+        VF[m] = full[1]
+        AF[m] = full[2]
+        FC[m] = fc
+        FN[m] = Fn
+        NIT[m] = it
+        a_p = a_n
+        q_n, v_n, a_n, g_n, Ma_last = Q[m], V[m], A[m], Gs[m], Ms[m]
+    return ts.shape[0], BATCH_FULL
+
+
+class BatchStepper:
+    """Steps of a run in batches of :func:`run_steps` (one compiled call per batch).
+
+    ``advance(state, n)`` takes up to n steps of size dt from ``state`` (an accepted state of
+    the generalized-α solver whose cache holds a block factorization for dt) and returns
+    (accepted steps m, the state after them or None when m = 0); the steps' values are in the
+    buffers ``t`` (m,), ``qf``, ``vf``, ``af`` (m, 6 nn), ``fc`` (m, nc, 4), ``fn`` (m, nc) and
+    ``n_iter`` (m,), overwritten by the next batch. With m < n the next step needs the solver's
+    own ``step`` (see :func:`run_steps`). :meth:`usable` says whether a state can start a batch.
+    """
+
+    def __init__(self, prep, dt, size=64):
+        from ..integrators.generalized_alpha import _StepCache
+        self._cache_type = _StepCache
+        self.model, self.solver, self.dt, self.size = prep.model, prep.solver, float(dt), int(size)
+        self.hook = prep.problem._balance
+        m = self.model
+        n, nf, nc = m.n, 6 * m.n_nodes, m.contact_nodes.size
+        self.free, self.red, self.pdof = self.hook.free, self.hook.red, self.hook.pdof
+        self.kind, self.dofs = self.hook.kind, self.hook.dofs
+        B = self.size
+        self._Q, self._V, self._A, self._G, self._M = (np.empty((B, n)) for _ in range(5))
+        self.qf, self.vf, self.af = (np.empty((B, nf)) for _ in range(3))
+        self.fc, self.fn = np.empty((B, nc, 4)), np.empty((B, nc))
+        self.n_iter = np.zeros(B, np.int64)
+        self.steps = self.residuals = 0      # counts: steps taken here and their residual evaluations
+        self.t = np.empty(B)
+        self._base, self._filled = None, 0
+        n_p, n_law = self.pdof.size, self.kind.size
+        self._PQ, self._PV, self._PA = (np.zeros((B, n_p)) for _ in range(3))
+        self._PAR = np.zeros((B, n_law, _N_PAR))
+        from .resume import PENETRATION_LIMIT
+        if m.contact is not None and m.contact_nodes.size:
+            idx = m.contact_nodes
+            radius = np.asarray(m.contact.radius, float) * np.ones(m.n_nodes)
+            self._hole = (np.ascontiguousarray(idx, np.int64), np.ascontiguousarray(m.contact_clearance, float),
+                          np.ascontiguousarray(PENETRATION_LIMIT * radius[idx]))
+        else:
+            self._hole = (np.zeros(0, np.int64), np.zeros(0), np.zeros(0))
+        opt = self.solver.newton
+        self._newton = (int(opt.max_iter), float(opt.rtol_q), float(opt.atol_q), float(opt.rtol_r),
+                        float(opt.atol_r), float(opt.refactor_ratio))
+
+    def usable(self, state) -> bool:
+        """Whether ``state`` can start a batch: a full step next, its factorization cached for dt
+        in block form, the extrapolated predictor's previous acceleration at hand."""
+        c = state.cache
+        s = self.solver
+        return (state.h is None and isinstance(c, self._cache_type) and c.fact is not None and c.a is state.a
+                and c.h == self.dt and getattr(c.fact, "_kind", None) == "block"
+                and abs(c.fact.tag - self.dt) <= 1e-12 * self.dt and s.newton.reuse_factorization
+                and s.predictor == "extrapolated" and c.a_prev.shape == state.a.shape)
+
+    def _rows(self, t0, n):
+        """Offset j0 of the precomputed rows (times, prescribed motions, law parameters) of the
+        steps after t0 and how many of the n wanted are there (fewer near the buffer's end): kept
+        from batch to batch, since a batch often stops early at a refactorization."""
+        f = self._filled
+        if f and t0 == self._base:
+            j0 = 0
+        else:
+            i = int(np.searchsorted(self.t[:f], t0)) if f else 0
+            j0 = i + 1 if i < f and self.t[i] == t0 else -1
+        if j0 < 0 or (f - j0 < n and f - j0 < self.size // 4):   # a short rest: refill from t0
+            t = t0
+            terms = self.hook.terms
+            for j in range(self.size):   # the times and time-dependent parameters of the steps
+                t = t + self.dt          # as the solver's t0 + dt, step after step
+                self.t[j] = t
+                self._PQ[j], self._PV[j], self._PA[j] = self.model.prescribed_at(t)
+                for i, term in enumerate(terms):
+                    par = term.compiled_law(t)[2]
+                    self._PAR[j, i, :len(par)] = par
+            self._base, self._filled, j0 = t0, self.size, 0
+        return j0, min(n, self._filled - j0)
+
+    def advance(self, state, n_max):
+        j0, n = self._rows(state.t, min(int(n_max), self.size))
+        sl = slice(j0, j0 + n)
+        ts = self.t[sl]
+        c = state.cache
+        G, H, Pinv, index = c.fact._lu
+        sv = self.solver
+        m, why = run_steps(state.q, state.v, state.a, state.force, c.Ma, c.a_prev, G, H, Pinv, index, ts,
+                           self._PQ[sl], self._PV[sl], self._PA[sl], self._PAR[sl],
+                           sv.alpha_m, sv.alpha_f, sv.beta, sv.gamma, self.dt, *self._newton, *self._hole,
+                           self.free, self.pdof, self.red, self.kind, self.dofs, *self.model.kernel_args,
+                           self._Q, self._V, self._A, self._G, self._M, self.qf, self.vf, self.af, self.fc, self.fn,
+                           self.n_iter)
+        self.last_t = ts[:m]
+        self.steps += m
+        self.residuals += m + int(self.n_iter[:m].sum())
+        if m == 0:
+            return 0, None
+        a = self._A[m - 1].copy()
+        a_prev = self._A[m - 2].copy() if m > 1 else state.a
+        cache = self._cache_type(c.fact, a, self._M[m - 1].copy(), a_prev, self.dt)
+        new = type(state)(float(ts[m - 1]), self._Q[m - 1].copy(), self._V[m - 1].copy(), a,
+                          self._G[m - 1].copy(), None, state.n_ok + m, cache)
+        return m, new
+
+
+def batch_stepper(prep, dt):
+    """A :class:`BatchStepper` for the run of ``prep``, or None where its steps need Python:
+    another integrator than generalized-α with the extrapolated predictor, or a model the fused
+    evaluation does not cover (:func:`fused_balance`)."""
+    from ..integrators import GeneralizedAlpha
+    if not isinstance(prep.solver, GeneralizedAlpha) or prep.problem.balance is None:
+        return None
+    if getattr(prep.problem, "_balance", None) is None or prep.solver.predictor != "extrapolated":
+        return None
+    return BatchStepper(prep, dt)
+__all__ = ["balance_kernel", "fused_balance", "run_steps", "BatchStepper", "batch_stepper"]

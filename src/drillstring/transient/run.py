@@ -47,6 +47,7 @@ from .observe import _end_forces  # noqa: F401 (tests/fem reach the sampler here
 from .output import (ResultWriter, StoreError, checkpoint_path, load_checkpoint, read_manifest, save_checkpoint,
                      store_path)
 from .resume import RunInterrupted, StateLimitError, StopSignals, check_in_hole, check_same_run, identity
+from .fused import batch_stepper
 from .problem import FEProblem
 from .spec import SimulationSpec, simulation_spec
 from .static import solve_static
@@ -302,34 +303,54 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
             return exc
         return None
 
-    stop = StopSignals().__enter__()   # SIGTERM / SIGINT: stop after the step, flush, checkpoint
+    def accepted(k, t, qf, vf, af, n_iter, n_substeps):
+        """An accepted step: the stateful terms, then the observers."""
+        for term in prep.terms:
+            term.force_entries(t, qf, vf)   # its ``last`` (W, T; τ) at the accepted state
+            term.commit(t, qf, vf)
+        t_obs, c_obs = time.perf_counter(), time.process_time()
+        obs.step(writer, k, t, qf, vf, af, n_iter, n_substeps)
+        stats[3] += time.perf_counter() - t_obs
+        stats[4] += time.process_time() - c_obs
+
+    # steps in compiled batches (fused.run_steps) where the solver's own step is not needed:
+    # a batch ends at a checkpoint, at the run's end and at max_steps
+    stepper = batch_stepper(prep, dt)
+    stop = StopSignals().__enter__()   # SIGTERM / SIGINT: stop after the step (batch), flush, checkpoint
     try:
         while k < n_steps:
             if max_steps is not None and k - k0 >= max_steps:
                 break
-            prev = state
-            state, status = solver.step(problem, state, dt)
-            qf, vf, af = problem.full_state(state.t, state.q, state.v, state.a)
-            bad = _not_accepted(state, qf)
-            if bad is not None and not isinstance(solver, CentralDifference):
-                # rejected: the step again from the accepted state, in substeps of dt/8 (the
-                # solver's own substepping, refactorized); still bad: the typed error stops the run
-                log.warning("step to t = %.6g s rejected (%s); retrying it in substeps of dt/8", state.t, bad)
-                stats[:3] += (status.n_iter, status.n_rejected + 1, status.n_factorizations)
-                state, status = solver.step(problem, replace(prev, h=dt / 8, n_ok=0, cache=None), dt)
+            m = 0
+            if stepper is not None and stepper.usable(state):
+                k_next = min(n_steps, (k // k_ck + 1) * k_ck, n_steps if max_steps is None else k0 + max_steps)
+                m, new = stepper.advance(state, k_next - k)
+            if m:
+                state = new
+                stats[0] += float(stepper.n_iter[:m].sum())
+                for j in range(m):
+                    qf, vf = stepper.qf[j], stepper.vf[j]
+                    model.note_contact(qf, vf, stepper.fc[j], stepper.fn[j])   # observers read them
+                    accepted(k + 1 + j, float(stepper.last_t[j]), qf, vf, stepper.af[j], int(stepper.n_iter[j]), 1)
+                k += m
+            else:
+                prev = state
+                state, status = solver.step(problem, state, dt)
                 qf, vf, af = problem.full_state(state.t, state.q, state.v, state.a)
                 bad = _not_accepted(state, qf)
-            if bad is not None:
-                raise bad
-            k += 1
-            stats[:3] += (status.n_iter, status.n_rejected, status.n_factorizations)
-            for term in prep.terms:
-                term.force_entries(state.t, qf, vf)   # its ``last`` (W, T; τ) at the accepted state
-                term.commit(state.t, qf, vf)
-            t_obs, c_obs = time.perf_counter(), time.process_time()
-            obs.step(writer, k, state.t, qf, vf, af, status.n_iter, status.n_substeps)
-            stats[3] += time.perf_counter() - t_obs
-            stats[4] += time.process_time() - c_obs
+                if bad is not None and not isinstance(solver, CentralDifference):
+                    # rejected: the step again from the accepted state, in substeps of dt/8 (the
+                    # solver's own substepping, refactorized); still bad: the typed error stops the run
+                    log.warning("step to t = %.6g s rejected (%s); retrying it in substeps of dt/8", state.t, bad)
+                    stats[:3] += (status.n_iter, status.n_rejected + 1, status.n_factorizations)
+                    state, status = solver.step(problem, replace(prev, h=dt / 8, n_ok=0, cache=None), dt)
+                    qf, vf, af = problem.full_state(state.t, state.q, state.v, state.a)
+                    bad = _not_accepted(state, qf)
+                if bad is not None:
+                    raise bad
+                k += 1
+                stats[:3] += (status.n_iter, status.n_rejected, status.n_factorizations)
+                accepted(k, state.t, qf, vf, af, status.n_iter, status.n_substeps)
             if k % k_ck == 0 or k == n_steps:
                 do_checkpoint(k, state)
                 state = replace(state, cache=None)
@@ -367,7 +388,10 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
                "rejected_substeps": float(stats[1]), "factorizations": float(stats[2]),
                "real_time_factor": (state.t - t_start) / max(wall, 1e-9),
                "observer_wall_s": float(stats[3]), "observer_cpu_s": float(stats[4]),
-               "loop_cpu_s": time.process_time() - cpu0}
+               "loop_cpu_s": time.process_time() - cpu0,
+               # steps taken in compiled batches (fused.run_steps) and their residual evaluations
+               "compiled_steps": stepper.steps if stepper is not None else 0,
+               "compiled_residuals": stepper.residuals if stepper is not None else 0}
     stop.__exit__()
     obs.write(writer)
     writer.set_attrs({"run_summary_json": json.dumps(summary)})
