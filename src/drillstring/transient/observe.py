@@ -492,8 +492,28 @@ SNAPSHOT = {
 }
 
 
+@njit(cache=True)
+def _snapshot_row(row, t, qf, vf, C, dofs, T, K0, off, feq, PTM, above):
+    """A snapshot row in place: time, then u, v, w, spin, wall force, axial force and torque of
+    every node (:data:`SNAPSHOT` order; the forces of the element above each node, by the
+    compiled end-force operator of :func:`_end_forces`)."""
+    _end_forces(qf, dofs, T, K0, off, feq, PTM[0], PTM[1], PTM[2])
+    nn = above.size
+    row[0] = t
+    for i in range(nn):
+        b = 6 * i
+        row[1 + i] = qf[b]
+        row[1 + nn + i] = qf[b + 1]
+        row[1 + 2 * nn + i] = qf[b + 2]
+        row[1 + 3 * nn + i] = vf[b + 3]
+        row[1 + 4 * nn + i] = C[0, i]
+        row[1 + 5 * nn + i] = PTM[0, above[i]]
+        row[1 + 6 * nn + i] = PTM[1, above[i]]
+
+
 class Snapshots(Observer):
-    """The whole string every ``output.snapshot_interval`` (``snapshot`` group)."""
+    """The whole string every ``output.snapshot_interval`` (``snapshot`` group), one compiled
+    call per snapshot (the general path with a bent housing in the string)."""
 
     name = "snapshots"
 
@@ -502,6 +522,12 @@ class Snapshots(Observer):
         self.nn = prep.model.n_nodes
         self.every = max(1, int(round(prep.spec.output.snapshot_interval / prep.spec.dt)))
         self.elem_above = np.maximum(np.arange(self.nn) - 1, 0)
+        elems = np.arange(self.m.n_elements)
+        ef = self.m.end_force_operator(elems)
+        self._ef = None if ef is None else tuple(np.ascontiguousarray(x) for x in ef)
+        self._PTM = np.zeros((3, elems.size))
+        self._row = np.empty(1 + len(SNAPSHOT) * self.nn)
+        self._above = np.ascontiguousarray(self.elem_above, np.int64)
 
     def dimensions(self):
         return {"snapshot": None, "node": int(self.nn)}
@@ -510,7 +536,12 @@ class Snapshots(Observer):
         return [Variable("snapshot_time", ("snapshot",), "s", "time of the whole-string snapshot")] + [
             Variable(k, ("snapshot", "node"), u, ln) for k, (u, ln) in SNAPSHOT.items()]
 
-    def sample(self, s: StepState) -> dict:
+    def sample(self, s: StepState):
+        """One snapshot: a flat row (:data:`SNAPSHOT` after the time), or a dict name -> values
+        on the general path."""
+        if self._ef is not None:
+            _snapshot_row(self._row, s.t, s.qf, s.vf, s.C, *self._ef, self._PTM, self._above)
+            return self._row
         qn, vn = s.qf.reshape(-1, 6), s.vf.reshape(-1, 6)
         P, T, _ = element_forces(self.m, s.qf, self.elem_above)
         return {"snapshot_time": s.t, "snap_u": qn[:, 0], "snap_v": qn[:, 1], "snap_w": qn[:, 2],

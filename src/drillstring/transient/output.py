@@ -34,6 +34,7 @@ CRC-32 of each member detects a damaged one.
 """
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import logging
@@ -370,13 +371,13 @@ class ResultWriter:
                     self._rows[key] = None           # the buffer is the segment's now
                     self._k[key] = 0
                 self.counts[dim] += k
-            job = (f"seg-{self._n_seg:06d}.h5", blocks, {d: k for d, (_, k) in rows.items()}, dict(self._puts),
-                   dict(self._attrs))
+            job = functools.partial(self._write_segment, f"seg-{self._n_seg:06d}.h5", blocks,
+                                    {d: k for d, (_, k) in rows.items()}, dict(self._puts), dict(self._attrs))
             self._dirty = False
             if self._background:
                 self._submit(job)
             else:
-                self._write_segment(*job)
+                job()
         if wait and self._queue is not None:
             self._queue.join()
         self._raise_error()
@@ -397,11 +398,25 @@ class ResultWriter:
                 if job is None:
                     return
                 if self._error is None:
-                    self._write_segment(*job)
+                    job()
             except BaseException as exc:   # noqa: BLE001 (raised in the loop's thread at the next flush)
                 self._error = exc
             finally:
                 self._queue.task_done()
+
+    def checkpoint(self, data: dict, save=None) -> None:
+        """Flush, then write the checkpoint ``data`` (:func:`save_checkpoint`, or ``save(path,
+        data)``) after every segment handed over, without waiting: the writer thread writes the
+        segments, the manifest naming them and then the checkpoint, in that order, so the
+        checkpoint never names rows that are not durable. ``data`` is copied now (the run goes
+        on changing its arrays). A run killed before the checkpoint is on disk resumes from the
+        one before, and repeats the steps since."""
+        self.flush(wait=False)
+        job = functools.partial(save or save_checkpoint, self.path, _copy_tree(data))
+        if self._background:
+            self._submit(job)
+        else:
+            job()
 
     def _raise_error(self):
         """Raise a failed segment write once (it stays recorded: the thread writes no more)."""
@@ -614,6 +629,11 @@ def open_results(path):
 def checkpoint_path(results: Path) -> Path:
     results = Path(results)
     return results.with_name(results.name + ".ckpt.npz")
+
+
+def _copy_tree(data: dict) -> dict:
+    """A copy of a checkpoint's nested dict whose arrays the run can no longer change."""
+    return {k: (_copy_tree(v) if isinstance(v, dict) else np.array(v)) for k, v in data.items()}
 
 
 def save_checkpoint(results: Path, data: dict) -> Path:
