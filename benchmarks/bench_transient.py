@@ -136,11 +136,12 @@ def main() -> None:
         runs.append(res)
         print(f"run {k + 1}: real-time factor {res['rtf']:.2f}x ({res['rtf_loop']:.2f}x in the stepping loop), "
               f"{res['ms_step']:.3f} ms per step, {res['solves_per_step_cost']:.2f} banded solves' worth per step "
-              f"(one solve {res['t_solve'] * 1e6:.1f} µs)")
+              f"(one solve {res['t_solve'] * 1e6:.1f} µs), {res['solves_per_step_cpu']:.2f} in CPU time")
     if args.repeat > 1:
         med = {k: float(np.median([r[k] for r in runs])) for k in runs[0]}
         print(f"median of {args.repeat}: real-time factor {med['rtf']:.2f}x ({med['rtf_loop']:.2f}x in the stepping "
-              f"loop), {med['ms_step']:.3f} ms per step, {med['solves_per_step_cost']:.2f} solves' worth per step")
+              f"loop), {med['ms_step']:.3f} ms per step, {med['solves_per_step_cost']:.2f} solves' worth per step, "
+              f"{med['solves_per_step_cpu']:.2f} in CPU time")
 
 
 def _median_time(f, n=200):
@@ -151,6 +152,19 @@ def _median_time(f, n=200):
         t0 = time.perf_counter()
         f()
         ts[i] = time.perf_counter() - t0
+    return float(np.median(ts))
+
+
+def _cpu_time(f, n=200, blocks=5):
+    """CPU time (s) per call of f(), the median of ``blocks`` blocks of n calls (process time is
+    not inflated by waiting for a core on a shared machine; its resolution needs the blocks)."""
+    f()
+    ts = []
+    for _ in range(blocks):
+        c0 = time.process_time()
+        for _ in range(n):
+            f()
+        ts.append((time.process_time() - c0) / n)
     return float(np.median(ts))
 
 
@@ -170,9 +184,11 @@ def unit_costs(prep, q, v):
     b = np.random.default_rng(0).standard_normal(q.size)
     if fact._kind == "block":
         G, H, Pinv, index = fact._lu
-        t_solve = _median_time(lambda: _bt_solve6(G, H, Pinv, index, b), 400)
+        solve = lambda: _bt_solve6(G, H, Pinv, index, b)  # noqa: E731
     else:
-        t_solve = _median_time(lambda: fact.solve(b), 400)
+        solve = lambda: fact.solve(b)  # noqa: E731
+    t_solve = _median_time(solve, 400)
+    c_solve = _cpu_time(solve, 200)
     n = q.size
     z = np.zeros(n)
     bal = pb._balance
@@ -182,7 +198,7 @@ def unit_costs(prep, q, v):
     else:
         t_res = _median_time(lambda: prep.model.residual_inertia(t, q, v, z), 200)
     t_fac = _median_time(factor, 50)
-    return t_solve, t_res, t_fac
+    return t_solve, t_res, t_fac, c_solve
 
 
 class _Final(Observer):
@@ -249,10 +265,11 @@ def run_once(args, profile, verbose, elements=None):
     nfac = summ["factorizations"]
     pb = prep.problem
     loop = args.duration / summ["real_time_factor"]     # wall time of the stepping loop (s)
-    t_solve, t_res, t_fac = unit_costs(prep, *final.state())
+    t_solve, t_res, t_fac, c_solve = unit_costs(prep, *final.state())
     res = {"rtf": args.duration / wall, "rtf_loop": summ["real_time_factor"], "ms_step": loop / steps * 1e3,
            "ms_step_call": wall / steps * 1e3, "t_solve": t_solve,
-           "solves_per_step_cost": loop / steps / t_solve, "newton_per_step": nit / steps}
+           "solves_per_step_cost": loop / steps / t_solve, "newton_per_step": nit / steps,
+           "solves_per_step_cpu": summ["loop_cpu_s"] / steps / c_solve}
     if not verbose:
         return res
     per = loop / steps
@@ -268,6 +285,8 @@ def run_once(args, profile, verbose, elements=None):
           f"{t_fac * 1e6:.1f} µs ({t_fac / t_solve:.2f} solves)")
     print(f"COST PER STEP: {per / t_solve:.2f} banded solves in the stepping loop "
           f"({wall / steps / t_solve:.2f} for the whole call); real-time factor {summ['real_time_factor']:.2f}x")
+    print(f"COST PER STEP in CPU time: {summ['loop_cpu_s'] / steps / c_solve:.2f} banded solves "
+          f"(loop {summ['loop_cpu_s'] / steps * 1e6:.0f} µs CPU per step, one solve {c_solve * 1e6:.1f} µs CPU)")
     obs = summ.get("observer_wall_s") or 0.0
     parts = [("residuals", n_res * t_res), ("solves", nit / steps * t_solve), ("tangent + factorization", nfac / steps * t_fac),
              ("observers", obs / steps)]
@@ -298,13 +317,14 @@ def run_once(args, profile, verbose, elements=None):
 def scaling(args):
     """--elements: cost per step against the element count (same run, mesh scaled)."""
     print(f"{'elements':>8} {'unknowns':>8} {'ms/step':>8} {'solve µs':>9} {'solves/step':>11} {'µs/element':>10} "
-          f"{'Newton/step':>11}")
+          f"{'Newton/step':>11} {'solves/step (CPU)':>17}")
     for ne in args.elements:
         case = bench_case(args.duration, args.dt, ne)
         n_el = mesh_of(case).n_nodes - 1
         r = run_once(args, profile=False, verbose=False, elements=ne)
         print(f"{n_el:8d} {6 * (n_el + 1):8d} {r['ms_step']:8.3f} {r['t_solve'] * 1e6:9.1f} "
-              f"{r['solves_per_step_cost']:11.2f} {r['ms_step'] * 1e3 / n_el:10.3f} {r['newton_per_step']:11.3f}")
+              f"{r['solves_per_step_cost']:11.2f} {r['ms_step'] * 1e3 / n_el:10.3f} {r['newton_per_step']:11.3f} "
+              f"{r['solves_per_step_cpu']:17.2f}")
 
 
 if __name__ == "__main__":

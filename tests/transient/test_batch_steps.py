@@ -1,0 +1,88 @@
+"""The compiled batches of steps (transient.fused.run_steps) take the very steps of the solver's
+own Python path, hand back to it what they do not do, and keep a killed run resumable."""
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import xarray as xr
+
+from drillstring.transient import prepare, run_transient
+from drillstring.transient import run as run_mod
+from drillstring.transient.fused import BatchStepper, batch_stepper
+from drillstring.transient.observe import Observer
+
+from transient_cases import short_well
+
+# rate-independent bit and imposed spin: a model the compiled evaluation covers (the RGD bit's
+# history is not), so most steps run in batches; 0.15 s = 100 steps, checkpoints every 0.03 s
+SIM = {"run": "drilling", "duration": "0.15 s", "bit": {"law": "rate_independent"}, "unbalance": "2 mm",
+       "monitor": {"md": [120, 250, 400]}, "output": {"checkpoint_interval": "0.03 s", "snapshot_interval": "0.015 s",
+                                                        "flush_every": 8}}
+
+
+class _Record(Observer):
+    name = "record"
+
+    def __init__(self):
+        self.q, self.v, self.t, self.n_iter = [], [], [], []
+
+    def step(self, s, writer):
+        self.q.append(s.qf.copy())
+        self.v.append(s.vf.copy())
+        self.t.append(s.t)
+        self.n_iter.append(s.n_iter)
+
+
+def _run(path, **kw):
+    rec = _Record()
+    run_transient(short_well(SIM), path, observers=[rec], **kw)
+    return rec
+
+
+def test_batches_take_the_same_steps_as_the_python_path(tmp_path, monkeypatch):
+    batched = _run(tmp_path / "batched.nc")
+    with xr.open_dataset(tmp_path / "batched.nc") as ds:
+        summ = json.loads(ds.attrs["run_summary_json"])
+    assert summ["compiled_steps"] >= 0.8 * summ["steps"]      # the batches did the work
+    monkeypatch.setattr(run_mod, "batch_stepper", lambda prep, dt: None)
+    python = _run(tmp_path / "python.nc")
+    assert batched.t == python.t and batched.n_iter == python.n_iter
+    # the same arithmetic in the same order (the compiled iteration calls the same kernels):
+    # equal to the last bit on this case; 1e-13 leaves room for a BLAS dot of another build
+    np.testing.assert_allclose(np.array(batched.q), np.array(python.q), rtol=1e-13, atol=1e-18)
+    np.testing.assert_allclose(np.array(batched.v), np.array(python.v), rtol=1e-13, atol=1e-16)
+
+
+def test_killed_batched_run_resumes_and_matches(tmp_path):
+    full = _run(tmp_path / "full.nc")
+    part = tmp_path / "part.nc"
+    _run(part, max_steps=47)              # stops inside a batch's span: the batch ends at max_steps
+    with xr.open_dataset(part) as ds:
+        assert ds.sizes["time"] == 48
+    rest = _run(part, resume=True)        # from the checkpoint at step 40
+    assert len(rest.t) == 60
+    np.testing.assert_array_equal(np.array(rest.t), np.array(full.t[40:]))
+    # the resumed run refactorizes at the checkpoint as the uninterrupted one does: same arithmetic
+    np.testing.assert_allclose(np.array(rest.q), np.array(full.q[40:]), rtol=1e-12, atol=1e-18)
+    with xr.open_dataset(tmp_path / "full.nc") as a, xr.open_dataset(part) as b:
+        assert b.attrs["complete"] == 1
+        np.testing.assert_allclose(b["wob"].values, a["wob"].values, rtol=1e-12)
+
+
+def test_batch_stops_before_a_state_it_does_not_accept():
+    prep = prepare(short_well(SIM))
+    dt = prep.spec.dt
+    st = prep.solver.step(prep.problem, prep.solver.init(prep.problem, 0.0, prep.q0, prep.v0), dt)[0]
+    stepper = batch_stepper(prep, dt)
+    assert isinstance(stepper, BatchStepper) and stepper.usable(st)
+    m, new = stepper.advance(st, 10)
+    assert m == 10 and stepper.usable(new) and new.t == stepper.last_t[-1]
+    # every contact node beyond its penetration limit: the next step is left to the run's
+    # Python path (which rejects it and substeps, or stops with StateLimitError)
+    idx, clearance, lim = stepper._hole
+    stepper._hole = (idx, clearance, np.full_like(lim, -1.0))
+    assert stepper.advance(new, 10) == (0, None)
+    # a state without a factorization for dt (after a checkpoint) is not started in a batch
+    from dataclasses import replace
+    assert not stepper.usable(replace(new, cache=None))
