@@ -35,7 +35,7 @@ from .model import ModelGrid, SectionGroup, resolve_sections
 
 log = logging.getLogger(__name__)
 
-__all__ = ["Calibration", "Parameter", "calibrate", "FAMILIES", "Z95"]
+__all__ = ["Calibration", "Parameter", "calibrate", "bootstrap", "FAMILIES", "Z95"]
 
 Z95 = 1.959963984540054   # two-sided 95 % of the normal distribution (n >> number of parameters)
 #: load-case families that can be fitted, and the measured channels each one fits
@@ -84,6 +84,7 @@ class Calibration:
     diagnostics: list[str] = field(default_factory=list)
     bootstrap: dict | None = None
     model: ModelGrid | None = None
+    options: dict = field(default_factory=dict)
 
     @property
     def values(self) -> dict[str, float]:
@@ -431,4 +432,47 @@ def calibrate(case, lg: FieldLog, *, sections: str | Sequence[str] = ("cased", "
              model.n_evaluations, grid.size, len(used), elapsed)
     return Calibration(params, cls, lg, tuple(used), [(f, c) for _, f, c, *_ in resid_groups], sigma, decay,
                        samples, {"depth": grid, "cases": tuple(used), "fitted": (hook, torque), "initial": (h0, t0_)},
-                       float(sol.cost), model.n_evaluations, elapsed, cov, diagnostics, model=model)
+                       float(sol.cost), model.n_evaluations, elapsed, cov, diagnostics, model=model,
+                       options={"sections": sections, "families": tuple(families), "by_family": by_family,
+                                "spacing": spacing, "grid_step": grid_step, "min_samples": min_samples})
+
+
+def bootstrap(case, cal: Calibration, n: int = 100, seed: int = 0, block: float | None = None) -> dict:
+    """Moving-block bootstrap of a calibration: ``n`` refits of the model at the fitted factors
+    plus the fit's own residuals resampled in blocks of consecutive samples (``block`` s; default
+    four times the longest correlation time, at least 10 samples), so correlated noise stays
+    correlated. Returns ``{"values": (n, n_parameters), "interval": {name: (lo95, hi95)}}`` and
+    stores it in ``cal.bootstrap``. Classification and model grid are those of ``cal``.
+    """
+    if n < 2:
+        raise CaseError("--bootstrap", n, "at least 2 resamples (100 or more for a 95 % interval)")
+    rng = np.random.default_rng(seed)
+    lg = cal.log
+    dt = _median_dt(lg, np.arange(lg.n))
+    tau = max(cal.decay.values(), default=0.0)
+    length = max(10, int(np.ceil((block if block is not None else 4.0 * tau) / dt)))
+    values = np.empty((n, len(cal.parameters)))
+    for b in range(n):
+        chans = {"hook_load": lg.hook_load.copy(), "surface_torque": None if lg.surface_torque is None
+                 else lg.surface_torque.copy()}
+        for fam in cal.families:
+            s = cal.samples[fam]
+            order = np.argsort(lg.time[s["index"]] if lg.time is not None else s["index"], kind="stable")
+            for ch in FAMILIES[fam]:
+                meas, mod = s[ch]
+                r = (meas - mod)[order]
+                m = r.size
+                starts = rng.integers(0, max(m - length, 0) + 1, size=int(np.ceil(m / length)))
+                res = np.concatenate([r[a:a + length] for a in starts])[:m]
+                chans[ch][s["index"][order]] = mod[order] + res
+        from dataclasses import replace as _replace
+        lg_b = _replace(lg, hook_load=chans["hook_load"], surface_torque=chans["surface_torque"])
+        opts = cal.options
+        fit = calibrate(case, lg_b, sections=opts["sections"], families=opts["families"], by_family=opts["by_family"],
+                        spacing=opts["spacing"], grid_step=opts["grid_step"], min_samples=opts["min_samples"],
+                        classification=cal.classification, model=cal.model)
+        values[b] = [p.value for p in fit.parameters]
+    interval = {p.name: (float(np.percentile(values[:, k], 2.5)), float(np.percentile(values[:, k], 97.5)))
+                for k, p in enumerate(cal.parameters)}
+    cal.bootstrap = {"values": values, "interval": interval, "block_samples": length, "n": n}
+    return cal.bootstrap
