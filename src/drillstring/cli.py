@@ -25,7 +25,7 @@ err_console = Console(stderr=True)
 # Each command module registers its commands on `app`. Missing optional modules are skipped
 # so a partial install still gives the commands that exist.
 COMMAND_MODULES = ("check", "well", "tnd", "static", "modal", "run", "plot", "report", "steer", "sweep", "map", "riser",
-                   "export", "stability", "compare")
+                   "export", "stability", "compare", "calibrate")
 
 for _name in COMMAND_MODULES:
     try:
