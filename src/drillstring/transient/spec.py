@@ -175,7 +175,9 @@ class OutputSpec(FrozenModel):
     snapshot_interval: Time = 0.1
     checkpoint_interval: Time = 5.0   # ~15 ms each, and the next step refactorizes
     profile_start: Time = 0.0     # profiles (means, maxima, impacts) from this time on
-    flush_every: int = 1000       # samples buffered before a write (also written at checkpoints)
+    # samples buffered before a write (at most 8 MiB per group; also written at every checkpoint,
+    # so by default a results segment per checkpoint, written by the store's own thread)
+    flush_every: int = 100_000
 
     @model_validator(mode="after")
     def _check(self):
