@@ -7,6 +7,18 @@ origin at the wellhead (or at a tie-in point).
 Singular limits are handled explicitly (after welleng's ``get_rf``):
 
 * zero dogleg: the ratio factor ``RF = 2/β tan(β/2)`` tends to 1 (series used for small β);
+* dogleg near 180°: the classic forms lose everything there (β = 2 asin(|t₂−t₁|/2) rounds to π
+  when |t₂−t₁|/2 rounds to 1, and tan(β/2) then blows up: at 179.9999999° a 30 m step came out
+  2.7e8 m long). Here β = 2 atan2(|t₂−t₁|, |t₂+t₁|), accurate at every angle, and the step is
+  written without tan: ``Δx = L (2 sin(β/2)/β) m``, with ``2 sin(β/2) = |t₂−t₁|`` and the unit
+  chord direction ``m = (t₁+t₂)/|t₁+t₂|`` (the same as ``L RF (t₁+t₂)/2``, rearranged). Points
+  inside an arc rotate t₁ towards the in-plane normal ``p = cos(β/2) d + sin(β/2) m``
+  (``d = (t₂−t₁)/|t₂−t₁|``), well conditioned at both ends. Near 180° the chord direction ``m``
+  is only as good as the survey's own angles allow (an error of ε in a tangent turns ``m`` by
+  ~ε/|t₁+t₂|): that is the survey's conditioning, not the formula's;
+* exactly reversed tangents (β = 180°, |t₁+t₂| = 0 to rounding): the minimum-curvature arc is
+  not unique (any half circle through the two stations' plane bundle), so the trajectory
+  refuses the survey with a :class:`~drillstring.errors.CaseError` naming the station;
 * vertical hole: the high-side vector is taken along the station azimuth, which is the limit
   of the inclined formula as inclination → 0 (north for the azimuth 0 that surveys give there);
 * azimuth wrapping through north: every quantity is computed from unit tangent vectors, so
@@ -51,13 +63,13 @@ def high_side_vectors(inc: np.ndarray, azi: np.ndarray) -> np.ndarray:
 
 
 def _dogleg(t1: np.ndarray, t2: np.ndarray) -> np.ndarray:
-    """Angle between unit vectors (rad), accurate for small and large angles."""
-    chord = np.linalg.norm(t2 - t1, axis=-1)
-    return 2.0 * np.arcsin(np.clip(chord / 2.0, 0.0, 1.0))
+    """Angle between unit vectors (rad), 2 atan2(|t2 − t1|, |t2 + t1|): accurate from 0 to π."""
+    return 2.0 * np.arctan2(np.linalg.norm(t2 - t1, axis=-1), np.linalg.norm(t2 + t1, axis=-1))
 
 
 def _ratio_factor(beta: np.ndarray) -> np.ndarray:
-    """Minimum-curvature ratio factor 2/β·tan(β/2), with its series near β = 0."""
+    """Minimum-curvature ratio factor 2/β·tan(β/2), with its series near β = 0 (infinite at π:
+    positions use :func:`_chord_factor` instead)."""
     beta = np.asarray(beta, dtype=float)
     out = np.ones_like(beta)
     big = beta > 1e-4
@@ -65,6 +77,40 @@ def _ratio_factor(beta: np.ndarray) -> np.ndarray:
     b2 = beta[~big] ** 2
     out[~big] = 1.0 + b2 / 12.0 + b2 * b2 / 120.0
     return out
+
+
+def _chord_factor(beta: np.ndarray) -> np.ndarray:
+    """Chord over arc length of a circular arc of angle β: 2 sin(β/2)/β (1 at β = 0, 2/π at π)."""
+    beta = np.asarray(beta, dtype=float)
+    out = np.ones_like(beta)
+    big = beta > 1e-4
+    out[big] = 2.0 * np.sin(beta[big] / 2.0) / beta[big]
+    b2 = beta[~big] ** 2
+    out[~big] = 1.0 - b2 / 24.0 + b2 * b2 / 1920.0     # series, error < β⁶/3e5
+    return out
+
+
+#: |t₁ + t₂| below this (rounding of unit vectors, a few ulps) is an exactly reversed leg
+_REVERSED = 64 * np.finfo(float).eps
+
+
+def _arc_basis(t1: np.ndarray, t2: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Unit chord direction m = (t1+t2)/|t1+t2| and the unit normal p ⊥ t1 in the arc's plane
+    (towards t2), both well conditioned at any dogleg short of exact reversal (module docstring).
+    Where the tangents are equal (no plane) p is returned as 0."""
+    s = t1 + t2
+    d = t2 - t1
+    ns = np.linalg.norm(s, axis=-1)
+    nd = np.linalg.norm(d, axis=-1)
+    m = s / np.where(ns > 0, ns, 1.0)[..., None]
+    dh = d / np.where(nd > 0, nd, 1.0)[..., None]
+    half = np.arctan2(nd, ns)           # β/2
+    p = np.cos(half)[..., None] * dh + np.sin(half)[..., None] * m
+    # remove the rounding left along t1 and renormalize (|p| = 1 to rounding already)
+    p = p - np.sum(p * t1, axis=-1)[..., None] * t1
+    npn = np.linalg.norm(p, axis=-1)
+    p = np.where((nd > 0)[..., None], p / np.where(npn > 0, npn, 1.0)[..., None], 0.0)
+    return m, p
 
 
 @dataclass(frozen=True)
@@ -114,10 +160,19 @@ class Trajectory:
         self._t = tangent_vectors(inc, azi)
         self._h = high_side_vectors(inc, azi)
         dmd = np.diff(md)
-        beta = _dogleg(self._t[:-1], self._t[1:])
+        t1, t2 = self._t[:-1], self._t[1:]
+        beta = _dogleg(t1, t2)
+        reversed_ = np.linalg.norm(t1 + t2, axis=1) <= _REVERSED
+        if np.any(reversed_):
+            k = int(np.flatnonzero(reversed_)[0]) + 1
+            raise CaseError(f"{field}[{k}]", f"inc {np.degrees(inc[k]):g}°, azi {np.degrees(azi[k]):g}° after "
+                            f"inc {np.degrees(inc[k - 1]):g}°, azi {np.degrees(azi[k - 1]):g}°",
+                            "a dogleg below 180° between consecutive stations: an exactly reversed leg "
+                            "has no unique minimum-curvature arc; add the station between them")
         self._beta = beta
-        rf = _ratio_factor(beta)
-        steps = 0.5 * dmd[:, None] * rf[:, None] * (self._t[:-1] + self._t[1:])
+        self._m, self._p = _arc_basis(t1, t2)
+        # L·(2 sin(β/2)/β)·m, i.e. L·RF·(t1+t2)/2 written without tan(β/2) (module docstring)
+        steps = dmd[:, None] * _chord_factor(beta)[:, None] * self._m
         xyz = np.empty((md.size, 3))
         xyz[0] = np.asarray(tie_in, dtype=float)
         xyz[1:] = xyz[0] + np.cumsum(steps, axis=0)
@@ -192,16 +247,22 @@ class Trajectory:
         f = (md_arr - self.md[i]) / L
         beta = self._beta[i]
         t1, t2 = self._t[i], self._t[i + 1]
+        p = self._p[i]
         arc = beta > _SMALL_ANGLE
-        # slerp weights of the tangent and their integrals (position), with straight-line limit
-        w1 = np.where(arc, np.sin((1 - f) * beta) / np.where(arc, np.sin(beta), 1.0), 1 - f)
-        w2 = np.where(arc, np.sin(f * beta) / np.where(arc, np.sin(beta), 1.0), f)
-        bs = np.where(arc, beta * np.sin(beta), 1.0)
-        g1 = np.where(arc, (np.cos((1 - f) * beta) - np.cos(beta)) / bs, f - f * f / 2)
-        g2 = np.where(arc, (1 - np.cos(f * beta)) / bs, f * f / 2)
-        t = w1[:, None] * t1 + w2[:, None] * t2
+        # the tangent turns from t1 towards p by fβ: t = cos(fβ) t1 + sin(fβ) p; its integral
+        # (position) is L [sin(fβ)/β t1 + (1 − cos(fβ))/β p], with the straight-line limit
+        # (f, f²β/2) below the small angle; no division by sin β, so exact up to 180°
+        fb = f * beta
+        bb = np.where(arc, beta, 1.0)
+        a1 = np.where(arc, np.sin(fb) / bb, f)
+        a2 = np.where(arc, 2.0 * np.sin(0.5 * fb) ** 2 / bb, 0.5 * f * f * beta)
+        t = np.cos(fb)[:, None] * t1 + np.sin(fb)[:, None] * p
+        straight = ~arc
+        if np.any(straight):     # β ≈ 0: linear blend of the two tangents (p may be 0)
+            tl = (1 - f)[:, None] * t1 + f[:, None] * t2
+            t = np.where(straight[:, None], tl, t)
         t /= np.linalg.norm(t, axis=1)[:, None]
-        xyz = self.xyz[i] + L[:, None] * (g1[:, None] * t1 + g2[:, None] * t2)
+        xyz = self.xyz[i] + L[:, None] * (a1[:, None] * t1 + a2[:, None] * p)
         inc = np.arccos(np.clip(t[:, 2], -1.0, 1.0))
         horiz = np.hypot(t[:, 0], t[:, 1])
         vertical = horiz < 1e-12
