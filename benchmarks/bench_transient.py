@@ -300,10 +300,11 @@ def run_once(args, profile, verbose, elements=None):
               f"({summ['loop_cpu_s'] / loop * 100:.0f} % of its wall time: the rest waited for a core)")
     if len(rss) >= 4:
         t_s, m_s = np.array(rss).T
-        half = t_s >= t_s[len(t_s) // 4]      # after the warm-up (caches, buffers, first flush)
+        # the second half: after the warm-up (caches, the first flush fills the store's buffers)
+        half = t_s >= 0.5 * t_s[-1]
         slope = np.polyfit(t_s[half], m_s[half], 1)[0] if half.sum() >= 2 else float("nan")
-        print(f"resident memory {m_s[0]:.0f} MiB at t = {t_s[0]:.2f} s, {m_s[-1]:.0f} MiB at t = {t_s[-1]:.2f} s; "
-              f"slope after the first quarter {slope:+.3f} MiB per simulated s")
+        print(f"resident memory {m_s[0]:.1f} MiB at t = {t_s[0]:.2f} s, {m_s[-1]:.1f} MiB at t = {t_s[-1]:.2f} s; "
+              f"slope over the second half {slope:+.4f} MiB per simulated s")
     if traced is not None:
         print(f"tracemalloc: {traced[0] / 2**20:.2f} MiB held at the end, peak {traced[1] / 2**20:.2f} MiB")
     if profile:
@@ -316,6 +317,8 @@ def run_once(args, profile, verbose, elements=None):
 
 def scaling(args):
     """--elements: cost per step against the element count (same run, mesh scaled)."""
+    warm = argparse.Namespace(**{**vars(args), "duration": 0.05, "memory": False})
+    run_once(warm, profile=False, verbose=False)     # the compiled code loaded before the first row
     print(f"{'elements':>8} {'unknowns':>8} {'ms/step':>8} {'solve µs':>9} {'solves/step':>11} {'µs/element':>10} "
           f"{'Newton/step':>11} {'solves/step (CPU)':>17}")
     for ne in args.elements:

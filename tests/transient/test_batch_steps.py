@@ -86,3 +86,16 @@ def test_batch_stops_before_a_state_it_does_not_accept():
     # a state without a factorization for dt (after a checkpoint) is not started in a batch
     from dataclasses import replace
     assert not stepper.usable(replace(new, cache=None))
+
+
+def test_six_by_six_block_factor_is_the_general_one_bit_for_bit():
+    from drillstring.integrators.linalg import _bt_factor, _bt_factor6
+    rng = np.random.default_rng(3)
+    nb = 30
+    D = rng.standard_normal((nb, 6, 6)) + 8.0 * np.eye(6)     # diagonally dominant: safe pivots
+    L = rng.standard_normal((nb - 1, 6, 6))
+    U = rng.standard_normal((nb - 1, 6, 6))
+    a, b = _bt_factor(D, L, U), _bt_factor6(D, L, U)
+    for x, y in zip(a[:3], b[:3]):
+        np.testing.assert_array_equal(x, y)     # same operations in the same order
+    assert a[3] == b[3]

@@ -134,6 +134,71 @@ def _bt_factor(D, L, U):
 
 
 @njit(cache=True)
+def _matmul6(A, B, out, sign):
+    """:func:`_matmul` for 6×6 blocks (constant bounds: unrolled; the same sums in the same order)."""
+    for i in range(6):
+        for j in range(6):
+            s = 0.0
+            for m in range(6):
+                s += A[i, m] * B[m, j]
+            out[i, j] = s if sign == 0.0 else out[i, j] + sign * s
+
+
+@njit(cache=True)
+def _inverse6(W, out):
+    """:func:`_inverse` for 6×6 blocks (the same pivots and operations in the same order)."""
+    for i in range(6):
+        for j in range(6):
+            out[i, j] = 1.0 if i == j else 0.0
+    for c in range(6):
+        p = c
+        for r in range(c + 1, 6):
+            if abs(W[r, c]) > abs(W[p, c]):
+                p = r
+        if W[p, c] == 0.0 or not np.isfinite(W[p, c]):
+            return False
+        if p != c:
+            for j in range(6):
+                W[c, j], W[p, j] = W[p, j], W[c, j]
+                out[c, j], out[p, j] = out[p, j], out[c, j]
+        inv = 1.0 / W[c, c]
+        for j in range(6):
+            W[c, j] *= inv
+            out[c, j] *= inv
+        for r in range(6):
+            if r != c:
+                m = W[r, c]
+                if m != 0.0:
+                    for j in range(6):
+                        W[r, j] -= m * W[c, j]
+                        out[r, j] -= m * out[c, j]
+    return True
+
+
+@njit(cache=True)
+def _bt_factor6(D, L, U):
+    """:func:`_bt_factor` for 6×6 blocks (beam nodes): the same arithmetic in the same order,
+    with constant loop bounds the compiler unrolls (as :func:`_bt_solve6`)."""
+    nb = D.shape[0]
+    G = np.empty_like(L)
+    H = np.empty_like(U)
+    Pinv = np.empty_like(D)
+    Pk = D[0].copy()
+    growth = 1.0
+    for i in range(nb):
+        if i > 0:
+            _matmul6(L[i - 1], Pinv[i - 1], G[i - 1], 0.0)
+            Pk[:, :] = D[i]
+            _matmul6(G[i - 1], U[i - 1], Pk, -1.0)
+            growth = max(growth, _max_abs(Pk) / max(_max_abs(D[i]), 1e-300))
+        if not _inverse6(Pk, Pinv[i]):
+            return G, H, Pinv, np.inf
+        if i > 0:
+            _matmul6(Pinv[i - 1], U[i - 1], H[i - 1], 0.0)
+    return G, H, Pinv, growth
+
+
+@njit(cache=True)
 def _bt_solve6(G, H, Pinv, index, b):
     """:func:`_bt_solve` for 6×6 blocks (beam nodes): constant loop bounds that the compiler
     unrolls, about twice as fast as the general version."""
@@ -218,7 +283,8 @@ class Factorization:
         if isinstance(A, BlockTridiagonal):
             if not (np.all(np.isfinite(A.D)) and np.all(np.isfinite(A.L)) and np.all(np.isfinite(A.U))):
                 raise ValueError("array must not contain infs or NaNs")
-            G, H, Pinv, growth = _bt_factor(A.D, A.L, A.U)
+            factor = _bt_factor6 if A.D.shape[1] == 6 else _bt_factor
+            G, H, Pinv, growth = factor(A.D, A.L, A.U)
             if growth <= _MAX_GROWTH:
                 self._lu = (G, H, Pinv, A.index)
                 self._kind = "block"
