@@ -116,8 +116,21 @@ def plot_side_force(res: TndResult, title: str = ""):
     return fig
 
 
-def plot_broomstick(b: Broomstick, title: str = ""):
-    """Hook load and surface torque vs bit depth: colour = load case, line style = friction."""
+def _measured_points(ax_hook, ax_torque, measured: dict, cases: list) -> None:
+    """A rig log's samples over the model's curves, as dots coloured by their load case:
+    ``measured`` is ``{load case: (bit depth m, hook load N, surface torque N*m)}``
+    (:func:`drillstring.field.figures.measured_points`)."""
+    for k, (name, (depth, hook, torque)) in enumerate(measured.items()):
+        col = _colour(name, cases.index(name) if name in cases else len(cases) + k)
+        ax_hook.plot(np.asarray(hook) / 1e3, depth, ".", ms=2, color=col, alpha=0.5, zorder=1)
+        t = np.asarray(torque, dtype=float)
+        if ax_torque is not None and name in ("rotating_off_bottom", "back_reaming") and np.any(np.isfinite(t)):
+            ax_torque.plot(t / 1e3, depth, ".", ms=2, color=col, alpha=0.5, zorder=1)
+
+
+def plot_broomstick(b: Broomstick, title: str = "", measured=None):
+    """Hook load and surface torque vs bit depth: colour = load case, line style = friction;
+    ``measured``: a rig log's samples by load case, drawn as dots (:func:`_measured_points`)."""
     rotating = [j for j in range(len(b.cases)) if np.any(np.abs(np.nan_to_num(b.surface_torque[:, j])) > 0)]
     fig = Figure(figsize=(11 if rotating else 6.5, 6))
     axes = fig.subplots(1, 2 if rotating else 1, sharey=True, squeeze=False)[0]
@@ -128,12 +141,16 @@ def plot_broomstick(b: Broomstick, title: str = ""):
             ax1.plot(b.hook_load[i, j] / 1e3, b.bit_depth, styles[i % 4], color=_colour(name, j))
             if j in rotating:
                 axes[1].plot(b.surface_torque[i, j] / 1e3, b.bit_depth, styles[i % 4], color=_colour(name, j))
+    if measured:
+        _measured_points(ax1, axes[1] if rotating else None, measured, list(b.cases))
     ax1.set_xlabel("hook load (kN)")
     depth_axis(ax1, "bit depth, MD (m)")
     if rotating:
         axes[1].set_xlabel("surface torque (kN·m)")
     # two short legends instead of one entry per (case, friction): colours and line styles
     cases = [Line2D([], [], color=_colour(n, j), label=pretty(n)) for j, n in enumerate(b.cases)]
+    if measured:
+        cases.append(Line2D([], [], color="0.3", marker=".", ls="", label="measured (rig log)"))
     mus = [Line2D([], [], color="k", ls=styles[i % 4], label=f"μ = {mu:g}") for i, mu in enumerate(b.friction)]
     leg = ax1.legend(handles=cases, fontsize=7, loc="lower left", title="load case", title_fontsize=7)
     ax1.add_artist(leg)
@@ -157,14 +174,16 @@ def plot_broomstick(b: Broomstick, title: str = ""):
     return fig
 
 
-def save_all(res: TndResult, out: str | Path, broom: Broomstick | None = None, title: str = "") -> list[Path]:
-    """Write ``force_torque.png``, ``side_force.png`` (and ``broomstick.png``) into ``out``."""
+def save_all(res: TndResult, out: str | Path, broom: Broomstick | None = None, title: str = "",
+             measured: dict | None = None) -> list[Path]:
+    """Write ``force_torque.png``, ``side_force.png`` (and ``broomstick.png``, with a rig log's
+    ``measured`` samples when given) into ``out``."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     paths = []
     figs = [("force_torque.png", plot_force_torque(res, title)), ("side_force.png", plot_side_force(res, title))]
     if broom is not None:
-        figs.append(("broomstick.png", plot_broomstick(broom, title)))
+        figs.append(("broomstick.png", plot_broomstick(broom, title, measured=measured)))
     for name, fig in figs:
         p = out / name
         fig.savefig(p, dpi=120)
