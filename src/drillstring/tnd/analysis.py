@@ -8,10 +8,10 @@ import numpy as np
 
 from ..errors import CaseError
 from .adapter import case_load_cases, case_stations
-from .buckling import HelicalModel, limits
+from .buckling import VERTICAL_CONDITIONS, HelicalModel, limits
 from .loadcases import LoadCase
 from .result import LoadCaseResult, TndResult
-from .softstring import friction_split, integrate
+from .softstring import integrate_cases
 from .stations import StationModel
 
 log = logging.getLogger(__name__)
@@ -60,8 +60,11 @@ def evaluate(model: StationModel, cases: Sequence[LoadCase], *,
     if np.any(model.mu < 0):
         raise CaseError("friction", float(model.mu[model.mu < 0][0]), "friction coefficient must be >= 0")
     hm = HelicalModel(helical_model)
-    lim = limits(model.ei, model.w, model.inc_mid, model.clearance, model.build, hm)
-    sin_st, hel_st = _station_limits(lim.sinusoidal), _station_limits(lim.helical)
+    key = ("buckling_limits", hm)
+    if key not in model.derived:    # they depend on the grid and the string only: once per grid
+        lim = limits(model.ei, model.w, model.inc_mid, model.clearance, model.build, hm)
+        model.derived[key] = lim, _station_limits(lim.sinusoidal), _station_limits(lim.helical)
+    lim, sin_st, hel_st = model.derived[key]
     wmax = max_wob(model)
     out: dict[str, LoadCaseResult] = {}
     for case in cases:
@@ -70,12 +73,15 @@ def evaluate(model: StationModel, cases: Sequence[LoadCase], *,
                             f"the string can deliver at most {wmax / 1e3:.1f} kN at the bit with the bit at "
                             f"{model.bit_md:g} m (its buoyed weight along the hole); the neutral point would lie "
                             f"above surface")
-        s_ax, c_tq = friction_split(case.hook_speed, case.rpm, model.r_torque)
-        kw = {}
-        if helical_contact:
-            kw = dict(helical_limit=lim.helical, clearance=np.maximum(model.clearance, 0.0), ei=model.ei)
-        force, torque, normal, extra = integrate(model.tangent, model.md, model.tvd, model.w, model.mu,
-                                                 model.r_torque, s_ax, c_tq, case.bit_force, case.tob, **kw)
+    kw = {}
+    if helical_contact:
+        kw = dict(helical_limit=lim.helical, clearance=np.maximum(model.clearance, 0.0), ei=model.ei)
+    seg_len, dtvd, *geometry = model.kernel_geometry
+    # every load case in one compiled call (the geometry of the grid is computed once per grid)
+    forces, torques, normals, extras = integrate_cases(
+        geometry, seg_len, dtvd, model.w, model.mu, model.r_torque, [c.bit_force for c in cases],
+        [c.tob for c in cases], [c.hook_speed for c in cases], [c.rpm for c in cases], **kw)
+    for case, force, torque, normal, extra in zip(cases, forces, torques, normals, extras):
         comp = -force
         state = np.where(comp > hel_st, 2, np.where(comp > sin_st, 1, 0)).astype(np.int8)
         lockup = bool(not np.isfinite(force[0]) or (case.hook_speed < 0 or case.wob > 0) and force[0] <= 0)
@@ -84,7 +90,7 @@ def evaluate(model: StationModel, cases: Sequence[LoadCase], *,
                         force[0], model.bit_md)
         out[case.name] = LoadCaseResult(case, force, torque, normal, extra, state, lockup)
     a = {"bit_md_m": model.bit_md, "stations": int(model.md.size), "helical_model": hm.value,
-         "helical_contact": bool(helical_contact)}
+         "helical_contact": bool(helical_contact), "vertical_buckling": VERTICAL_CONDITIONS}
     a.update(attrs or {})
     return TndResult(model.md, model.tvd, model.inc, model.seg_len, model.mu.copy(), sin_st, hel_st, out, a)
 
@@ -99,7 +105,7 @@ def evaluate_case(case, *, spacing: float = 1.0, friction: float | None = None, 
     ``cases`` defaults to :func:`~drillstring.tnd.loadcases.standard_load_cases` with the case's
     WOB, torque on bit, rpm and hook speed.
     """
-    model = case_stations(case, spacing=spacing, bit_depth=bit_depth)
+    model = _case_stations(case, spacing, bit_depth)
     if friction is not None:
         model = model.with_friction(friction)
     if cases is None:
@@ -110,3 +116,21 @@ def evaluate_case(case, *, spacing: float = 1.0, friction: float | None = None, 
         attrs["friction"] = friction
     return evaluate(model, cases, helical_model=helical_model, helical_contact=helical_contact,
                     check_wob=check_wob, attrs=attrs)
+
+
+def _case_stations(case, spacing: float, bit_depth: float | None) -> StationModel:
+    """:func:`~drillstring.tnd.adapter.case_stations`, built once per (frozen) case, spacing and
+    bit depth: a case's grid, geometry and buckling limits are reused by every later evaluation."""
+    def build() -> StationModel:
+        return case_stations(case, spacing=spacing, bit_depth=bit_depth)
+
+    def build_shared() -> StationModel:
+        model = build()
+        for name in model.__dataclass_fields__:   # shared by every result of the case: read-only
+            getattr(model, name).setflags(write=False)
+        return model
+
+    cached = getattr(case, "_cached", None)      # drillstring.case.Case keeps derived objects
+    if cached is None:
+        return build()
+    return cached(("tnd.stations", float(spacing), None if bit_depth is None else float(bit_depth)), build_shared)

@@ -11,6 +11,7 @@ section and in one component. Element properties are taken at the element midpoi
 """
 from __future__ import annotations
 
+import functools
 import logging
 from dataclasses import dataclass
 from typing import Protocol
@@ -70,6 +71,22 @@ class StationModel:
     def seg_len(self) -> np.ndarray:
         return np.diff(self.md)
 
+    @functools.cached_property
+    def kernel_geometry(self) -> tuple[np.ndarray, ...]:
+        """What the soft-string recursion needs of the grid, computed once per grid (the arrays
+        must not be changed in place after the first evaluation): element length and TVD change
+        (m) and :func:`~drillstring.tnd.softstring.element_geometry` (dogleg scale, tangent
+        change, unit mean tangent)."""
+        from .softstring import element_geometry
+        return (np.diff(np.asarray(self.md, dtype=float)), np.diff(np.asarray(self.tvd, dtype=float)),
+                *element_geometry(self.tangent))
+
+    @functools.cached_property
+    def derived(self) -> dict:
+        """Results that depend on the grid and the string but not on the friction (the buckling
+        limits per helical model), kept by their users (:func:`~drillstring.tnd.analysis.evaluate`)."""
+        return {}
+
     def with_friction(self, mu) -> "StationModel":
         """A copy with the friction coefficient replaced (scalar or per element)."""
         mu_arr = np.broadcast_to(np.asarray(mu, dtype=float), (self.n_elements,)).copy()
@@ -100,7 +117,12 @@ class StationModel:
 def _replace(model: StationModel, **changes) -> StationModel:
     fields = {k: getattr(model, k) for k in model.__dataclass_fields__}
     fields.update(changes)
-    return StationModel(**fields)
+    out = StationModel(**fields)
+    if set(changes) <= {"mu"}:      # same grid and string: what was derived from them still holds
+        for key in ("kernel_geometry", "derived"):
+            if key in model.__dict__:
+                out.__dict__[key] = model.__dict__[key]
+    return out
 
 
 def _grid(top: float, bottom: float, spacing: float, breaks) -> np.ndarray:
