@@ -186,6 +186,8 @@ def _accumulate(C, acc):
     contact onset counts as an impact."""
     for i in range(C.shape[1]):
         fn, ff, tf = C[0, i], C[1, i], abs(C[2, i])
+        if fn == 0.0 and ff == 0.0 and tf == 0.0 and acc[7, i] == 0.0:
+            continue                # off the wall and was: adding zeros changes nothing
         on = fn > 0.0
         if on and acc[7, i] == 0.0:
             acc[6, i] += 1.0
