@@ -10,10 +10,7 @@ from rich.markup import escape
 
 from ..case import load_case
 from ..display_units import display_units
-from ..lumped.from_case import lumped_from_case
 from ..mesh import build_mesh
-from ..torsion.spec import torsion_spec
-from ..transient.spec import simulation_spec
 from ._common import console, print_table
 
 
@@ -48,11 +45,15 @@ def check(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
     console.print(f"mesh: {s['nodes']} nodes, {s['elements']} elements ({s['bha_elements']} in the BHA), "
                   f"{s['dof']} DOF, element length {s['min_element_m']:.2f}–{s['max_element_m']:.2f} m")
     # the model's own table is validated too, so `check` catches what `run` would refuse
+    # each model's modules imported only for its own cases (scipy, numba: `check` stays quick)
     if case.model == "lumped":
+        from ..lumped.from_case import lumped_from_case
         lumped_from_case(case)
     elif case.model == "torsion":
+        from ..torsion.spec import torsion_spec
         torsion_spec(case)
     elif case.simulation is not None:
+        from ..transient.spec import simulation_spec
         spec = simulation_spec(case)
         from ..transient.build import mesh_of, monitor_nodes
         monitor_nodes(mesh_of(case), spec)          # node numbers inside the transient mesh

@@ -5,7 +5,7 @@ torque and drag, buckling, broomstick), ``static`` (FE stiff-string equilibrium 
 and ``modal`` (natural frequencies, Campbell diagram, critical speeds), each into its own
 sub-folder of ``--out``. ``--transient S`` adds a short time-domain run of S simulated seconds
 (``drillstring run``, into ``--out``/transient/); ``--results FILE`` includes a run made before.
-``--html`` writes ``report.html``: one self-contained page with interactive figures of all of
+``--log LOG`` draws a rig log's samples on the broomstick charts. ``--html`` writes ``report.html``: one self-contained page with interactive figures of all of
 it, the case summary and every warning (:mod:`drillstring.report`).
 """
 from __future__ import annotations
@@ -41,6 +41,8 @@ def register(app: typer.Typer) -> None:
                                                                                   "simulated seconds (FE cases)."),
                results: Optional[Path] = typer.Option(None, "--results", help="Include this transient results file "
                                                                              "(netCDF of `drillstring run`)."),
+               log: Optional[Path] = typer.Option(None, "--log", help="A rig log (CSV with units, LAS): its samples "
+                                                                      "on the broomstick charts (tnd and HTML)."),
                ) -> None:
         """Validate CASE and run well, tnd, static and modal into one output folder (and an HTML report)."""
         case = load_case(case_file)
@@ -83,6 +85,8 @@ def register(app: typer.Typer) -> None:
                 args = [stage, str(case_file), "--out", str(out / stage)]
                 if _has_units_option(app, stage):
                     args += ["--units", system]
+                if stage == "tnd" and log is not None:
+                    args += ["--log", str(log)]
                 app(args, standalone_mode=False)
                 bar.advance(task)
             if transient is not None:
@@ -101,8 +105,15 @@ def register(app: typer.Typer) -> None:
                 if "modal" in stages:
                     from ..fem.results import ModalResult
                     modal = ModalResult.load(out / "modal" / "modal.nc")
+                measured = None
+                if log is not None:
+                    from ..field import check_depths, classify, read_log
+                    from ..field.figures import measured_points
+                    lg = read_log(log)
+                    check_depths(lg, case.td)
+                    measured = measured_points(classify(lg), lg)
                 page = html_report(case, out / "report.html", units=system, static=static, modal=modal,
-                                   transient=results, warnings=caught,
+                                   transient=results, warnings=caught, measured=measured,
                                    progress=lambda s: advance(f"html: {s}"))
                 bar.advance(task)
         if html:
@@ -114,6 +125,9 @@ def _has_units_option(app: typer.Typer, name: str) -> bool:
     """Whether the sub-command ``name`` takes ``--units`` (every one should; a command that does
     not yet is run without it rather than refused)."""
     import inspect
+
+    from ..cli import load_command_module
+    load_command_module(name)      # commands are registered when first used (drillstring.cli)
     for cmd in app.registered_commands:
         if (cmd.name or cmd.callback.__name__) == name:
             return "units" in inspect.signature(cmd.callback).parameters

@@ -13,13 +13,13 @@ Layers (each a small module with one job):
 * :mod:`.build` from a case, :mod:`.analysis` the two analyses of a case, :mod:`.results` typed results,
   :mod:`.profiles` section forces and stresses, :mod:`.figures` plots.
 """
-from .boundary import EndConditions, Prescribed, Supports, constant_speed, drilling_supports
-from .model import Bend, FEModel, PointMass, Sections, WallContact
-from .modal import Campbell, Modes, campbell, critical_speeds, solve_modes
-from .results import ModalResult, StaticResult
-from .static import StaticOptions, StaticState, kinematic_velocity, solve_static
+# names imported on first use (drillstring._lazy): `import drillstring.fem.boundary` stays light
+from .._lazy import exports
 
-__all__ = ["FEModel", "Sections", "WallContact", "PointMass", "Bend", "Supports", "Prescribed",
-           "EndConditions", "drilling_supports", "constant_speed", "solve_static", "StaticOptions",
-           "StaticState", "kinematic_velocity", "solve_modes", "Modes", "campbell", "Campbell",
-           "critical_speeds", "StaticResult", "ModalResult"]
+__getattr__, __dir__, __all__ = exports(__name__, {
+    **dict.fromkeys(["EndConditions", "Prescribed", "Supports", "constant_speed", "drilling_supports"], ".boundary"),
+    **dict.fromkeys(["Bend", "FEModel", "PointMass", "Sections", "WallContact"], ".model"),
+    **dict.fromkeys(["Campbell", "Modes", "campbell", "critical_speeds", "solve_modes"], ".modal"),
+    **dict.fromkeys(["ModalResult", "StaticResult"], ".results"),
+    **dict.fromkeys(["StaticOptions", "StaticState", "kinematic_velocity", "solve_static"], ".static"),
+})

@@ -12,7 +12,11 @@ Modules: :mod:`.spec` (the ``[simulation]`` table), :mod:`.build` (case → FE m
 (integrator adapter), :mod:`.run` (driver), :mod:`.output` (streamed netCDF, checkpoints),
 :mod:`.postprocess` (pure functions of a results dataset), :mod:`.figures`.
 """
-from .run import Prepared, prepare, run_transient
-from .spec import SimulationSpec, simulation_spec
+# names imported on first use (drillstring._lazy): `import drillstring.transient.spec` (what
+# `drillstring check` needs) does not pull in the stepping loop, numba and xarray
+from .._lazy import exports
 
-__all__ = ["SimulationSpec", "simulation_spec", "prepare", "run_transient", "Prepared"]
+__getattr__, __dir__, __all__ = exports(__name__, {
+    **dict.fromkeys(["SimulationSpec", "simulation_spec"], ".spec"),
+    **dict.fromkeys(["prepare", "run_transient", "Prepared"], ".run"),
+})
