@@ -100,7 +100,7 @@ def _clearance_at_monitors(case, ds):
 
 def html_report(case, path, *, units: Optional[str] = None, tnd=None, broomstick=None, static=None, modal=None,
                 transient=None, t_from: Optional[float] = None, warnings: Optional[list[str]] = None,
-                progress: Optional[Callable[[str], None]] = None) -> Path:
+                progress: Optional[Callable[[str], None]] = None, measured: Optional[dict] = None) -> Path:
     """Write the HTML report of ``case`` to ``path`` and return the path.
 
     ``units``: ``"si"``, ``"field"`` or None (the case's ``display_units``). ``tnd``,
@@ -109,7 +109,8 @@ def html_report(case, path, *, units: Optional[str] = None, tnd=None, broomstick
     ``t_from``: start of the transient statistics (s; default: a fifth of the run, the start-up
     transient). ``warnings``: messages gathered before (e.g. by :func:`capture_warnings` around
     the analyses) — shown with those logged while the report is made. ``progress(step)`` is
-    called before each step of :data:`STEPS`.
+    called before each step of :data:`STEPS`. ``measured``: a rig log's samples by load case
+    (:func:`drillstring.field.figures.measured_points`), drawn on the broomstick chart.
     """
     u = display_units(units, case)
     step = progress or (lambda s: None)
@@ -139,7 +140,7 @@ def html_report(case, path, *, units: Optional[str] = None, tnd=None, broomstick
         step("page")
         t_end = float(ds["time"].values[-1]) if ds is not None and ds.sizes.get("time", 0) else 0.0
         t0 = (0.2 * t_end if t_from is None else float(t_from)) if ds is not None else 0.0
-        sections = _sections(case, u, tnd, broomstick, static, modal, ds, t0, title)
+        sections = _sections(case, u, tnd, broomstick, static, modal, ds, t0, title, measured=measured)
     all_warnings = []
     derived = T.derived_warnings(case, u, tnd, modal, ds, t0)
     if any("ω² < 0" in w for w in given + logged):    # the modal analysis said it already
@@ -153,7 +154,7 @@ def html_report(case, path, *, units: Optional[str] = None, tnd=None, broomstick
     return render_page(f"{title} — drill-string report", subtitle, sections, Path(path))
 
 
-def _sections(case, u, tnd, broom, static, modal, ds, t_from, title) -> list[Section]:
+def _sections(case, u, tnd, broom, static, modal, ds, t_from, title, measured=None) -> list[Section]:
     traj, dstr = case.trajectory(), case.drillstring()
     summary = Section("summary", "Case")
     if case.description:
@@ -176,7 +177,10 @@ def _sections(case, u, tnd, broom, static, modal, ds, t_from, title) -> list[Sec
     t.table("load cases", T.tnd_rows(tnd, u))
     t.figure(F.tnd_figure(tnd, u, title=title))
     if broom is not None:
-        t.figure(F.broomstick_figure(broom, u, title=title))
+        t.figure(F.broomstick_figure(broom, u, title=title, measured=measured))
+        if measured:
+            t.p("Dots: the rig log's samples of each load case that a load case describes (slips, connections "
+                "and accelerations dropped); `drillstring calibrate` fits friction factors to them.")
     else:
         t.p("No broomstick chart: the string does not reach surface (BHA-only case).")
     sections.append(t)

@@ -135,8 +135,9 @@ def tnd_figure(res, u: DisplayUnits, title: str = "") -> go.Figure:
     return fig
 
 
-def broomstick_figure(b, u: DisplayUnits, title: str = "") -> go.Figure:
-    """Hook load and surface torque vs bit depth (depth down) per friction coefficient."""
+def broomstick_figure(b, u: DisplayUnits, title: str = "", measured: dict | None = None) -> go.Figure:
+    """Hook load and surface torque vs bit depth (depth down) per friction coefficient; ``measured``:
+    a rig log's samples by load case (``{name: (bit depth m, hook load N, torque N*m)}``) as dots."""
     fig = make_subplots(rows=1, cols=2, shared_yaxes=True, horizontal_spacing=0.05,
                         subplot_titles=("hook load", "surface torque"))
     depth = u(b.bit_depth, "depth")
@@ -153,6 +154,17 @@ def broomstick_figure(b, u: DisplayUnits, title: str = "") -> go.Figure:
             if has_torque[j]:
                 fig.add_trace(go.Scatter(x=u(b.surface_torque[i, j], "torque"), y=depth, showlegend=False,
                                          **common), row=1, col=2)
+    for k, (name, (md, hook, torque)) in enumerate((measured or {}).items()):
+        col = _colour(name, len(b.cases) + k if name not in b.cases else list(b.cases).index(name))
+        every = _every(len(md))
+        dots = dict(mode="markers", marker=dict(color=col, size=3, opacity=0.6), legendgroup=f"log {name}",
+                    name=f"{_pretty(name)}, measured", hovertemplate=f"{_pretty(name)}, measured<br>%{{x:.1f}} at "
+                                                                     f"%{{y:.0f}} {u.unit('depth')}<extra></extra>")
+        y = u(np.asarray(md)[::every], "depth")
+        fig.add_trace(go.Scatter(x=u(np.asarray(hook)[::every], "force"), y=y, **dots), row=1, col=1)
+        t = np.asarray(torque, dtype=float)[::every]
+        if name in ("rotating_off_bottom", "back_reaming") and np.any(np.isfinite(t)):
+            fig.add_trace(go.Scatter(x=u(t, "torque"), y=y, showlegend=False, **dots), row=1, col=2)
     fig.update_xaxes(title_text=u.label("hook load", "force"), row=1, col=1)
     fig.update_xaxes(title_text=u.label("surface torque", "torque"), row=1, col=2)
     _depth_axis(fig, u, "bit depth", row=1, col=1)
