@@ -4,7 +4,7 @@ Prints hook loads and surface torques per load case (rich table) and writes into
 (default ``out/<case>/tnd/``): ``tnd.nc`` (the CF Dataset of :meth:`TndResult.to_dataset`),
 ``tnd.csv`` (tidy: one row per MD per load case, headers ``name_unit`` as in the Dataset),
 ``tnd_summary.csv``, ``broomstick.csv`` / ``broomstick.nc`` and the figures ``force_torque.png``,
-``side_force.png``, ``broomstick.png``.
+``side_force.png``, ``broomstick.png`` (with ``--log LOG``: the rig log's samples on it).
 """
 from __future__ import annotations
 
@@ -33,6 +33,9 @@ def tnd(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
         depths: int = typer.Option(50, help="Number of bit depths in the broomstick chart (0: no chart)."),
         units: Optional[str] = typer.Option(None, "--units", help="Table units: si or field (default: the case's "
                                                                   "display_units)."),
+        log: Optional[Path] = typer.Option(None, "--log", help="A rig log (CSV with units in the header, LAS): its "
+                                                               "samples on the broomstick chart by load case "
+                                                               "(see drillstring calibrate)."),
         ) -> None:
     """Soft-string torque and drag of CASE for the standard load cases."""
     case = load_case(case_file)
@@ -67,7 +70,16 @@ def tnd(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
         written.append(u.convert_csv(broom.to_csv(out / "broomstick.csv")))
         broom.to_dataset().to_netcdf(out / "broomstick.nc", engine="h5netcdf")
         written.append(out / "broomstick.nc")
-    written += save_all(res, out, broom, title=case.name)
+    measured = None
+    if log is not None:
+        from ..field import check_depths, classify, read_log
+        from ..field.figures import measured_points
+        lg = read_log(log)
+        check_depths(lg, case.td)
+        measured = measured_points(classify(lg), lg)
+        if broom is None:
+            console.print("--log: no broomstick chart to draw the log on")
+    written += save_all(res, out, broom, title=case.name, measured=measured)
     console.print("wrote " + ", ".join(str(p) for p in written))
 
 
