@@ -13,6 +13,7 @@ quantity (key)            ``si``         ``field``
 ``force``                 kN             klbf
 ``torque``                kN·m           ft·lbf
 ``force_per_length``      N/m            lbf/ft
+``torque_per_length``     N·m/m          ft·lbf/ft
 ``density``               kg/m³          ppg
 ``linear_mass``           kg/m           lb/ft
 ``dls``                   °/30 m         °/100 ft
@@ -64,6 +65,7 @@ QUANTITIES: dict[str, tuple[str, tuple[str, str, str], tuple[str, str, str]]] = 
     "force": ("N", ("kN", "kN", "kN"), ("klbf", "kilolbf", "klbf")),
     "torque": ("N*m", ("kN·m", "kN*m", "kN_m"), ("ft·lbf", "ft*lbf", "ft_lbf")),
     "force_per_length": ("N/m", ("N/m", "N/m", "N_per_m"), ("lbf/ft", "lbf/ft", "lbf_per_ft")),
+    "torque_per_length": ("N*m/m", ("N·m/m", "N*m/m", "N_m_per_m"), ("ft·lbf/ft", "ft*lbf/ft", "ft_lbf_per_ft")),
     "density": ("kg/m**3", ("kg/m³", "kg/m**3", "kg_per_m3"), ("ppg", "ppg", "ppg")),
     "linear_mass": ("kg/m", ("kg/m", "kg/m", "kg_per_m"), ("lb/ft", "lb/ft", "lb_per_ft")),
     "dls": ("rad/m", ("°/30 m", "deg/(30 m)", "deg_per_30m"), ("°/100 ft", "deg/(100 ft)", "deg_per_100ft")),
@@ -88,9 +90,20 @@ def _pint_unit(unit: str) -> str:
     return re.sub(r"([A-Za-z])(-?\d+)", r"\1**\2", unit.replace(" ", "*")) if "(" not in unit else unit
 
 
+#: pint's factors of the SI display units, so that showing a case in SI needs no pint import
+#: (tests/foundation/test_units_fast.py checks each against pint, bit for bit)
+_SI_FACTORS = {("m", "m"): 1.0, ("m", "mm"): 1000.0, ("N", "kN"): 0.001, ("N*m", "kN*m"): 0.001,
+               ("N/m", "N/m"): 1.0, ("N*m/m", "N*m/m"): 1.0, ("kg/m**3", "kg/m**3"): 1.0, ("kg/m", "kg/m"): 1.0,
+               ("rad/m", "deg/(30 m)"): 1718.8733853924696, ("Pa", "MPa"): 1e-06, ("m/s", "m/s"): 1.0,
+               ("m/s", "m/hour"): 3600.0, ("rad", "deg"): 57.29577951308232, ("rad/s", "rpm"): 9.549296585513721,
+               ("Hz", "Hz"): 1.0, ("s", "s"): 1.0}
+
+
 @functools.lru_cache(maxsize=None)
 def _factor(si_unit: str, unit: str) -> float:
     """Multiplier from an SI value to ``unit`` (every quantity above is a pure scale)."""
+    if (si_unit, unit) in _SI_FACTORS:
+        return _SI_FACTORS[si_unit, unit]
     # unit may carry a number ("deg/(30 m)"): divide quantities rather than convert units
     return float((ureg.Quantity(1.0, si_unit) / ureg.Quantity(unit)).to("dimensionless").magnitude)
 

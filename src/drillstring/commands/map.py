@@ -47,6 +47,8 @@ def map_(sweep_dir: Path = typer.Argument(..., help="Sweep directory (the -o of 
          metric: List[str] = typer.Option([], "--metric", help="Draw only these metrics (repeatable; default: "
                                           "every metric that varies over the sweep)."),
          out: Optional[Path] = typer.Option(None, "--out", "-o", help="Folder for the figures; default SWEEP_DIR/maps."),
+         units: Optional[str] = typer.Option(None, "--units", help="Colour-bar units: si or field (default: the "
+                                             "base case's display_units)."),
          ) -> None:
     """Heatmaps of each metric over the two swept fields, and the combined safe window."""
     if not Path(sweep_dir).is_dir():
@@ -62,7 +64,16 @@ def map_(sweep_dir: Path = typer.Argument(..., help="Sweep directory (the -o of 
     for m in metric:
         if m not in metric_names:
             raise CaseError("--metric", m, f"one of {', '.join(metric_names)}")
-    paths = plot_maps(ds, out, lims, metrics=list(metric) or None)
+    import json
+    from types import SimpleNamespace
+
+    from ..display_units import display_units
+    try:
+        default = json.loads(ds.attrs.get("base_case_json", "{}") or "{}").get("display_units")
+    except (TypeError, ValueError):
+        default = None
+    u = display_units(units, SimpleNamespace(display_units=default))
+    paths = plot_maps(ds, out, lims, metrics=list(metric) or None, units=u)
     inside, per = safe_window(ds, lims)
     flat_dims = list(ds["status"].dims)
     rows = []

@@ -30,9 +30,13 @@ def modal(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
                                            "default 0 to twice the case's rpm."),
           orders: str = typer.Option("1", help="Excitation orders (1 = unbalance; bit blades, motor lobes …)."),
           about: str = typer.Option("static", help="'static' (about the rotating equilibrium) or 'unloaded'."),
+          units: Optional[str] = typer.Option(None, "--units", help="Figure units: si or field (default: the "
+                                                                    "case's display_units)."),
           ) -> None:
     """Modes, Campbell diagram and critical speeds of CASE."""
     case = load_case(case_file)
+    from ..display_units import display_units
+    u = display_units(units, case)
     speeds = parse_floats(rpm, "--rpm") if rpm else None
     n_speeds = len(speeds) if speeds else 9
     with console.status(f"modal: {modes} modes about the {about} state, Campbell sweep over {n_speeds} spin "
@@ -80,7 +84,7 @@ def modal(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
                                     "critical_kind", "critical_whirl"), ("critical",)))
     if "bha_frequency" in ds:
         written.append(dataset_csv(ds, out / "bha_modes.csv", ("bha_frequency", "bha_kind"), ("bha_mode",)))
-    written += modal_figures(res, out, title=case.name)
+    written += modal_figures(res, out, title=case.name, units=u)
     console.print("wrote " + ", ".join(str(p) for p in written))
 
 

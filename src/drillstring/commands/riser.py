@@ -34,9 +34,13 @@ def riser(case_file: Path = typer.Argument(..., help="Case file (TOML) with [ris
           dt: Optional[float] = typer.Option(None, help="Time step (s); default riser.time_step."),
           run: Optional[Path] = typer.Option(None, "--run", help="Results file of `drillstring run` on CASE (the "
                                                                "string in the moving riser): draw its figures too."),
+          units: Optional[str] = typer.Option(None, "--units", help="Figure units: si or field (default: the "
+                                                                    "case's display_units)."),
           ) -> None:
     """Static, modal and time response of the riser of CASE in its sea."""
     case = load_case(case_file)
+    from ..display_units import display_units
+    u = display_units(units, case)
     if run is not None and not Path(run).is_file():
         raise CaseError("--run", str(run), "a results file of `drillstring run` on this case")
     r, sea_spec = riser_from_case(case)
@@ -86,14 +90,14 @@ def riser(case_file: Path = typer.Argument(..., help="Case file (TOML) with [ris
             row[f"east_md{r.md[k]:.0f}_m"] = float(res.displacement[n, k, 1])
         rows.append(row)
     written.append(write_csv(out / "riser_time.csv", rows))
-    written.append(envelope_figure(res, tension, r.air_gap, out / "riser_envelope.png", case.name))
-    written.append(time_figure(res, out / "riser_time.png", title=case.name))
-    written.append(modes_figure(r.md, shapes, freqs, r.air_gap, out / "riser_modes.png", case.name))
+    written.append(envelope_figure(res, tension, r.air_gap, out / "riser_envelope.png", case.name, units=u))
+    written.append(time_figure(res, out / "riser_time.png", title=case.name, units=u))
+    written.append(modes_figure(r.md, shapes, freqs, r.air_gap, out / "riser_modes.png", case.name, units=u))
     if run is not None:
         with xr.open_dataset(run) as ds:
             if "riser_north" not in ds:
                 raise CaseError("--run", str(run), "a run of a case with a [riser] table (no riser variables in it)")
-            written += coupled_figures(ds, out, case.name)
+            written += coupled_figures(ds, out, case.name, units=u)
     console.print("wrote " + ", ".join(str(p) for p in written))
 
 

@@ -69,6 +69,8 @@ def stability(case_file: Path = typer.Argument(..., help="Case file (TOML) whose
               out: Path = typer.Option(None, "--out", "-o", help="Output folder; default out/<case>/stability."),
               rop: str = typer.Option(None, "--rop", help="Rate of penetration for the collision extrapolation "
                                       "of eqs. 13-16, e.g. '5 m/h' (default: none, the simulated count)."),
+              units: str = typer.Option(None, "--units", help="Figure units: si or field (default: the case's "
+                                        "display_units); stability.csv stays SI (its columns are a contract)."),
               ) -> None:
     """Collision statistics, damaging force and instability coefficient along the string (seed 002)."""
     from ..post.stability import stability as analyse
@@ -76,6 +78,8 @@ def stability(case_file: Path = typer.Argument(..., help="Case file (TOML) whose
     from ..transient.build import mesh_of
 
     case = load_case(case_file)
+    from ..display_units import display_units
+    u = display_units(units, case)
     if case.model != "fem":
         raise CaseError("model", case.model, "'fem' (the stability analysis post-processes the FE transient)")
     if duration is not None and not (math.isfinite(duration) and duration > 0):
@@ -110,8 +114,10 @@ def stability(case_file: Path = typer.Argument(..., help="Case file (TOML) whose
     iv_cols = ("from_distance_m", "to_distance_m", "md_top_m", "md_bottom_m", "max_instability_coefficient",
                "components")
     _write_table(iv_path, {k: [r[k] for r in st.intervals] for k in iv_cols})
-    figs = [collision_figure(st, out / "stability_collisions.png", f"{case.name}: collisions ({window:g} s simulated)"),
-            instability_figure(st, out / "stability_instability.png", f"{case.name}: instability coefficient")]
+    figs = [collision_figure(st, out / "stability_collisions.png", f"{case.name}: collisions ({window:g} s simulated)",
+                             units=u),
+            instability_figure(st, out / "stability_instability.png", f"{case.name}: instability coefficient",
+                               units=u)]
     t = st.table
     k = int(np.argmax(t["instability_coefficient"]))
     console.print(f"{int(t['collisions'].sum())} collisions in {window:g} s; largest collision force "

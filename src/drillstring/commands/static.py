@@ -75,7 +75,7 @@ def static(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
     else:
         claim(out, case)
     written = [res.save(out / "static.nc"), write_csv(out / "static_summary.csv", u.csv_rows(csv_rows))]
-    written += static_figures(res, out, soft, title=case.name)
+    written += static_figures(res, out, soft, title=case.name, units=u)
     console.print("wrote " + ", ".join(str(p) for p in written))
 
 

@@ -65,9 +65,13 @@ def steer(case_file: Path = typer.Argument(..., help="Case file (TOML) with a be
           build_tendency: bool = typer.Option(False, "--build-tendency",
                                               help="Add the equilibrium build rates (sliding at toolface 0, "
                                                    "rotating) and the three-point geometry to the summary."),
+          units: Optional[str] = typer.Option(None, "--units", help="Figure units: si or field (default: the "
+                                                                    "case's display_units); the CSVs stay SI."),
           ) -> None:
     """Bit side force over one revolution of the bend and the resultant steering force (seed 004 eqs. 10–14)."""
     case = load_case(case_file)
+    from ..display_units import display_units
+    u = display_units(units, case)
     out = default_out(case_file, "steer") if out is None else out
     if transient:
         forces, s, label = _transient(case, out, duration)
@@ -87,7 +91,7 @@ def steer(case_file: Path = typer.Argument(..., help="Case file (TOML) with a be
     written = [write_csv(out / "steering.csv", steering_rows(forces)),
                write_csv(out / "steering_summary.csv", [row]),
                polar_figure(forces, s, out / "steering_polar.png", title=case.name,
-                            what="samples over whole revolutions" if transient else "toolfaces")]
+                            what="samples over whole revolutions" if transient else "toolfaces", units=u)]
     console.print("wrote " + ", ".join(str(p) for p in written))
 
 

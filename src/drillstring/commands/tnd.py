@@ -79,7 +79,7 @@ def tnd(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
         measured = measured_points(classify(lg), lg)
         if broom is None:
             console.print("--log: no broomstick chart to draw the log on")
-    written += save_all(res, out, broom, title=case.name, measured=measured)
+    written += save_all(res, out, broom, title=case.name, units=u, measured=measured)
     console.print("wrote " + ", ".join(str(p) for p in written))
 
 

@@ -53,7 +53,7 @@ def well(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
     print_table(f"{case.name}: trajectory (minimum curvature)", table_rows[::max(1, every)])
     write_csv(out / "trajectory.csv", u.csv_rows(_headed(rows, _TRAJ)))     # SI unless --units field
     write_csv(out / "string.csv", u.csv_rows(_headed(case.drillstring().summary(), _STRING)))
-    files = well_figures(case, out)
+    files = well_figures(case, out, u)
     console.print(f"wrote {out / 'trajectory.csv'}, {out / 'string.csv'} and {len(files)} figures to {out}/")
 
 

@@ -1,7 +1,8 @@
 """Figures of the FE static and modal results (matplotlib, Agg; pure functions of a result).
 
 Depth runs down in every profile, each with a BHA panel beside the whole string; contact force
-is drawn per length of string (N/m), which does not depend on the element length.
+is drawn per length of string (N/m), which does not depend on the element length. ``units`` (a
+:class:`~drillstring.display_units.DisplayUnits`, None = SI) puts the axes in field units.
 """
 from __future__ import annotations
 
@@ -10,7 +11,7 @@ from pathlib import Path
 import numpy as np
 from matplotlib.lines import Line2D
 
-from ..plots.style import depth_axis, no_data, plain_ticks, plt, pretty, save, unique_legend
+from ..plots.style import depth_axis, no_data, plain_ticks, plt, pretty, save, show_units, unique_legend
 from .results import ModalResult, StaticResult
 
 __all__ = ["static_figures", "modal_figures"]
@@ -22,7 +23,7 @@ def _bha_top(res) -> float:
     return float(top) if top is not None else float(md[-1] - 0.1 * (md[-1] - md[0]))
 
 
-def _profile_pair(title: str, xlabel: str, md, curves, bha_top, extra=None):
+def _profile_pair(title: str, xlabel: str, md, curves, bha_top, extra=None, units=None, quantity=None):
     """Whole string and BHA panels of one nodal quantity: ``curves`` = [(label, values)]."""
     fig, axes = plt.subplots(1, 2, figsize=(11, 6.5), gridspec_kw={"width_ratios": [1, 1]})
     bha = md >= bha_top
@@ -35,13 +36,18 @@ def _profile_pair(title: str, xlabel: str, md, curves, bha_top, extra=None):
         ax.set_title(sub, fontsize=10)
         ax.grid(alpha=0.3)
         depth_axis(ax, "MD (m)", float(md[sel][0]), float(md[sel][-1]))
+        show_units(ax, "y", units, "depth")
+        if quantity:
+            show_units(ax, "x", units, quantity)
     above = md < bha_top
     if above.any() and curves:   # whole string on the scale of the string above the BHA
         ref = max(float(np.nanmax(np.abs(y[above]))) for _, y in curves)
         peak = max(float(np.nanmax(np.abs(y))) for _, y in curves)
         if ref > 0 and peak > 1.5 * ref:
             axes[0].set_xlim(0, 1.3 * ref)
-            axes[0].text(0.97, 0.02, f"BHA off scale (to {peak:.0f}):\nsee the BHA panel", transform=axes[0].transAxes,
+            to = (f"{peak:.0f}" if units is None or units.system == "si" or not quantity
+                  else f"{peak * units.factor(quantity) / _drawn_factor(quantity):.0f} {units.unit(quantity)}")
+            axes[0].text(0.97, 0.02, f"BHA off scale (to {to}):\nsee the BHA panel", transform=axes[0].transAxes,
                          ha="right", fontsize=7, color="0.3")
     axes[0].axhspan(bha_top, md[-1], color="0.85", alpha=0.5, lw=0, label="BHA (right panel)")
     unique_legend(axes[0], fontsize=7, loc="best")
@@ -49,8 +55,16 @@ def _profile_pair(title: str, xlabel: str, md, curves, bha_top, extra=None):
     return fig, axes
 
 
-def static_figures(res: StaticResult, out: Path, soft=None, title: str = "") -> list[Path]:
-    """deflection.png, contact_force.png, force_torque.png (FE beside the soft string if given)."""
+def _drawn_factor(quantity: str) -> float:
+    """SI value → the number drawn (the SI display unit of the figures, plots.style.DRAWN)."""
+    from ..display_units import QUANTITIES, _factor
+    from ..plots.style import DRAWN
+    return _factor(QUANTITIES[quantity][0], DRAWN.get(quantity, QUANTITIES[quantity][0]))
+
+
+def static_figures(res: StaticResult, out: Path, soft=None, title: str = "", units=None) -> list[Path]:
+    """deflection.png, contact_force.png, force_torque.png (FE beside the soft string if given;
+    ``units``: display units of the axes, None = SI)."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     written = []
@@ -64,14 +78,15 @@ def static_figures(res: StaticResult, out: Path, soft=None, title: str = "") -> 
         ax.plot(clear[sel], md[sel], "k--", lw=1, label="radial clearance (wall)")
 
     fig, axes = _profile_pair(f"{title}: deflected shape", "radial offset from the hole axis (mm)", md,
-                              [(n, res.node["radial_offset"][i] * 1e3) for i, n in enumerate(names)], top, wall)
+                              [(n, res.node["radial_offset"][i] * 1e3) for i, n in enumerate(names)], top, wall,
+                              units, "displacement")
     for ax in axes:
         ax.set_xlim(left=0)
     written.append(_save(fig, out / "deflection.png"))
 
     q = res.contact_per_length()
     fig, axes = _profile_pair(f"{title}: wall contact force per length of string", "contact force (N/m)", md,
-                              [(n, q[i]) for i, n in enumerate(names)], top)
+                              [(n, q[i]) for i, n in enumerate(names)], top, None, units, "force_per_length")
     for ax in axes:
         ax.set_xlim(left=0)
     if not np.any(q > 0):
@@ -92,6 +107,9 @@ def static_figures(res: StaticResult, out: Path, soft=None, title: str = "") -> 
     for a in (a1, a2):
         a.grid(alpha=0.3)
         plain_ticks(a)
+    show_units(a1, "x", units, "force")
+    show_units(a2, "x", units, "torque")
+    show_units(a1, "y", units, "depth")
     handles = a1.get_legend_handles_labels()[0]
     if soft is not None:
         handles += [Line2D([], [], color="k", lw=1.2, label="FE (solid)"),
@@ -185,7 +203,7 @@ def _shown_modes(res: ModalResult, n: int) -> list[int]:
     return sorted(chosen)
 
 
-def plot_mode_shapes(res: ModalResult, title: str = "", n_shapes: int = 6):
+def plot_mode_shapes(res: ModalResult, title: str = "", n_shapes: int = 6, units=None):
     """Mode shapes at the first speed, depth down: whole string (top row) and BHA (bottom row)."""
     modes = _shown_modes(res, n_shapes)
     n = max(len(modes), 1)
@@ -203,6 +221,7 @@ def plot_mode_shapes(res: ModalResult, title: str = "", n_shapes: int = 6):
             ax.plot(s[sel, 0], md[sel], color="C2", lw=1, label="axial |u|")
             ax.plot(s[sel, 3], md[sel], color="C3", lw=1, label="torsion |θx|")
             depth_axis(ax, "MD (m)" if c == 0 else "", float(md[sel][0]), float(md[sel][-1]))
+            show_units(ax, "y", units, "depth")
             ax.grid(alpha=0.3)
             if r == 0:
                 ax.axhspan(top, md[-1], color="0.85", alpha=0.6, lw=0)
@@ -222,12 +241,13 @@ def plot_mode_shapes(res: ModalResult, title: str = "", n_shapes: int = 6):
     return fig
 
 
-def modal_figures(res: ModalResult, out: Path, title: str = "", n_shapes: int = 6) -> list[Path]:
-    """campbell.png (tracked modes vs rpm with the excitation orders) and mode_shapes.png."""
+def modal_figures(res: ModalResult, out: Path, title: str = "", n_shapes: int = 6, units=None) -> list[Path]:
+    """campbell.png (tracked modes vs rpm with the excitation orders) and mode_shapes.png
+    (``units``: display units of the depth axes, None = SI; the Campbell diagram is in rpm and Hz)."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     return [_save(plot_campbell(res, title), out / "campbell.png"),
-            _save(plot_mode_shapes(res, title, n_shapes), out / "mode_shapes.png")]
+            _save(plot_mode_shapes(res, title, n_shapes, units), out / "mode_shapes.png")]
 
 
 def _save(fig, path: Path) -> Path:

@@ -7,6 +7,8 @@
   inclination, top-drive speed or bit type), one figure per body.
 
 Matplotlib with the non-interactive Agg backend; files are PNG. Returns the paths written.
+``units`` (a :class:`~drillstring.display_units.DisplayUnits`, None = SI): displacements in
+inches and WOB in klbf for field units.
 """
 from __future__ import annotations
 
@@ -16,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from ..plots.style import RPM, equal_extent, flat_span, plain_ticks, plt
+from ..plots.style import RPM, equal_extent, flat_span, plain_ticks, plt, show_units
 
 __all__ = ["plot_lumped", "plot_study"]
 
@@ -24,7 +26,7 @@ _BODY = {1: "drill string below the neutral point", 2: "BHA"}
 _GAP = {1: "clearance_string", 2: "clearance_bha"}
 
 
-def _panels(fig, axes, ds: xr.Dataset, i: int, label: str | None, color=None) -> None:
+def _panels(fig, axes, ds: xr.Dataset, i: int, label: str | None, color=None, units=None) -> None:
     """Six panels of body ``i`` in the units of the FE figures (mm, rpm); orbit looking down-hole
     with the right side across and the high side up, like the FE orbits."""
     t = ds["time"].values
@@ -61,6 +63,14 @@ def _panels(fig, axes, ds: xr.Dataset, i: int, label: str | None, color=None) ->
         flat_span(ax)
         if t.size > 1:
             ax.set_xlim(t[0], t[-1])
+    for ax, which in ((axes[0], "x"), (axes[0], "y"), (axes[1], "y"), (axes[2], "y")):
+        show_units(ax, which, units, "displacement")
+
+
+def _wob(ds, units) -> str:
+    if units is None or units.system == "si":
+        return f"{ds.attrs['wob'] / 1e3:g} kN"
+    return f"{units(ds.attrs['wob'], 'force'):.3g} {units.unit('force')}"
 
 
 def _name(ds) -> str:
@@ -68,15 +78,15 @@ def _name(ds) -> str:
     return f"{n}: " if n else ""
 
 
-def plot_lumped(ds: xr.Dataset, outdir: str | Path, prefix: str = "lumped") -> list[Path]:
+def plot_lumped(ds: xr.Dataset, outdir: str | Path, prefix: str = "lumped", units=None) -> list[Path]:
     """Figs. 3 and 4 of seed 001 for one result: ``<prefix>_string.png``, ``<prefix>_bha.png``."""
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
     paths = []
     for i, tag in ((1, "string"), (2, "bha")):
         fig, axes = plt.subplots(2, 3, figsize=(14, 8), layout="constrained")
-        _panels(fig, axes.ravel(), ds, i, None)
-        fig.suptitle(f"{_name(ds)}{_BODY[i]}: WOB {ds.attrs['wob'] / 1e3:g} kN, "
+        _panels(fig, axes.ravel(), ds, i, None, units=units)
+        fig.suptitle(f"{_name(ds)}{_BODY[i]}: WOB {_wob(ds, units)}, "
                      f"inclination {np.degrees(ds.attrs['inclination']):g} deg, "
                      f"{ds.attrs['top_drive_speed'] * RPM:.3g} rpm")
         path = outdir / f"{prefix}_{tag}.png"
@@ -87,7 +97,7 @@ def plot_lumped(ds: xr.Dataset, outdir: str | Path, prefix: str = "lumped") -> l
 
 
 def plot_study(results: Sequence[xr.Dataset], labels: Sequence[str], outdir: str | Path,
-               name: str = "study") -> list[Path]:
+               name: str = "study", units=None) -> list[Path]:
     """Overlay several results (Figs. 5/6 style): ``<name>_string.png`` and ``<name>_bha.png``."""
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
@@ -96,7 +106,7 @@ def plot_study(results: Sequence[xr.Dataset], labels: Sequence[str], outdir: str
     for i, tag in ((1, "string"), (2, "bha")):
         fig, axes = plt.subplots(2, 3, figsize=(14, 8), layout="constrained")
         for k, (ds, lab) in enumerate(zip(results, labels)):
-            _panels(fig, axes.ravel(), ds, i, lab, color=colors[k % len(colors)])
+            _panels(fig, axes.ravel(), ds, i, lab, color=colors[k % len(colors)], units=units)
         axes[0, 0].legend(loc="upper right", fontsize=8)
         fig.suptitle(f"{_name(results[0]) if results else ''}{_BODY[i]}: {name}")
         path = outdir / f"{name}_{tag}.png"

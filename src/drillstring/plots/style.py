@@ -11,7 +11,13 @@ Every figure of the package follows the same rules, written once here:
 * legends have one entry per label (:func:`unique_legend`); load-case names are printed as
   words (:func:`pretty`);
 * engineering units: mm for lateral motion, kN and kN·m for forces and torques, N/m for
-  distributed contact force, rpm for speeds.
+  distributed contact force, rpm for speeds; in field units (``--units field``) ft, in, klbf,
+  ft·lbf, lbf/ft, °/100 ft (:func:`show_units`).
+
+Display units: figures draw their numbers in the SI display units above; :func:`show_units`
+then gives an axis ticks at round values of the field unit (a locator and formatter that scale
+by the exact factor of :mod:`drillstring.display_units`) and swaps the unit in its label, so
+geometry stays at equal scale and every figure follows ``--units`` with one call per axis.
 """
 from __future__ import annotations
 
@@ -28,7 +34,7 @@ matplotlib.rcParams["axes.formatter.useoffset"] = False
 matplotlib.rcParams["axes.formatter.limits"] = (-5, 7)
 
 __all__ = ["plt", "save", "depth_axis", "equal_extent", "unique_legend", "pretty", "plain_ticks",
-           "RPM", "no_data", "flat_span"]
+           "RPM", "no_data", "flat_span", "show_units", "field_text", "scale_axis"]
 
 RPM = 30.0 / np.pi   # rad/s -> rev/min
 
@@ -126,3 +132,87 @@ def flat_span(ax, frac: float = 2e-3, floor: float = 1e-2) -> None:
     if hi - lo < need:
         mid = 0.5 * (lo + hi)
         ax.set_ylim(mid - need / 2, mid + need / 2)
+
+
+class _ScaledLocator(matplotlib.ticker.Locator):
+    """Ticks at round numbers of a display unit: ``ratio`` × the drawn value."""
+
+    def __init__(self, ratio: float):
+        self.ratio = float(ratio)
+        self._inner = matplotlib.ticker.MaxNLocator(nbins="auto", steps=[1, 2, 2.5, 5, 10])
+
+    def set_axis(self, axis):
+        super().set_axis(axis)
+        self._inner.set_axis(axis)
+
+    def __call__(self):
+        vmin, vmax = self.axis.get_view_interval()
+        return self.tick_values(vmin, vmax)
+
+    def tick_values(self, vmin, vmax):
+        return np.asarray(self._inner.tick_values(vmin * self.ratio, vmax * self.ratio)) / self.ratio
+
+
+class _ScaledFormatter(matplotlib.ticker.ScalarFormatter):
+    """Tick labels of the drawn value × ``ratio`` (plain numbers, no offset)."""
+
+    def __init__(self, ratio: float):
+        super().__init__(useOffset=False)
+        self.set_scientific(False)
+        self.ratio = float(ratio)
+
+    def set_locs(self, locs):
+        super().set_locs(np.asarray(locs) * self.ratio)
+
+    def __call__(self, x, pos=None):
+        return super().__call__(x * self.ratio, pos)
+
+
+#: units in which the figures draw each display quantity (the SI display units)
+DRAWN = {"depth": "m", "length": "m", "diameter": "mm", "displacement": "mm", "force": "kN",
+         "torque": "kN*m", "force_per_length": "N/m", "torque_per_length": "N*m/m", "density": "kg/m**3", "linear_mass": "kg/m",
+         "dls": "deg/(30 m)", "stress": "MPa", "velocity": "m/s", "rop": "m/hour"}
+
+
+def _ratio(units, quantity: str, drawn: str | None) -> float:
+    """Display value per drawn value (1 for SI figures and same-unit quantities)."""
+    if units is None or getattr(units, "system", "si") == "si" and drawn is None:
+        return 1.0
+    from ..display_units import QUANTITIES, _factor
+    si_unit = QUANTITIES[quantity][0]
+    return units.factor(quantity) / _factor(si_unit, drawn or DRAWN.get(quantity, si_unit))
+
+
+def scale_axis(axis, ratio: float) -> None:
+    """Ticks of ``axis`` at round values of ``ratio`` × the drawn value, labelled in them."""
+    if abs(ratio - 1.0) > 1e-12:
+        axis.set_major_locator(_ScaledLocator(ratio))
+        axis.set_major_formatter(_ScaledFormatter(ratio))
+
+
+def show_units(ax, which: str, units, quantity: str, drawn: str | None = None) -> None:
+    """Put the ``which`` axis (``"x"``, ``"y"``, ``"z"``) of ``ax`` in the display unit of
+    ``quantity`` (``units``: a :class:`~drillstring.display_units.DisplayUnits` or None = SI).
+
+    The data stay as drawn (in ``drawn``, default the SI display unit :data:`DRAWN`); ticks are
+    placed at round values of the display unit and labelled in it, and the unit in parentheses at
+    the end of the axis label is replaced. Nothing changes for SI figures drawn in SI units.
+    """
+    if units is None or units.system == "si":
+        return
+    scale_axis(getattr(ax, f"{which}axis"), _ratio(units, quantity, drawn))
+    label = getattr(ax, f"get_{which}label")()
+    if label:
+        getattr(ax, f"set_{which}label")(field_text(label, units, quantity))
+
+
+def field_text(text: str, units, quantity: str) -> str:
+    """``text`` with the unit of its last ``(unit)`` or ``(unit, note)`` replaced by the display
+    unit of ``quantity`` (``'axial force (kN, tension +)'`` → ``'axial force (klbf, tension +)'``);
+    appended when there is none."""
+    import re
+    if units is None or units.system == "si":
+        return text
+    unit = units.unit(quantity)
+    new, n = re.subn(r"\(([^(),]*)(,[^()]*)?\)\s*$", lambda m: f"({unit}{m.group(2) or ''})", text)
+    return new if n else f"{text} ({unit})"

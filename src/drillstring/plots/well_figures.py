@@ -11,7 +11,7 @@ import numpy as np
 from matplotlib.patches import Patch, Rectangle
 
 from .bha import bha_length, bha_window
-from .style import depth_axis, equal_extent, no_data, plain_ticks, plt, save, unique_legend
+from .style import depth_axis, equal_extent, no_data, plain_ticks, plt, save, show_units, unique_legend
 
 __all__ = ["well_figures", "string_schematic", "bha_length"]
 
@@ -28,9 +28,14 @@ def _min_half(traj) -> float:
     return max(0.05 * float(np.ptp(traj.tvd)), 10.0)
 
 
-def well_figures(case, outdir: Path) -> list[Path]:
-    """Write ``vertical_section.png``, ``plan_view.png``, ``path_3d.png``, ``dls.png``, ``string_schematic.png``."""
+def well_figures(case, outdir: Path, units=None) -> list[Path]:
+    """Write ``vertical_section.png``, ``plan_view.png``, ``path_3d.png``, ``dls.png``, ``string_schematic.png``.
+
+    ``units``: a :class:`~drillstring.display_units.DisplayUnits` (None: SI) for the axes and labels.
+    """
     outdir = Path(outdir)
+    from ..display_units import DisplayUnits
+    u = units or DisplayUnits("si")
     traj = case.trajectory()
     pts = traj.at(np.linspace(traj.top, traj.td, 600))
     n, e, z = pts.xyz.T
@@ -45,11 +50,13 @@ def well_figures(case, outdir: Path) -> list[Path]:
     ax.plot(vs, z, "k-", lw=1, label="well path")
     s = (pts.md >= ds.top_md) & (pts.md <= ds.bit_md)
     ax.plot(vs[s], z[s], color="tab:blue", lw=3, alpha=0.4, label="string")
-    ax.plot(vs[-1], z[-1], "rs", ms=5, label=f"TD {traj.td:.0f} m MD")
+    ax.plot(vs[-1], z[-1], "rs", ms=5, label=f"TD {u.format(traj.td, 'depth', 0)} MD")
     ax.invert_yaxis()
     equal_extent(ax, vs, z, mh)
     ax.set_xlabel(f"vertical section along {np.degrees(vs_azi) % 360:.1f}° (m)")
     ax.set_ylabel("TVD (m)")
+    show_units(ax, "x", units, "depth")
+    show_units(ax, "y", units, "depth")
     ax.set_title(f"{case.name}: vertical section")
     ax.grid(alpha=0.3)
     unique_legend(ax, loc="best", fontsize=8)
@@ -61,10 +68,12 @@ def well_figures(case, outdir: Path) -> list[Path]:
     ax.plot(e[-1], n[-1], "rs", label="TD")
     equal_extent(ax, e, n, mh)
     if dep < 0.01 * mh:
-        ax.text(0.5, 0.1, f"vertical well: departure at TD {dep:.2f} m", transform=ax.transAxes,
+        ax.text(0.5, 0.1, f"vertical well: departure at TD {u.format(dep, 'depth', 2)}", transform=ax.transAxes,
                 ha="center", fontsize=9, color="0.3")
     ax.set_xlabel("East (m)")
     ax.set_ylabel("North (m)")
+    show_units(ax, "x", units, "depth")
+    show_units(ax, "y", units, "depth")
     ax.set_title(f"{case.name}: plan view")
     ax.grid(alpha=0.3)
     unique_legend(ax, fontsize=8)
@@ -84,6 +93,8 @@ def well_figures(case, outdir: Path) -> list[Path]:
     ax.set_xlabel("East (m)")
     ax.set_ylabel("North (m)")
     ax.set_zlabel("TVD (m)")
+    for which in "xyz":
+        show_units(ax, which, units, "depth")
     ax.set_title(f"{case.name}: 3-D path (equal scale)")
     out.append(save(fig, outdir / "path_3d.png"))
 
@@ -95,6 +106,7 @@ def well_figures(case, outdir: Path) -> list[Path]:
     a1.set_xlabel("DLS (°/30 m)")
     if np.max(dls) < 1e-6:
         no_data(a1, "straight hole:\nDLS = 0")
+    show_units(a1, "x", units, "dls")
     a2.plot(np.degrees(traj.inc), traj.md, color="tab:blue", lw=1)
     inc_max = float(np.degrees(traj.inc.max()))
     a2.set_xlim(0, max(5.0, 1.1 * inc_max))
@@ -105,13 +117,14 @@ def well_figures(case, outdir: Path) -> list[Path]:
     for a in (a1, a2):
         a.grid(alpha=0.3)
         plain_ticks(a)
+    show_units(a1, "y", units, "depth")
     fig.suptitle(f"{case.name}: dogleg severity and inclination")
     out.append(save(fig, outdir / "dls.png"))
-    out.append(string_schematic(case, outdir / "string_schematic.png"))
+    out.append(string_schematic(case, outdir / "string_schematic.png", units))
     return out
 
 
-def string_schematic(case, path: Path) -> Path:
+def string_schematic(case, path: Path, units=None) -> Path:
     """Side view of the string in the hole (whole string and the BHA magnified).
 
     Components too short to see at the scale of a panel (a bit, a stabilizer's blades) are
@@ -134,8 +147,9 @@ def string_schematic(case, path: Path) -> Path:
             r = sec.diameter / 2 * 1e3
             rmax = max(rmax, r)
             ax.add_patch(Rectangle((-r * 1.25, a), 0.25 * r, b - a, color=colour, lw=0))
-            ax.add_patch(Rectangle((r, a), 0.25 * r, b - a, color=colour, lw=0,
-                                   label=f"{word} Ø{sec.diameter * 1e3:.1f} mm"))
+            dia = (f"{sec.diameter * 1e3:.1f} mm" if units is None or units.system == "si"
+                   else units.format(sec.diameter, "diameter", 3))
+            ax.add_patch(Rectangle((r, a), 0.25 * r, b - a, color=colour, lw=0, label=f"{word} Ø{dia}"))
             if sec.kind != "open_hole":   # a steel wall: draw its inner face
                 ax.plot([-r, -r], [a, b], color="0.25", lw=1.5)
                 ax.plot([r, r], [a, b], color="0.25", lw=1.5)
@@ -157,6 +171,8 @@ def string_schematic(case, path: Path) -> Path:
         depth_axis(ax, "MD (m)" if ax is axes[0] else "", lo, hi)
     for ax in axes:
         ax.set_xlim(-1.3 * rmax, 1.3 * rmax)
+        show_units(ax, "x", units, "diameter")
+        show_units(ax, "y", units, "depth")
     # one legend for both panels: every hole section and component once
     handles, seen = [], set()
     for ax in axes:

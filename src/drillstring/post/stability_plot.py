@@ -2,7 +2,8 @@
 
 Along the string MD runs down (the house convention); the distance from the bit, the paper's
 abscissa, is the right-hand axis. Forces in kN, per metre of string where the instability
-coefficient uses them.
+coefficient uses them; ``units`` (a :class:`~drillstring.display_units.DisplayUnits`, None = SI)
+gives ft and klbf in field units.
 """
 from __future__ import annotations
 
@@ -10,13 +11,14 @@ from pathlib import Path
 
 import numpy as np
 
-from ..plots.style import depth_axis, no_data, plt, save, unique_legend
+from ..plots.style import depth_axis, no_data, plt, save, show_units, unique_legend
 from .stability import Stability
 
 
-def _bit_axis(ax, bit_md):
+def _bit_axis(ax, bit_md, units=None):
     sec = ax.secondary_yaxis("right", functions=(lambda md: bit_md - md, lambda d: bit_md - d))
     sec.set_ylabel("distance from the bit (m)")
+    show_units(sec, "y", units, "depth")
 
 
 def _shade(ax, st: Stability):
@@ -25,7 +27,7 @@ def _shade(ax, st: Stability):
                    label="n ≥ 1 (dangerous)" if k == 0 else None)
 
 
-def collision_figure(st: Stability, path: Path, title: str = "") -> Path:
+def collision_figure(st: Stability, path: Path, title: str = "", units=None) -> Path:
     """Collision force per metre of string with the damaging force F_N, and the collision counts."""
     t = st.table
     md, bit_md = t["md_m"], float(t["md_m"].max())
@@ -46,6 +48,8 @@ def collision_figure(st: Stability, path: Path, title: str = "") -> Path:
         a1.text(0.98, 0.02, "F_N of full-gauge nodes (bit, packed-hole centralizer) off scale",
                 transform=a1.transAxes, ha="right", va="bottom", fontsize=7, color="0.35")
     depth_axis(a1, "MD (m)", float(md.min()), bit_md)
+    show_units(a1, "y", units, "depth")
+    show_units(a1, "x", units, "force")
     unique_legend(a1, loc="upper right", fontsize=8)
     a1.grid(alpha=0.3)
     if not np.any(t["collisions"] > 0):
@@ -58,14 +62,14 @@ def collision_figure(st: Stability, path: Path, title: str = "") -> Path:
             a2.axvline(c, color="0.4", lw=0.8, ls=":")
     a2.set_xlabel("collisions")
     a2.set_xlim(left=0)
-    _bit_axis(a2, bit_md)
+    _bit_axis(a2, bit_md, units)
     unique_legend(a2, loc="lower right", fontsize=8)
     a2.grid(alpha=0.3)
     fig.suptitle(title or "collision force and count along the string", fontsize=11)
     return save(fig, path)
 
 
-def instability_figure(st: Stability, path: Path, title: str = "") -> Path:
+def instability_figure(st: Stability, path: Path, title: str = "", units=None) -> Path:
     """Instability coefficient n = F/F_N along the string, n = 1 marked, n ≥ 1 shaded (Table 8)."""
     t = st.table
     md, bit_md = t["md_m"], float(t["md_m"].max())
@@ -76,7 +80,8 @@ def instability_figure(st: Stability, path: Path, title: str = "") -> Path:
     ax.set_xlabel("instability coefficient n (1)")
     ax.set_xlim(0, max(1.2, float(np.nanmax(t["instability_coefficient"])) * 1.05))
     depth_axis(ax, "MD (m)", float(md.min()), bit_md)
-    _bit_axis(ax, bit_md)
+    show_units(ax, "y", units, "depth")
+    _bit_axis(ax, bit_md, units)
     unique_legend(ax, loc="lower right", fontsize=8)
     ax.grid(alpha=0.3)
     ax.set_title(title or "wellbore instability coefficient", fontsize=11)

@@ -1,4 +1,8 @@
-"""Figures of the riser: envelopes along depth, time histories at the top and joints, modes."""
+"""Figures of the riser: envelopes along depth, time histories at the top and joints, modes.
+
+Every function takes ``units`` (a :class:`~drillstring.display_units.DisplayUnits`, None = SI):
+ft, in, klbf, ksi in field units.
+"""
 from __future__ import annotations
 
 import json
@@ -6,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..plots.style import depth_axis, plt, save, unique_legend
+from ..plots.style import depth_axis, plt, save, show_units, unique_legend
 from ..case.loader import case_from_dict
 from .analysis import RiserResponse
 
@@ -15,7 +19,12 @@ def _waterline(ax, air_gap):
     ax.axhline(air_gap, color="tab:blue", lw=0.8, ls="--", label="still-water level")
 
 
-def envelope_figure(res: RiserResponse, tension, air_gap: float, path: Path, title: str = "") -> Path:
+def _md_text(md, units) -> str:
+    return f"{md:.0f} m" if units is None or units.system == "si" else units.format(md, "depth", 0)
+
+
+def envelope_figure(res: RiserResponse, tension, air_gap: float, path: Path, title: str = "",
+                    units=None) -> Path:
     """Static deflection and dynamic envelope (m), bending stress (MPa), effective tension (kN) vs MD."""
     fig, ax = plt.subplots(1, 3, figsize=(11, 6), sharey=True)
     md = res.md
@@ -34,11 +43,14 @@ def envelope_figure(res: RiserResponse, tension, air_gap: float, path: Path, tit
         a.grid(alpha=0.3)
         unique_legend(a, fontsize=8, loc="lower right")
     depth_axis(ax[0], "MD from the tensioner (m)", md[0], md[-1])
+    for a, q, drawn in ((ax[0], "displacement", "m"), (ax[1], "stress", None), (ax[2], "force", None)):
+        show_units(a, "x", units, q, drawn)
+    show_units(ax[0], "y", units, "depth")
     fig.suptitle(title + " — riser envelopes")
     return save(fig, path)
 
 
-def time_figure(res: RiserResponse, path: Path, depths=(0.25, 0.5, 0.75), title: str = "") -> Path:
+def time_figure(res: RiserResponse, path: Path, depths=(0.25, 0.5, 0.75), title: str = "", units=None) -> Path:
     """Top tension (kN), joint angles (deg) and lateral displacement at a few depths (m) vs time."""
     fig, ax = plt.subplots(3, 1, figsize=(9, 8), sharex=True)
     ax[0].plot(res.t, res.top_tension / 1e3, color="k")
@@ -50,18 +62,21 @@ def time_figure(res: RiserResponse, path: Path, depths=(0.25, 0.5, 0.75), title:
     L = res.md[-1]
     for f in depths:
         k = int(np.argmin(np.abs(res.md - f * L)))
-        ax[2].plot(res.t, res.displacement[:, k, 0], label=f"north, MD {res.md[k]:.0f} m")
-        ax[2].plot(res.t, res.displacement[:, k, 1], ls=":", label=f"east, MD {res.md[k]:.0f} m")
+        ax[2].plot(res.t, res.displacement[:, k, 0], label=f"north, MD {_md_text(res.md[k], units)}")
+        ax[2].plot(res.t, res.displacement[:, k, 1], ls=":", label=f"east, MD {_md_text(res.md[k], units)}")
     ax[2].set_ylabel("displacement (m)")
     ax[2].set_xlabel("time (s)")
     ax[2].legend(fontsize=7, ncol=3)
     for a in ax:
         a.grid(alpha=0.3)
+    show_units(ax[0], "y", units, "force")
+    show_units(ax[2], "y", units, "displacement", "m")
     fig.suptitle(title + " — riser in time")
     return save(fig, path)
 
 
-def modes_figure(md, shapes, freqs_hz, air_gap: float, path: Path, title: str = "", n: int = 4) -> Path:
+def modes_figure(md, shapes, freqs_hz, air_gap: float, path: Path, title: str = "", n: int = 4,
+                 units=None) -> Path:
     """First ``n`` lateral mode shapes (normalized to 1) vs MD."""
     fig, ax = plt.subplots(figsize=(5, 6))
     for j in range(min(n, shapes.shape[1])):
@@ -71,6 +86,7 @@ def modes_figure(md, shapes, freqs_hz, air_gap: float, path: Path, title: str = 
     ax.set_xlabel("lateral displacement (normalized)")
     depth_axis(ax, "MD from the tensioner (m)", md[0], md[-1])
     ax.grid(alpha=0.3)
+    show_units(ax, "y", units, "depth")
     unique_legend(ax, fontsize=8)
     ax.set_title(title + " — riser modes")
     return save(fig, path)
@@ -89,7 +105,8 @@ def _riser_at(ds, md, t):
     return np.stack(out, axis=1)
 
 
-def coupled_figures(ds, out: Path, title: str = "", inside_md: float = 100.0, below_md: float = 600.0) -> list[Path]:
+def coupled_figures(ds, out: Path, title: str = "", inside_md: float = 100.0, below_md: float = 600.0,
+                    units=None) -> list[Path]:
     """Figures of a coupled run (an xarray Dataset of ``drillstring run`` on a case with a riser):
 
     ``orbits.png`` — the string's orbit at a monitor inside the riser (absolute, and relative to
@@ -121,7 +138,9 @@ def coupled_figures(ds, out: Path, title: str = "", inside_md: float = 100.0, be
         a.set_aspect("equal", adjustable="datalim")
         a.set_xlabel("east (mm)")
         a.set_ylabel("north (mm)")
-        a.set_title(f"MD {mmd[j]:.0f} m, {where}")
+        a.set_title(f"MD {_md_text(mmd[j], units)}, {where}")
+        show_units(a, "x", units, "displacement")
+        show_units(a, "y", units, "displacement")
         a.grid(alpha=0.3)
         a.legend(fontsize=7, loc="upper right")
     fig.suptitle(title + " — orbits")
@@ -136,6 +155,11 @@ def coupled_figures(ds, out: Path, title: str = "", inside_md: float = 100.0, be
     ax.axhline(L, color="tab:blue", lw=0.8, ls="--", label="wellhead (mudline)")
     ax.set_xlabel("contact onsets per metre")
     depth_axis(ax, "MD (m)", 0.0, float(nmd[-1]))
+    show_units(ax, "y", units, "depth")
+    if units is not None and units.system != "si":   # onsets per metre → per foot
+        from ..plots.style import scale_axis
+        scale_axis(ax.xaxis, 1.0 / units.factor("depth"))
+        ax.set_xlabel(f"contact onsets per {units.unit('depth')}")
     ax.grid(alpha=0.3)
     unique_legend(ax, fontsize=8)
     ax.set_title(title + " — impacts per metre")
@@ -171,11 +195,18 @@ def coupled_figures(ds, out: Path, title: str = "", inside_md: float = 100.0, be
     ax[0].plot(ds["riser_envelope"].values, rmd, "k", lw=1.5, label="envelope")
     ax[0].set_xlabel("riser displacement north (m)")
     depth_axis(ax[0], "MD from the tensioner (m)", rmd[0], rmd[-1])
+    show_units(ax[0], "x", units, "displacement", "m")
+    show_units(ax[0], "y", units, "depth")
     ax[0].legend(fontsize=7)
     ax[0].grid(alpha=0.3)
-    ax[1].plot(ds["riser_stress_max"].values / 1e6, rmd, label="bending stress envelope (MPa)")
-    ax[1].plot(ds["riser_contact_force_max"].values / 1e3, rmd, label="largest string force on it (kN)")
+    from ..display_units import DisplayUnits
+    u = units or DisplayUnits("si")    # two quantities on one axis: the values themselves converted
+    ax[1].plot(u(ds["riser_stress_max"].values, "stress"), rmd,
+               label=f"bending stress envelope ({u.unit('stress')})")
+    ax[1].plot(u(ds["riser_contact_force_max"].values, "force"), rmd,
+               label=f"largest string force on it ({u.unit('force')})")
     depth_axis(ax[1], "MD from the tensioner (m)", rmd[0], rmd[-1])
+    show_units(ax[1], "y", units, "depth")
     ax[1].legend(fontsize=8)
     ax[1].grid(alpha=0.3)
     fig.suptitle(title + " — riser motion in the coupled run")

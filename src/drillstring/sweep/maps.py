@@ -127,15 +127,25 @@ def _fmt(v: float) -> str:
     return f"{v:.3g}"
 
 
-def _scaled(metric: str, unit: str, values: np.ndarray) -> tuple[np.ndarray, str]:
-    """Values in a readable unit for the colour bar (kN, kN·m, MPa)."""
-    if unit == "N":
-        return values / 1e3, "kN"
-    if unit == "N m":
-        return values / 1e3, "kN·m"
-    if unit == "Pa":
-        return values / 1e6, "MPa"
-    return values, unit
+#: metric units (UDUNITS) → display quantity (drillstring.display_units) of the colour bar
+_QUANTITY = {"N": "force", "N m": "torque", "Pa": "stress", "m": "depth"}
+
+
+def _scale_of(unit: str, units=None) -> tuple[float, str]:
+    """(factor from the metric's SI value to the shown one, shown unit): kN, kN·m, MPa, m in SI,
+    klbf, ft·lbf, ksi, ft in field units (``units``: a DisplayUnits or None = SI)."""
+    q = _QUANTITY.get(unit)
+    if q is None:
+        return 1.0, unit
+    from ..display_units import DisplayUnits
+    u = units or DisplayUnits("si")
+    return u.factor(q), u.unit(q)
+
+
+def _scaled(metric: str, unit: str, values: np.ndarray, units=None) -> tuple[np.ndarray, str]:
+    """Values in a readable unit for the colour bar (kN, kN·m, MPa; field: klbf, ft·lbf, ksi)."""
+    f, shown = _scale_of(unit, units)
+    return values * f, shown
 
 
 def _axes_2d(ds):
@@ -178,8 +188,12 @@ def _label_grid(ax, xv, yv, xl, yl, y) -> None:
         ax.set_yticks([])
 
 
-def plot_maps(ds, outdir, limits: list[Limit], metrics=None) -> list[Path]:
-    """One heatmap per metric (``map_<metric>.png``) and ``safe_window.png``; returns the paths."""
+def plot_maps(ds, outdir, limits: list[Limit], metrics=None, units=None) -> list[Path]:
+    """One heatmap per metric (``map_<metric>.png``) and ``safe_window.png``; returns the paths.
+
+    ``units`` (a :class:`~drillstring.display_units.DisplayUnits`, None = SI): the colour bars of
+    force, torque, stress and length metrics in field units; the swept fields keep the units
+    they were given in."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -198,7 +212,7 @@ def plot_maps(ds, outdir, limits: list[Limit], metrics=None) -> list[Path]:
     status = _grid_values(ds, "status", y)
     for m in metrics:
         unit = ds[m].attrs.get("units", "")
-        vals, shown = _scaled(m, unit, _grid_values(ds, m, y))
+        vals, shown = _scaled(m, unit, _grid_values(ds, m, y), units)
         fig, ax = plt.subplots(figsize=(1.2 + 1.1 * len(xv), 1.2 + 0.75 * max(len(yv), 2)), constrained_layout=True)
         mesh = ax.pcolormesh(xe, ye, np.ma.masked_invalid(vals), cmap="viridis", shading="flat")
         cb = fig.colorbar(mesh, ax=ax)
@@ -216,9 +230,9 @@ def plot_maps(ds, outdir, limits: list[Limit], metrics=None) -> list[Path]:
                 ax.text(xx, yy, txt, ha="center", va="center", fontsize=8, color=col)
         for lim in limits:   # the limit's contour where it crosses the map
             if lim.metric == m:
-                s = 1e3 if unit in ("N", "N m") else (1e6 if unit == "Pa" else 1.0)
-                if y and len(xv) > 1 and len(yv) > 1 and lo < lim.value / s < hi:
-                    ax.contour(xv, yv, vals, levels=[lim.value / s], colors="red", linewidths=1.5)
+                f = _scale_of(unit, units)[0]
+                if y and len(xv) > 1 and len(yv) > 1 and lo < lim.value * f < hi:
+                    ax.contour(xv, yv, vals, levels=[lim.value * f], colors="red", linewidths=1.5)
         _label_grid(ax, xv, yv, xl, yl, y)
         ax.set_title(_wrapped(fig, 9, title0, ds[m].attrs.get("long_name", m)), fontsize=9)
         p = outdir / f"map_{m}.png"

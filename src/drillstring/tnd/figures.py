@@ -1,7 +1,8 @@
 """Figures of a torque-and-drag result.
 
 Built on :class:`matplotlib.figure.Figure` directly (not pyplot), so they need no display and
-leave the user's backend alone. Engineering units on the axes (kN, kN*m, m); depth runs down.
+leave the user's backend alone. Engineering units on the axes (kN, kN*m, m; ``units``: a
+:class:`~drillstring.display_units.DisplayUnits` for field units, klbf, ft·lbf, ft); depth runs down.
 """
 from __future__ import annotations
 
@@ -11,7 +12,7 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
-from ..plots.style import depth_axis, no_data, plain_ticks, pretty, unique_legend
+from ..plots.style import depth_axis, no_data, plain_ticks, pretty, show_units, unique_legend
 
 from .broomstick import Broomstick
 from .result import TndResult
@@ -42,7 +43,7 @@ def _limit_line(limit: np.ndarray, lo: float) -> np.ndarray:
     return y
 
 
-def plot_force_torque(res: TndResult, title: str = ""):
+def plot_force_torque(res: TndResult, title: str = "", units=None):
     """Axial force (with the buckling limits as compression) and torque vs MD (depth down)."""
     fig = Figure(figsize=(11, 6))
     ax1, ax2 = fig.subplots(1, 2, sharey=True)
@@ -69,8 +70,10 @@ def plot_force_torque(res: TndResult, title: str = ""):
             ax1.plot(y, res.md, style, lw=lw, label=lab)
         else:   # nowhere within the chart: say so rather than list an invisible line
             fin = lim[np.isfinite(lim)]
+            lim_txt = (f"{fin.min() / 1e3:.0f} kN" if units is None or units.system == "si"
+                       else units.format(fin.min(), "force", 0)) if fin.size else ""
             off.append(f"{lab.split(' (')[0]}: beyond the chart"
-                       + (f" (≥ {fin.min() / 1e3:.0f} kN compression)" if fin.size else " (none)"))
+                       + (f" (≥ {lim_txt} compression)" if fin.size else " (none)"))
     if off:
         ax1.text(0.02, 0.02, "\n".join(off), transform=ax1.transAxes, fontsize=7, color="0.3", va="bottom",
                  bbox={"fc": "white", "ec": "none", "alpha": 0.8})
@@ -86,12 +89,15 @@ def plot_force_torque(res: TndResult, title: str = ""):
     for ax in (ax1, ax2):
         ax.grid(alpha=0.3)
         plain_ticks(ax)
+    show_units(ax1, "x", units, "force")
+    show_units(ax2, "x", units, "torque")
+    show_units(ax1, "y", units, "depth")
     fig.suptitle(title or "Soft-string torque and drag")
     fig.tight_layout()
     return fig
 
 
-def plot_side_force(res: TndResult, title: str = ""):
+def plot_side_force(res: TndResult, title: str = "", units=None):
     """Wall contact force per length vs MD (depth down) for every load case."""
     fig = Figure(figsize=(6, 6))
     ax = fig.subplots()
@@ -104,6 +110,8 @@ def plot_side_force(res: TndResult, title: str = ""):
     depth_axis(ax, "measured depth (m)")
     ax.grid(alpha=0.3)
     plain_ticks(ax)
+    show_units(ax, "x", units, "force_per_length")
+    show_units(ax, "y", units, "depth")
     if peak <= 0.0:
         ax.set_xlim(-1, 10)
         why = ("straight vertical hole and no buckling: the string hangs free of the wall"
@@ -128,7 +136,7 @@ def _measured_points(ax_hook, ax_torque, measured: dict, cases: list) -> None:
             ax_torque.plot(t / 1e3, depth, ".", ms=2, color=col, alpha=0.5, zorder=1)
 
 
-def plot_broomstick(b: Broomstick, title: str = "", measured=None):
+def plot_broomstick(b: Broomstick, title: str = "", units=None, measured=None):
     """Hook load and surface torque vs bit depth: colour = load case, line style = friction;
     ``measured``: a rig log's samples by load case, drawn as dots (:func:`_measured_points`)."""
     rotating = [j for j in range(len(b.cases)) if np.any(np.abs(np.nan_to_num(b.surface_torque[:, j])) > 0)]
@@ -169,21 +177,27 @@ def plot_broomstick(b: Broomstick, title: str = "", measured=None):
     for ax in axes:
         ax.grid(alpha=0.3)
         plain_ticks(ax)
+    show_units(ax1, "x", units, "force")
+    show_units(ax1, "y", units, "depth")
+    if rotating:
+        show_units(axes[1], "x", units, "torque")
     fig.suptitle(title or "Broomstick chart")
     fig.tight_layout()
     return fig
 
 
 def save_all(res: TndResult, out: str | Path, broom: Broomstick | None = None, title: str = "",
-             measured: dict | None = None) -> list[Path]:
+             units=None, measured: dict | None = None) -> list[Path]:
     """Write ``force_torque.png``, ``side_force.png`` (and ``broomstick.png``, with a rig log's
-    ``measured`` samples when given) into ``out``."""
+    ``measured`` samples when given) into ``out``
+    (``units``: display units of the axes, None = SI)."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     paths = []
-    figs = [("force_torque.png", plot_force_torque(res, title)), ("side_force.png", plot_side_force(res, title))]
+    figs = [("force_torque.png", plot_force_torque(res, title, units)),
+            ("side_force.png", plot_side_force(res, title, units))]
     if broom is not None:
-        figs.append(("broomstick.png", plot_broomstick(broom, title, measured=measured)))
+        figs.append(("broomstick.png", plot_broomstick(broom, title, units, measured=measured)))
     for name, fig in figs:
         p = out / name
         fig.savefig(p, dpi=120)

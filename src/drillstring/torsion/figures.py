@@ -5,13 +5,14 @@ from pathlib import Path
 
 import numpy as np
 
-from ..plots.style import RPM, depth_axis, flat_span, plain_ticks, plt, save, unique_legend
+from ..plots.style import RPM, depth_axis, flat_span, plain_ticks, plt, save, show_units, unique_legend
 
 __all__ = ["plot_torsion", "plot_speed_profile"]
 
 
-def plot_torsion(ds, outdir: Path) -> list[Path]:
-    """Write ``torque_speed.png`` and ``speed_profile.png`` into ``outdir``."""
+def plot_torsion(ds, outdir: Path, units=None) -> list[Path]:
+    """Write ``torque_speed.png`` and ``speed_profile.png`` into ``outdir`` (``units``: display
+    units of the torque and depth axes, None = SI)."""
     outdir = Path(outdir)
     t = ds["time"].values
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
@@ -34,12 +35,13 @@ def plot_torsion(ds, outdir: Path) -> list[Path]:
         flat_span(a)
     if t.size > 1:
         a2.set_xlim(t[0], t[-1])
+    show_units(a1, "y", units, "torque")
     paths = [save(fig, outdir / "torque_speed.png")]
-    paths.append(save(plot_speed_profile(ds), outdir / "speed_profile.png"))
+    paths.append(save(plot_speed_profile(ds, units), outdir / "speed_profile.png"))
     return paths
 
 
-def plot_speed_profile(ds):
+def plot_speed_profile(ds, units=None):
     """Spin speed along the string (MD down): one line per snapshot when there are few, else a
     time-MD map with cells centred on the snapshot times (no axis past the run)."""
     pt = ds["profile_time"].values
@@ -65,4 +67,5 @@ def plot_speed_profile(ds):
         fig.colorbar(im, ax=ax, label="spin speed (rpm)")
         ax.set_title(f"{name}: speed along the string", fontsize=10)
     plain_ticks(ax)
+    show_units(ax, "y", units, "depth")
     return fig

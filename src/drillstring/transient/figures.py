@@ -8,6 +8,9 @@
   friction torque per length, impacts per metre along MD (depth down); impacts only where the
   peak contact force is a real contact (:data:`IMPACT_FORCE`);
 * ``surface.png`` — hook load, surface torque, WOB, TOB and bit speed vs time.
+
+Every function takes ``units`` (a :class:`~drillstring.display_units.DisplayUnits`, None = SI):
+in field units in, ft, klbf, ft·lbf, lbf/ft (:func:`drillstring.plots.style.show_units`).
 """
 from __future__ import annotations
 
@@ -23,7 +26,8 @@ import xarray as xr  # noqa: E402
 
 from ..case import case_from_dict  # noqa: E402
 from ..fem.results import tributary_length  # noqa: E402
-from ..plots.style import RPM, depth_axis, equal_extent, flat_span, no_data, plain_ticks, unique_legend  # noqa: E402
+from ..plots.style import (RPM, depth_axis, equal_extent, flat_span, no_data, plain_ticks, scale_axis,  # noqa: E402
+                           show_units, unique_legend)
 from ..errors import DrillstringError  # noqa: E402
 from ..fem.build import wall_contact_of  # noqa: E402
 from .build import mesh_of  # noqa: E402
@@ -52,20 +56,20 @@ def _case_name(ds) -> str:
         return str(ds.attrs.get("case_name", ""))
 
 
-def _monitor_titles(ds) -> list[str]:
+def _monitor_titles(ds, units=None) -> list[str]:
     labels = monitor_labels(ds)
     md = ds["monitor_md"].values
     out = []
     for j in range(ds.sizes["monitor"]):
         lab = labels[j] if j < len(labels) else ""
-        where = f"MD {md[j]:.0f} m"
+        where = f"MD {md[j]:.0f} m" if units is None else f"MD {units.format(md[j], 'depth', 0)}"
         out.append(where if (not lab or lab.startswith(("node", "MD"))) else f"{lab}, {where}")
     return out
 
 
-def plot_orbits(ds: xr.Dataset):
+def plot_orbits(ds: xr.Dataset, units=None):
     """Orbits at the monitors inside the wall circle (mm, equal scale)."""
-    titles = _monitor_titles(ds)
+    titles = _monitor_titles(ds, units)
     nm = ds.sizes["monitor"]
     cl = _clearances(ds)
     ncol = min(nm, 3)
@@ -86,7 +90,9 @@ def plot_orbits(ds: xr.Dataset):
             ax.plot(ww[ok], vv[ok], lw=0.6, color="C0")
             ax.plot(ww[ok][-1], vv[ok][-1], "o", ms=3, color="C3", label="end")
             span = max(np.ptp(vv[ok]), np.ptp(ww[ok]))
-            ax.text(0.02, 0.02, f"orbit spans {span:.2g} mm", transform=ax.transAxes, fontsize=7, color="0.3")
+            spans = (f"{span:.2g} mm" if units is None or units.system == "si"
+                     else f"{units(span / 1e3, 'displacement'):.2g} {units.unit('displacement')}")
+            ax.text(0.02, 0.02, f"orbit spans {spans}", transform=ax.transAxes, fontsize=7, color="0.3")
         else:
             no_data(ax, "no lateral motion recorded")
         half = 1.1 * c if c else max(np.nanmax(np.abs(np.r_[vv[ok], ww[ok]])) if ok.any() else 1.0, 1.0)
@@ -94,6 +100,8 @@ def plot_orbits(ds: xr.Dataset):
         ax.set_title(titles[j], fontsize=9)
         ax.set_xlabel("right side w (mm)")
         ax.set_ylabel("high side v (mm)")
+        show_units(ax, "x", units, "displacement")
+        show_units(ax, "y", units, "displacement")
         ax.grid(alpha=0.3)
     for k in range(nm, nrow * ncol):
         axes.flat[k].axis("off")
@@ -102,10 +110,10 @@ def plot_orbits(ds: xr.Dataset):
     return fig
 
 
-def plot_monitors(ds: xr.Dataset):
+def plot_monitors(ds: xr.Dataset, units=None):
     """Radial displacement, whirl speed, spin, contact force, friction torque at the monitors vs time."""
     t = ds["time"].values
-    titles = _monitor_titles(ds)
+    titles = _monitor_titles(ds, units)
     fig, axes = plt.subplots(5, 1, figsize=(9, 12), sharex=True)
     for j in range(ds.sizes["monitor"]):
         axes[0].plot(t, ds["radial"].values[:, j] * 1e3, lw=0.7, label=titles[j])
@@ -119,6 +127,8 @@ def plot_monitors(ds: xr.Dataset):
         ax.grid(alpha=0.3)
         plain_ticks(ax)
         flat_span(ax)
+    for ax, q, drawn in ((axes[0], "displacement", None), (axes[3], "force", None), (axes[4], "torque", "N*m")):
+        show_units(ax, "y", units, q, drawn)
     axes[0].legend(fontsize=7, ncol=3)
     axes[-1].set_xlabel("time (s)")
     axes[-1].set_xlim(t[0], t[-1]) if t.size > 1 else None
@@ -135,7 +145,7 @@ def _bha_top(ds, md) -> float:
         return float(md[-1] - 0.05 * (md[-1] - md[0]))
 
 
-def plot_profiles(ds: xr.Dataset):
+def plot_profiles(ds: xr.Dataset, units=None):
     """Contact and friction per length, friction torque per length, impacts per metre along MD.
 
     Depth down; the top row is the whole string on a scale set by the string above the BHA
@@ -170,6 +180,12 @@ def plot_profiles(ds: xr.Dataset):
             ax.set_xlabel(xl)
             ax.grid(alpha=0.3)
             depth_axis(ax, "MD (m)" if c == 0 else "", float(md[sel][0]), float(md[sel][-1]))
+            show_units(ax, "y", units, "depth")
+            if c < 3:
+                show_units(ax, "x", units, ("force_per_length", "force_per_length", "torque_per_length")[c])
+            elif units is not None and units.system != "si":   # impacts per metre → per foot
+                scale_axis(ax.xaxis, 1.0 / units.factor("depth"))
+                ax.set_xlabel(f"impacts per {units.unit('depth')}")
         if not np.any(series[3][1][sel] > 0):
             no_data(axes[r, 3], "no impacts")
     axes[0, 3].set_title(f"onsets where peak contact ≥ {IMPACT_FORCE:g} N", fontsize=8)
@@ -180,7 +196,7 @@ def plot_profiles(ds: xr.Dataset):
     return fig
 
 
-def plot_surface(ds: xr.Dataset):
+def plot_surface(ds: xr.Dataset, units=None):
     """Hook load, surface torque, WOB, TOB and bit speed vs time."""
     t = ds["time"].values
     fig, axes = plt.subplots(5, 1, figsize=(9, 11), sharex=True)
@@ -193,6 +209,8 @@ def plot_surface(ds: xr.Dataset):
         ax.grid(alpha=0.3)
         plain_ticks(ax)
         flat_span(ax)
+        if key != "bit_spin":
+            show_units(ax, "y", units, "torque" if key in ("surface_torque", "tob") else "force")
     axes[-1].set_xlabel("time (s)")
     if t.size > 1:
         axes[-1].set_xlim(t[0], t[-1])
@@ -201,14 +219,15 @@ def plot_surface(ds: xr.Dataset):
     return fig
 
 
-def plot_transient(ds: xr.Dataset, outdir, prefix: str = "") -> list[Path]:
-    """Write orbits, monitors, profiles and surface figures of ``ds`` into ``outdir``; returns the paths."""
+def plot_transient(ds: xr.Dataset, outdir, prefix: str = "", units=None) -> list[Path]:
+    """Write orbits, monitors, profiles and surface figures of ``ds`` into ``outdir``; returns the
+    paths (``units``: display units of the axes, None = SI)."""
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
     paths = []
     for name, make in (("orbits", plot_orbits), ("monitors", plot_monitors), ("profiles", plot_profiles),
                        ("surface", plot_surface)):
-        fig = make(ds)
+        fig = make(ds, units)
         paths.append(outdir / f"{prefix}{name}.png")
         fig.savefig(paths[-1], dpi=110)
         plt.close(fig)
