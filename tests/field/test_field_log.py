@@ -107,13 +107,26 @@ def test_text_in_a_number_column_names_column_and_line(tmp_path):
     assert "'hook_load [kN]', line 3" in exc.value.field
 
 
-def test_cli_refuses_bad_log_in_one_line(tmp_path):
-    import subprocess
+def test_cli_refuses_bad_log_in_one_line(tmp_path, monkeypatch, capsys):
     import sys
+
+    from drillstring.cli import main
+    from field_synth import CASE
     p = _write(tmp_path, "time [s], bit_depth [m], hook_load\n0, 1000, 100\n1, 1001, 101\n")
-    case = "examples/field_calibration/case.toml"
-    r = subprocess.run([sys.executable, "-m", "drillstring.cli", "calibrate", case, str(p), "-o", str(tmp_path / "o")],
-                       capture_output=True, text=True, cwd=__file__.rsplit("/tests/", 1)[0])
-    assert r.returncode == 2
-    assert "Traceback" not in r.stderr
-    assert "hook_load" in r.stderr and "no unit" in r.stderr
+    monkeypatch.setattr(sys, "argv", ["drillstring", "calibrate", str(CASE), str(p), "-o", str(tmp_path / "o")])
+    with pytest.raises(SystemExit) as exc:
+        main()
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert "Traceback" not in err and len(err.strip().splitlines()) == 1
+    assert "hook_load" in err and "no unit" in err
+
+
+def test_name_unit_headers_as_the_package_writes_them(tmp_path):
+    p = _write(tmp_path, "time_s,bit_depth_ft,hook_load_klbf,surface_torque_ft_lbf,rpm\n0,1000,150,9000,0\n"
+                         "1,1001,151,9100,60\n")
+    lg = read_log(p)
+    assert lg.bit_depth == pytest.approx([1000 * FT, 1001 * FT], rel=1e-12)
+    assert lg.hook_load[0] == pytest.approx(150e3 * LBF, rel=1e-12)
+    assert lg.surface_torque[1] == pytest.approx(9100 * FT * LBF, rel=1e-12)
+    assert lg.rpm[1] == pytest.approx(2 * np.pi, rel=1e-12)      # 'rpm' is its own unit

@@ -62,4 +62,5 @@ def test_calibrate_command_on_the_bundled_log(tmp_path):
     # the log was made with 0.20 / 0.30 at 1 m stations; at 10 m the fit is within 5e-4 (the study's figure)
     assert [h.friction for h in new.hole_sections] == pytest.approx([0.20, 0.30], abs=1e-3)
     head = (out / "calibration.csv").read_text().splitlines()[0]
-    assert "friction [1]" in head and "lo95 [1]" in head
+    assert head.split(",")[:3] == ["parameter", "sections", "families"] and "lo95" in head
+    assert "bit_depth_m" in (out / "residuals.csv").read_text().splitlines()[0]

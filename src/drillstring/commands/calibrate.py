@@ -5,7 +5,7 @@ Reads the log (CSV with units in the header, or LAS 2.0), labels every sample by
 connections and accelerations, fits one friction factor per group of ``--sections`` to the
 pick-up and slack-off hook loads and the rotating off-bottom torque, and writes into ``--out``
 (default ``out/<case>/calibrate/``): ``calibration.csv`` (factors, standard errors, 95 %
-intervals), ``residuals.csv`` (every sample used), ``residuals_by_depth.csv`` (mean residual per
+intervals; headers ``name_unit`` as every table of the package, docs/outputs.md), ``residuals.csv`` (every sample used), ``residuals_by_depth.csv`` (mean residual per
 depth bin and where it departs from the model), ``classified.csv`` (each sample's load case and
 why it was dropped), ``calibration.png`` (measured points on the model's curves) and
 ``calibrated_case.toml`` (the case with the fitted factors).
@@ -82,7 +82,7 @@ def calibrate(case_file: Path = typer.Argument(..., help="Case file (TOML) of th
         console.print(f"[yellow]note:[/] {text}")
     if departs:
         console.print(f"[yellow]departures from the model[/] in {len(departs)} depth bins (residuals_by_depth.csv), "
-                      "e.g. " + "; ".join(f"{r['load_case']} {r['depth_top [m]']:.0f}–{r['depth_bottom [m]']:.0f} m: "
+                      "e.g. " + "; ".join(f"{r['load_case']} {r['depth_top_m']:.0f}–{r['depth_bottom_m']:.0f} m: "
                                           f"{r['mean_residual'] / 1e3:+.1f}" for r in departs[:3]))
     if out is None:
         out = default_out(case, "calibrate")
@@ -105,20 +105,23 @@ def calibrate(case_file: Path = typer.Argument(..., help="Case file (TOML) of th
 
 
 def _bins_si(rows):
+    """Depth bins with the residual's unit in the headers (``name_unit``; docs/outputs.md)."""
     out = []
     for r in rows:
-        unit = "N" if r["channel"] == "hook_load" else "N m"
-        out.append({"load_case": r["load_case"], "channel": r["channel"], "depth_top [m]": r["depth_top [m]"],
-                    "depth_bottom [m]": r["depth_bottom [m]"], "samples": r["samples"],
-                    f"mean_residual [{unit}]": r["mean_residual"], f"std_error [{unit}]": r["std_error"],
-                    "departure": r["departure"]})
+        row = {k: r[k] for k in ("load_case", "channel", "depth_top_m", "depth_bottom_m", "samples")}
+        for c, tok in (("hook_load", "N"), ("surface_torque", "N_m")):
+            on = r["channel"] == c
+            row[f"mean_residual_{tok}"] = r["mean_residual"] if on else float("nan")
+            row[f"std_error_{tok}"] = r["std_error"] if on else float("nan")
+        row["departure"] = r["departure"]
+        out.append(row)
     return out
 
 
 def _classified_rows(lg, cls):
     names = cls.names()
     t = lg.time
-    return [{"sample": k, "time [s]": float(t[k]) if t is not None else "", "bit_depth [m]": float(lg.bit_depth[k]),
+    return [{"sample": k, "time_s": float(t[k]) if t is not None else "", "bit_depth_m": float(lg.bit_depth[k]),
              "load_case": names[k], "kept": int(cls.keep[k]), "dropped_because": cls.reason[k]}
             for k in range(lg.n)]
 

@@ -95,31 +95,35 @@ class Calibration:
         rows = []
         for p in self.parameters:
             row = {"parameter": p.name, "sections": ",".join(f"hole.{k}" for k in p.group.file_index),
-                   "families": ",".join(p.families), "friction [1]": p.value, "std [1]": p.std,
-                   "lo95 [1]": p.lo95, "hi95 [1]": p.hi95, "case friction [1]": p.initial,
+                   "families": ",".join(p.families), "friction": p.value, "std": p.std,
+                   "lo95": p.lo95, "hi95": p.hi95, "case_friction": p.initial,
                    "determined": "yes" if p.determined else "no (held at the case's value)"}
             if self.bootstrap:
                 lo, hi = self.bootstrap["interval"].get(p.name, (np.nan, np.nan))
-                row.update({"bootstrap lo95 [1]": lo, "bootstrap hi95 [1]": hi})
+                row.update({"bootstrap_lo95": lo, "bootstrap_hi95": hi})
             rows.append(row)
         return rows
 
     def residual_rows(self) -> list[dict]:
-        """One row per used sample: family, bit depth, measured, model, residual (SI)."""
+        """One row per used sample and channel: load case, bit depth, measured, model and residual
+        (SI; headers ``name_unit``, the other channel's cells empty)."""
         rows = []
         for fam in self.families:
             s = self.samples[fam]
             for ch in FAMILIES[fam]:
                 meas, mod = s[ch]
-                unit = "N" if ch == "hook_load" else "N m"
                 for k in range(meas.size):
-                    rows.append({"sample": int(s["index"][k]), "load_case": fam, "channel": ch,
-                                 "bit_depth [m]": float(s["depth"][k]), f"measured [{unit}]": float(meas[k]),
-                                 f"model [{unit}]": float(mod[k]), f"residual [{unit}]": float(meas[k] - mod[k])})
+                    row = {"sample": int(s["index"][k]), "load_case": fam, "bit_depth_m": float(s["depth"][k])}
+                    for c, tok in (("hook_load", "N"), ("surface_torque", "N_m")):
+                        on = c == ch
+                        row[f"{c}_measured_{tok}"] = float(meas[k]) if on else np.nan
+                        row[f"{c}_model_{tok}"] = float(mod[k]) if on else np.nan
+                        row[f"{c}_residual_{tok}"] = float(meas[k] - mod[k]) if on else np.nan
+                    rows.append(row)
         return rows
 
     def depth_bins(self, step: float = 30.0) -> list[dict]:
-        """Mean residual per family and channel in bit-depth bins of ``step`` m, with the bins
+        """Mean residual (N, or N*m for torque) per family and channel in bit-depth bins of ``step`` m, with the bins
         where it departs from the model: |mean| > 3 standard errors (the channel's noise and
         its correlation time counted) -- where the hole does not behave like the fitted model."""
         rows = []
@@ -138,8 +142,8 @@ class Calibration:
                     m = which == b
                     mean = float(np.mean(r[m]))
                     se = sig * np.sqrt(inflate / m.sum())
-                    rows.append({"load_case": fam, "channel": ch, "depth_top [m]": float(edges[b]),
-                                 "depth_bottom [m]": float(edges[b] + step), "samples": int(m.sum()),
+                    rows.append({"load_case": fam, "channel": ch, "depth_top_m": float(edges[b]),
+                                 "depth_bottom_m": float(edges[b] + step), "samples": int(m.sum()),
                                  "mean_residual": mean, "std_error": float(se),
                                  "departure": "yes" if abs(mean) > 3 * se else ""})
         return rows

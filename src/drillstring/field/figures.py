@@ -71,7 +71,7 @@ def plot_calibration(cal: Calibration, title: str = "") -> Figure:
         if row["load_case"] == "rotating_off_bottom" and row["channel"] == "hook_load":
             continue
         col = COLOURS.get(row["load_case"], "k")
-        mid = 0.5 * (row["depth_top [m]"] + row["depth_bottom [m]"])
+        mid = 0.5 * (row["depth_top_m"] + row["depth_bottom_m"])
         (ax_r if row["channel"] == "hook_load" else ax_q).plot(row["mean_residual"] / 1e3, mid, "D" if row["departure"] else "o", ms=5 if row["departure"] else 3,
                   color=col, mec="k" if row["departure"] else col)
     for ax in (ax_r, ax_q):

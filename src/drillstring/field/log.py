@@ -5,7 +5,8 @@ whose delimiter sniffing, header-unit parsing and length units this reuses):
 
 * **delimited text** (comma, semicolon, tab or whitespace): one header row naming each column
   with its unit, ``name [unit]`` or ``name (unit)`` (``hook_load [klbf]``, ``bit depth (ft)``),
-  or a second header row of units. Lines starting with ``#`` are comments; empty cells are gaps.
+  or ``name_unit`` with an SI token as the package's own tables write them (``hook_load_N``,
+  ``bit_depth_m``, ``surface_torque_N_m``; docs/outputs.md), or a second header row of units. Lines starting with ``#`` are comments; empty cells are gaps.
 * **LAS 2.0** (``~Version`` … ``~Curve`` … ``~ASCII``), read with lasio: curve mnemonics and
   units (``DBTM .M``, ``HKLD .KLB``, ``TQA .KFT.LBF``, ``RPM .RPM``); NULL values are gaps.
 
@@ -83,7 +84,7 @@ _ALIASES = {
     "velocity": {"m/s": "m/s", "m/min": "m/min", "m/h": "m/h", "m/hr": "m/h", "ft/s": "ft/s", "ft/min": "ft/min",
                  "ft/h": "ft/h", "ft/hr": "ft/h", "mps": "m/s"},
     "angular_velocity": {"rpm": "rpm", "r/min": "rpm", "rev/min": "rpm", "c/min": "rpm", "1/min": "rpm",
-                         "rad/s": "rad/s"},
+                         "rad/s": "rad/s", "min-1": "rpm"},
     "time": {"s": "s", "sec": "s", "secs": "s", "second": "s", "seconds": "s", "min": "min", "h": "h", "hr": "h",
              "hour": "h", "ms": "ms"},
 }
@@ -179,10 +180,22 @@ def _unit_scale(unit: str, kind: str, where: str) -> float:
         raise UnitError(where, unit, exc.allowed) from None
 
 
+def _token_unit(header: str) -> str | None:
+    """The unit of a ``name_unit`` header as this package writes them (``hook_load_N``,
+    ``bit_depth_m``; :func:`drillstring.cf.parse_header`), None when it ends with no unit token."""
+    from ..cf import parse_header
+    name, unit = parse_header(header)
+    return unit          # None when it ends with no unit token ('rpm' is its own unit)
+
+
 def _name_of(header: str) -> str:
-    """The header without its unit: ``'Hook Load [klbf]'`` -> ``'hook load'``."""
-    name = re.sub(r"[\(\[][^\)\]]*[\)\]]", "", header).strip().lower()
-    return re.sub(r"\s+", " ", name)
+    """The header without its unit: ``'Hook Load [klbf]'`` -> ``'hook load'``, ``'hook_load_N'`` ->
+    ``'hook_load'``."""
+    name = re.sub(r"[\(\[][^\)\]]*[\)\]]", "", header).strip()
+    if not re.search(r"[\(\[]", header) and _token_unit(header):
+        from ..cf import parse_header
+        name = parse_header(header)[0]
+    return re.sub(r"\s+", " ", name.lower())
 
 
 def _match(names: list[str]) -> dict[str, int]:
@@ -301,7 +314,7 @@ def _read_delimited(path: Path, text: str) -> FieldLog:
     lines = [ln for _, ln in numbered]
     delim = _sniff(lines, str(path))
     headers = [h.strip() for h in _split(lines[0], delim)]
-    units: list[str | None] = [_column_unit(h) if re.search(r"[\(\[]", h) else None for h in headers]
+    units: list[str | None] = [_column_unit(h) if re.search(r"[\(\[]", h) else _token_unit(h) for h in headers]
     body = numbered[1:]
     second = [c.strip() for c in _split(body[0][1], delim)]
     if second and not any(_is_number(c) for c in second if c):
