@@ -1,5 +1,6 @@
 """Operating-window limits: parsing with units, the combined window, limits from the case."""
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -49,3 +50,28 @@ def test_the_safe_window_meets_every_limit_and_leaves_out_failed_cases(tmp_path)
     paths = plot_maps(ds, tmp_path, lims)
     assert {p.name for p in paths} == {"map_stick_slip_severity.png", "map_impact_force_max_N.png", "safe_window.png"}
     assert all(p.stat().st_size > 5000 for p in paths)
+
+
+def test_maps_in_field_units(tmp_path, monkeypatch):
+    """--units field: a force metric's colour bar in klbf (exact lbf), its limit contour at the
+    same force; other metrics unchanged."""
+    import matplotlib
+    from matplotlib.figure import Figure
+
+    from drillstring.display_units import display_units
+    figs = {}
+    monkeypatch.setattr(Figure, "savefig", lambda self, p, *a, **k: figs.__setitem__(Path(p).name, self))
+    monkeypatch.setattr(matplotlib.pyplot, "close", lambda *a, **k: None)
+    ds = _ds(tmp_path)
+    lims = case_limits(ds)
+    plot_maps(ds, tmp_path, lims, units=display_units("field"))
+    fig = figs["map_impact_force_max_N.png"]
+    cbar = [ax for ax in fig.axes if ax.get_label() == "<colorbar>"][0]
+    assert cbar.get_ylabel() == "impact_force_max (klbf)"
+    mesh = fig.axes[0].collections[0]
+    lbf = 4.4482216152605               # N, exact (0.45359237 kg × 9.80665 m/s²)
+    assert np.nanmax(mesh.get_array()) == pytest.approx(30e3 / lbf / 1e3, rel=1e-12)
+    levels = [c.levels[0] for c in fig.axes[0].collections[1:] if hasattr(c, "levels")]
+    assert levels == pytest.approx([20e3 / lbf / 1e3], rel=1e-12)
+    assert [ax for ax in figs["map_stick_slip_severity.png"].axes
+            if ax.get_label() == "<colorbar>"][0].get_ylabel() == "stick_slip_severity"
