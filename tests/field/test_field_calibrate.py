@@ -121,3 +121,18 @@ def test_bootstrap_interval_agrees_with_the_jacobian_interval(field_case, trip):
         spread = np.std(b["values"][:, k])
         # 20 resamples estimate a standard deviation to about ±16 %; a factor 2 either way is a wrong method
         assert 0.5 * p.std < spread < 2.0 * p.std, (p.name, spread, p.std)
+
+
+def test_a_tight_spot_shows_as_a_departure_by_depth(field_case, trip):
+    """25 kN overpull (and set-down) while the bit is at 2400–2460 m: flagged there, nowhere else."""
+    from dataclasses import replace
+    clean = dict(trip.clean)
+    at = (clean["depth"] >= 2400.0) & (clean["depth"] <= 2460.0)
+    hook = clean["hook"].copy()
+    hook[at & (trip.truth == "pick_up")] += 25e3
+    hook[at & (trip.truth == "slack_off")] -= 25e3
+    clean["hook"] = hook
+    lg = replace(trip, clean=clean).with_noise(3, hook_noise=3e3, torque_noise=0.3e3)
+    cal = calibrate(field_case, lg, spacing=SPACING, grid_step=FIT_GRID)
+    flagged = {(r["load_case"], r["depth_top_m"]) for r in cal.depth_bins() if r["departure"]}
+    assert flagged == {(c, d) for c in ("pick_up", "slack_off") for d in (2400.0, 2430.0)}

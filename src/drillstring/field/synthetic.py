@@ -119,7 +119,7 @@ def synthetic_trip_log(case, *, start_depth: float = 600.0, bottom: float | None
                        hook_noise: float = 2e3, torque_noise: float = 0.2e3, corr_time: float = 5.0,
                        corr_fraction: float = 0.5, rob_every: int = 4, drill_time: float = 120.0,
                        trip_out: bool = True, seed: int = 0, spacing: float = 2.0, grid_step: float = 10.0,
-                       ) -> SyntheticLog:
+                       tight_spot: tuple[float, float, float] | None = None) -> SyntheticLog:
     """A rig log of ``case`` (see the module docstring).
 
     Parameters
@@ -139,6 +139,10 @@ def synthetic_trip_log(case, *, start_depth: float = 600.0, bottom: float | None
         Seconds of rotary drilling on bottom between the trips (0: none).
     spacing, grid_step:
         Station spacing and depth grid (m) of the model that makes the clean signals.
+    tight_spot:
+        ``(top, bottom, force)``: while the bit is between ``top`` and ``bottom`` (m) the hole
+        holds the string with ``force`` (N) more than the model: overpull on pick-up, set-down
+        on slack-off (a ledge or poor hole cleaning the calibration should show as a departure).
     """
     rng = np.random.default_rng(seed)
     td = float(case.td)
@@ -253,6 +257,11 @@ def synthetic_trip_log(case, *, start_depth: float = 600.0, bottom: float | None
             hook[i] = last
         if ph != "in_slips":
             last = hook[i]
+    if tight_spot is not None:
+        top, bot, force = tight_spot
+        at = (depth >= top) & (depth <= bot)
+        hook[at & (phase == "pick_up")] += force
+        hook[at & (phase == "slack_off")] -= force
     # slips set or released within one sample interval; the block's reading settles over ~2 s
     change = np.flatnonzero((phase[1:] == "in_slips") != (phase[:-1] == "in_slips")) + 1
     for i in change:
