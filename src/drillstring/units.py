@@ -20,17 +20,31 @@ from __future__ import annotations
 import functools
 import math
 import re
-
-import pint
+import sys
 
 from .errors import UnitError
 
 __all__ = ["ureg", "parse_quantity", "to_si", "DIMENSIONS"]
 
 
+def _import_pint():
+    """``import pint``, without the dask integration pint imports when dask is installed
+    (0.3–0.5 s of the start-up; the package never hands dask arrays to pint)."""
+    if "pint" in sys.modules or "dask" in sys.modules:
+        import pint
+        return pint
+    sys.modules["dask"] = None           # pint.compat: find_spec("dask") is None -> HAS_DASK False
+    try:
+        import pint
+    finally:
+        del sys.modules["dask"]          # dask itself stays importable for xarray
+    return pint
+
+
 @functools.lru_cache(maxsize=1)
 def _registry() -> pint.UnitRegistry:
-    reg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
+    pint = _import_pint()
+    reg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True, on_redefinition="ignore")
     # 't' is tonne (mass) in pint; the drilling papers mean tonne-force. Redefine explicitly.
     reg.define("tonne_force = 1000 * kilogram_force = tf")
     reg.define("sg = 1000 * kilogram / meter ** 3")
@@ -42,7 +56,18 @@ def _registry() -> pint.UnitRegistry:
     return reg
 
 
-ureg = _registry()
+class _Registry:
+    """:data:`ureg`: the pint registry, built on first use. pint's import and registry cost about
+    a second of every start-up, and the common quantities of a case file need neither (_FAST)."""
+
+    def __getattr__(self, name: str):
+        return getattr(_registry(), name)
+
+    def __repr__(self) -> str:
+        return f"<lazy {_registry()!r}>"
+
+
+ureg = _Registry()
 
 # Name of each physical kind → pint dimensionality and a description used in messages.
 DIMENSIONS: dict[str, tuple[str, str]] = {
@@ -63,6 +88,59 @@ DIMENSIONS: dict[str, tuple[str, str]] = {
     "inertia": ("[mass] * [length] ** 2", "a mass moment of inertia such as '2900 kg*m^2'"),
     "dimensionless": ("", "a plain number"),
 }
+
+#: "number unit" with one of these units (as written in case files) is ``number * factor``:
+#: exactly what pint computes (``Quantity(x, unit).to_base_units()`` is ``x`` times the unit's
+#: factor; tests/foundation/test_units_fast.py checks every entry against pint, bit for bit),
+#: without importing pint. Everything else goes through pint.
+_FAST: dict[str, dict[str, float]] = {
+    "length": {"m": 1.0, "mm": 0.001, "cm": 0.01, "km": 1000.0, "in": 0.0254, "inch": 0.0254,
+               "ft": 0.30479999999999996},
+    "angle": {"deg": 0.017453292519943295, "rad": 1.0, "degree": 0.017453292519943295,
+              "degrees": 0.017453292519943295},
+    "force": {"N": 1.0, "kN": 1000.0, "MN": 1000000.0, "lbf": 4.4482216152605005, "klbf": 4448.221615260501,
+              "t": 9806.65, "tf": 9806.65, "kgf": 9.80665},
+    "mass": {"kg": 1.0, "tonne": 1000.0},
+    "density": {"kg/m3": 1.0, "sg": 1000.0, "ppg": 119.82642731689667},
+    "linear_mass": {"kg/m": 1.0, "ppf": 1.488163943569554, "lb/ft": 1.488163943569554},
+    "pressure": {"Pa": 1.0, "kPa": 1000.0, "MPa": 1000000.0, "GPa": 1000000000.0, "psi": 6894.7572931683635,
+                 "ksi": 6894757.293168363, "bar": 100000.0},
+    "angular_velocity": {"rpm": 0.10471975511965977, "rad/s": 1.0},
+    "velocity": {"m/s": 1.0, "m/h": 0.0002777777777777778, "m/min": 0.016666666666666666,
+                 "ft/h": 8.466666666666666e-05, "ft/min": 0.0050799999999999994},
+    "curvature": {"rad/m": 1.0},
+    "time": {"s": 1.0, "ms": 0.001, "min": 60.0, "h": 3600.0},
+    "torque": {"N*m": 1.0, "kN*m": 1000.0, "ft*lbf": 1.3558179483314001},
+    "stiffness": {"N/m": 1.0, "kN/m": 1000.0},
+    "damping": {"N*s/m": 1.0, "kN*s/m": 1000.0},
+    "inertia": {"kg*m^2": 1.0, "kg*m**2": 1.0},
+}
+#: a decimal number (ASCII digits, no leading zeros: what pint's tokenizer reads the same way), one
+#: space and a unit; a "-" only on a non-zero number (pint's sign of a negative zero varies); bare
+#: numbers and other spellings go through pint
+_NUMBER = r"-?(?:(?:0|[1-9][0-9]{0,19})(?:\.[0-9]{0,20})?(?:[eE][-+]?[0-9]{1,3})?|\.[0-9]{1,20})"
+_FAST_TEXT = re.compile(rf"^({_NUMBER}) (\S+)$")
+#: dogleg rates "3 deg/30 m", "2 deg/100 ft": pint reads ``(x deg) / (n m)``, i.e. ``(x / n)`` times
+#: the factor of deg/m (deg/ft)
+_FAST_DLS = re.compile(rf"^({_NUMBER}) deg/({_NUMBER}) (m|ft)$")
+_FAST_DLS_FACTOR = {"m": 0.017453292519943295, "ft": 0.0572614583987641}
+
+
+def _fast(value: str, kind: str) -> float | None:
+    """SI value of ``value`` by the table above, or None where pint must read it."""
+    if kind == "curvature":
+        m = _FAST_DLS.match(value)
+        if m and float(m.group(1)) != 0.0 and float(m.group(2)) > 0.0:
+            si = float(m.group(1)) / float(m.group(2)) * _FAST_DLS_FACTOR[m.group(3)]
+            return si if math.isfinite(si) and si != 0.0 else None
+    m = _FAST_TEXT.match(value)
+    if m is None or m.group(2) not in _FAST.get(kind, ()):
+        return None
+    x = float(m.group(1))
+    si = x * _FAST[kind][m.group(2)]
+    if not math.isfinite(si) or (x == 0.0 and m.group(1).startswith("-")):
+        return None
+    return si
 
 _DEG_PER_LEN = re.compile(r"^\s*([-+0-9.eE]+)\s*(deg|°|degree|degrees)\s*/\s*([0-9.]+)\s*([a-zA-Z]+)\s*$")
 
@@ -200,8 +278,19 @@ def parse_quantity(value: object, kind: str, field: str = "value") -> float:
         return float(value)
     if not isinstance(value, str):
         raise UnitError(field, value, f"expected {description}")
+    si = _fast(value, kind)
+    if si is not None:
+        return si
+    return _parse_pint(value, kind, field, description)
+
+
+def _parse_pint(value: str, kind: str, field: str, description: str) -> float:
+    """:func:`parse_quantity` of a string through pint (any unit pint reads)."""
+    dim = DIMENSIONS[kind][0]
     text = _preprocess(value)
-    _guard(text, value, field, description)
+    _guard(text, value, field, description)     # before pint: "fill" and the like need no pint
+    pint = _import_pint()
+    ureg = _registry()
     try:
         q = ureg.Quantity(text)
     except Exception as exc:   # user text: pint raises many kinds (undefined unit, syntax, zero division …)

@@ -35,7 +35,8 @@ def test_unit_attacks_are_refused_within_a_second(text):
     import time
 
     from drillstring.errors import UnitError
-    from drillstring.units import parse_quantity
+    from drillstring.units import parse_quantity, ureg
+    ureg.Quantity("1 m")    # pint is loaded on first use (drillstring.units): its start-up is not the attack's
     t0 = time.perf_counter()
     with pytest.raises(UnitError):
         parse_quantity(text, "length", "hole.diameter")
