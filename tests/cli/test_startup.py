@@ -54,6 +54,13 @@ def test_check_of_an_si_case_imports_neither_pint_nor_numba():
     assert not {"pint", *HEAVY} & set(info["modules"]), {"pint", *HEAVY} & set(info["modules"])
 
 
+def test_check_of_a_transient_case_imports_neither_numba_nor_xarray():
+    # Jinqian: [simulation] table with monitors, checked without building the transient model
+    info, out = _probe("check", str(ROOT / "examples" / "jinqian_511_7_h1" / "case.toml"))
+    assert info["code"] == 0 and "case is valid" in out
+    assert not {"pint", *HEAVY} & set(info["modules"]), {"pint", *HEAVY} & set(info["modules"])
+
+
 def test_help_lines_are_the_commands_own():
     """The light registry of cli.py says what each command's docstring says, and each module
     registers the command of its own name."""

@@ -55,7 +55,7 @@ def check(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
     elif case.simulation is not None:
         from ..transient.spec import simulation_spec
         spec = simulation_spec(case)
-        from ..transient.build import mesh_of, monitor_nodes
+        from ..transient.monitors import mesh_of, monitor_nodes
         monitor_nodes(mesh_of(case), spec)          # node numbers inside the transient mesh
         if spec.integrator == "central_difference":  # its stability limit needs the model: build it
             from ..transient import prepare

@@ -21,6 +21,7 @@ from ..fem.boundary import Prescribed, Supports
 from ..fem.model import PointMass
 from ..mesh import build_mesh
 from .bitrock import RateIndependentBit, RGDBit
+from .monitors import mesh_of, monitor_nodes  # noqa: F401  (here too for run, figures, report, sweep)
 
 log = logging.getLogger(__name__)
 
@@ -60,39 +61,6 @@ def supports_of(n_nodes: int, tb: TopBottom) -> Supports:
     if tb.tob:
         loads[bit + TX] = -tb.tob
     return Supports(tuple(sorted(set(fixed))), tuple(pres), loads, {})
-
-
-def mesh_of(case):
-    try:
-        return build_mesh(case)
-    except CaseError:
-        raise
-    except Exception as exc:  # pragma: no cover - a mesh failure is a foundation bug
-        raise CaseError("mesh", str(exc), "the mesh could not be built") from exc
-
-
-def monitor_nodes(mesh, spec) -> tuple[np.ndarray, list[str]]:
-    """Monitor node indices (sorted, unique) and a label for each."""
-    nodes: dict[int, str] = {}
-    for k, n in enumerate(spec.monitor.nodes):
-        if not 0 <= n < mesh.n_nodes:
-            raise CaseError(f"simulation.monitor.nodes[{k}]", n, f"a node number 0–{mesh.n_nodes - 1}")
-        nodes.setdefault(int(n), f"node {n}")
-    for k, md in enumerate(spec.monitor.md):
-        try:
-            n = mesh.node_at(md)
-        except CaseError:
-            raise CaseError(f"simulation.monitor.md[{k}]", md,
-                            f"an MD on the string, {mesh.node_md[0]:g}–{mesh.node_md[-1]:g} m") from None
-        nodes.setdefault(n, f"MD {md:g} m")
-    if spec.monitor.stabilizers:
-        for n in mesh.stabilizer_nodes:
-            nodes.setdefault(int(n), "stabilizer")
-    if not nodes:   # always something to look at: five nodes spread along the string
-        for n in np.unique(np.linspace(1, mesh.n_nodes - 2, 5).astype(int)):
-            nodes[int(n)] = f"node {n}"
-    idx = np.array(sorted(nodes), dtype=int)
-    return idx, [nodes[i] for i in idx]
 
 
 def point_masses_top(inertia: float) -> list[PointMass]:
