@@ -6,8 +6,9 @@
     st = static_analysis(case)                 # StaticResult: pick-up, slack-off, rotating, drilling …
     md = modal_analysis(case, n_modes=20)      # ModalResult about the rotating static state
 
-Load cases follow the soft-string module's vocabulary (:mod:`drillstring.tnd.loadcases`):
-the WOB and TOB load the bit, the hook speed (+ up) and rpm set the friction direction.
+Load cases are the shared ones of :mod:`drillstring.operations` (the soft string reads the
+same): the WOB and TOB load the bit, the hook speed (+ up; the pipe's down-hole velocity is
+``LoadCase.axial_speed`` = −hook speed) and rpm set the friction direction.
 """
 from __future__ import annotations
 
@@ -17,7 +18,7 @@ import time
 import numpy as np
 
 from ..errors import CaseError
-from ..tnd.loadcases import LoadCase, standard_load_cases
+from ..operations import LoadCase, case_load_cases, rotating_case
 from .build import FEOptions, bit_loads, fe_model
 from .buckling import contact_springs
 from ..plots.bha import bha_window
@@ -33,15 +34,13 @@ RPM = 2 * np.pi / 60
 
 
 def default_load_cases(case) -> tuple[LoadCase, ...]:
-    op = case.operation
-    rpm = op.rpm if op.rpm > 0 else 60 * RPM
-    trip = abs(op.hook_speed) if op.hook_speed else 0.3
-    return standard_load_cases(op.wob, op.torque_on_bit, rpm, trip)
+    """The six standard load cases of the case (:func:`drillstring.operations.case_load_cases`)."""
+    return case_load_cases(case)
 
 
 def _solve_case(model: FEModel, lc: LoadCase, q0, options: StaticOptions) -> StaticState:
     model.set_loads(bit_loads(model, lc.wob, lc.tob))
-    v = kinematic_velocity(model, -lc.hook_speed, lc.rpm)    # hook speed + up = −t
+    v = kinematic_velocity(model, lc.axial_speed, lc.rpm)    # + down-hole (operations' convention)
     return solve_static(model, v, q0=q0, options=options)
 
 
@@ -130,9 +129,7 @@ def modal_analysis(case, n_modes: int = 20, rpm=None, orders=(1.0,), about: str 
         raise CaseError("modal.rpm", float(rpms.min()), ">= 0 rev/min")
     model, mesh, _ = fe_model(case, options=options)
     if about == "static":
-        lc = LoadCase("rotary_drilling" if op.wob > 0 else "rotating_off_bottom", wob=op.wob,
-                      tob=op.torque_on_bit, rpm=rpm_case * RPM)
-        st = _solve_case(model, lc, None, static_options)
+        st = _solve_case(model, rotating_case(case), None, static_options)
         P = model.axial_forces(st.q_full)
         K = model.linear_stiffness(P, contact_springs(model, st.q_full))
     else:

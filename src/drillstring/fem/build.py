@@ -16,6 +16,7 @@ import numpy as np
 
 from ..errors import CaseError
 from ..mesh import build_mesh
+from ..operations import rotating_case
 from .boundary import TX, U, EndConditions, drilling_supports
 from .model import Bend, FEModel, Sections, WallContact
 
@@ -130,10 +131,10 @@ def fe_model(case, mesh=None, ec: EndConditions | None = None, options: FEOption
     sec = sections_of(case, mesh)
     contact = wall_contact_of(mesh, options.v_reg, options.delta_s,
                               laws=[h.contact_law for h in case.hole_sections])
-    op = case.operation
-    if ec is None:
-        ec = EndConditions(bit_axial="force" if op.wob > 0 else "free", wob=op.wob,
-                           torque_on_bit=op.torque_on_bit, bit_tilt=options.bit_tilt)
+    if ec is None:     # the case's rotating state (drillstring.operations), as every model reads it
+        lc = rotating_case(case)
+        ec = EndConditions(bit_axial="force" if lc.wob > 0 else "free", wob=lc.wob,
+                           torque_on_bit=lc.tob, bit_tilt=options.bit_tilt)
     sup = drilling_supports(mesh.n_nodes, ec)
     model = FEModel(mesh.node_xyz, mesh.node_frames, sec, sup, contact=contact, rayleigh=options.rayleigh,
                     fluid_density=case.mud.density, drag_coefficient=case.mud.drag_coefficient,

@@ -27,6 +27,7 @@ from pydantic import Field, ValidationError, model_validator
 from ..quantities import (AngularVelocity, Damping, Force, FrozenModel, Inertia, Length,
                                Number, Stiffness, Time, Torque, Velocity)
 from ..errors import CaseError
+from ..operations import DEFAULT_TRIP_SPEED, axial_speed
 
 __all__ = ["SimulationSpec", "TopDriveSpec", "AxialSpec", "BitSpec", "MonitorSpec", "OutputSpec",
            "DampingSpec", "simulation_spec", "INTEGRATORS"]
@@ -280,12 +281,13 @@ class SimulationSpec(FrozenModel):
         if self.top_axial != "position":
             return 0.0
         speed = self.axial.hook_speed
-        if self.run == "tripping_out":
-            return -abs(0.3 if speed is None else speed)
+        trip = abs(DEFAULT_TRIP_SPEED if speed is None else speed)
+        if self.run == "tripping_out":       # pulling out: hook speed + up
+            return axial_speed(trip)
         if self.run == "tripping_in":
-            return abs(0.3 if speed is None else speed)
-        # drilling at constant hook speed: + up in the case convention
-        return 0.0 if speed is None else -speed
+            return axial_speed(-trip)
+        # drilling at constant hook speed: + up in the case convention, + down-hole in the model's
+        return 0.0 if speed is None else axial_speed(speed)
 
 
 def _prefix(exc: CaseError, prefix: str) -> CaseError:
