@@ -66,31 +66,32 @@ def bench_case(duration, dt, elements=None):
 
 
 class Recorder(Observer):
-    """Keeps the full q and v of every accepted step (the reference comparison's samples)."""
+    """Keeps the full q and v of every ``every``-th accepted step (the reference comparison's samples)."""
 
     name = "reference_recorder"
 
-    def __init__(self):
-        self.t, self.q, self.v = [], [], []
+    def __init__(self, every=1):
+        self.t, self.q, self.v, self.every = [], [], [], int(every)
 
     def step(self, s, writer):
-        self.t.append(s.t)
-        self.q.append(s.qf.copy())
-        self.v.append(s.vf.copy())
+        if s.k % self.every == 0:
+            self.t.append(s.t)
+            self.q.append(s.qf.copy())
+            self.v.append(s.vf.copy())
 
 
-def recorded_states(n_steps, dt):
-    """(t, q, v) (n_steps,), (n_steps, 6 nn) of the first ``n_steps`` accepted steps of the benchmark run."""
+def recorded_states(n_steps, dt, every=1, batches=True):
+    """(t, q, v) (m,), (m, 6 nn) of every ``every``-th of the first ``n_steps`` accepted steps of the benchmark run."""
     case = bench_case(n_steps * dt, dt)
-    rec = Recorder()
+    rec = Recorder(every)
     with tempfile.TemporaryDirectory() as tmp:
-        run_transient(case, Path(tmp) / "ref.nc", observers=[rec])
+        run_transient(case, Path(tmp) / "ref.nc", observers=[rec], batches=batches)
     return np.array(rec.t), np.array(rec.q), np.array(rec.v)
 
 
 def reference(args) -> None:
     """--save-reference / --compare-reference: the states of the first --reference-steps steps."""
-    t, q, v = recorded_states(args.reference_steps, args.dt)
+    t, q, v = recorded_states(args.reference_steps, args.dt, args.reference_every, not args.no_batches)
     if args.save_reference:
         np.savez_compressed(args.save_reference, t=t, q=q, v=v, dt=args.dt)
         print(f"saved the states of {len(t)} steps (t = {t[0]:.4g}..{t[-1]:.4g} s) to {args.save_reference}")
@@ -102,13 +103,17 @@ def reference(args) -> None:
     worst = {}
     for name in ("q", "v"):
         a, b = locals()[name][:n], ref[name][:n]
-        # relative to each step's largest entry (|q| ~ the string's rotation, |v| ~ its spin speed)
-        scale = np.maximum(np.abs(b).max(axis=1), 1e-300)
-        dev = np.abs(a - b).max(axis=1) / scale
+        # relative to the largest entry of each DOF kind (u, v, w, θx, θy, θz) in each step: the
+        # lateral DOFs measured against lateral motion, not against the spin angle
+        a6, b6 = a.reshape(n, -1, 6), b.reshape(n, -1, 6)
+        scale = np.maximum(np.abs(b6).max(axis=1), 1e-300)
+        dev = (np.abs(a6 - b6).max(axis=1) / scale).max(axis=1)
+        kk = np.arange(1, n + 1) * args.reference_every
         k = int(np.argmax(dev))
         worst[name] = float(dev[k])
-        print(f"{name}: max deviation {dev[k]:.3e} relative (step {k + 1}, t = {ref['t'][k]:.4f} s); "
-              f"at steps 100/500/{n}: {dev[min(99, n - 1)]:.2e} / {dev[min(499, n - 1)]:.2e} / {dev[n - 1]:.2e}")
+        marks = [j for j in (99, 499, 999, 1999, 3999) if j < n - 1] + [n - 1]
+        print(f"{name}: max deviation {dev[k]:.3e} relative (step {kk[k]}, t = {ref['t'][k]:.4f} s); at steps "
+              + ", ".join(f"{kk[j]}: {dev[j]:.2e}" for j in marks))
     ok = max(worst.values()) <= 1e-10
     print(f"{'EQUAL' if ok else 'DIFFERENT'} to the reference to 1e-10 relative over {n} steps")
     raise SystemExit(0 if ok else 1)
@@ -125,6 +130,9 @@ def main() -> None:
     ap.add_argument("--save-reference", metavar="FILE", help="save the states of the first steps (.npz)")
     ap.add_argument("--compare-reference", metavar="FILE", help="compare this code's first steps to FILE")
     ap.add_argument("--reference-steps", type=int, default=1000)
+    ap.add_argument("--reference-every", type=int, default=1, help="keep every N-th step's state (long runs)")
+    ap.add_argument("--no-batches", action="store_true",
+                    help="every step through the solver's Python step (the path the compiled batches repeat)")
     args = ap.parse_args()
     if args.save_reference or args.compare_reference:
         return reference(args)
@@ -249,10 +257,10 @@ def run_once(args, profile, verbose, elements=None):
             tracemalloc.start()
         t0 = time.perf_counter()
         if not profile:
-            run_transient(case, out, prepared=prep, progress=progress, observers=[final])
+            run_transient(case, out, prepared=prep, progress=progress, observers=[final], batches=not args.no_batches)
         else:
             prof.enable()
-            run_transient(case, out, prepared=prep, progress=progress, observers=[final])
+            run_transient(case, out, prepared=prep, progress=progress, observers=[final], batches=not args.no_batches)
             prof.disable()
         wall = time.perf_counter() - t0
         traced = tracemalloc.get_traced_memory() if args.memory else None

@@ -8,7 +8,6 @@ import numpy as np
 import xarray as xr
 
 from drillstring.transient import prepare, run_transient
-from drillstring.transient import run as run_mod
 from drillstring.transient.fused import BatchStepper, batch_stepper
 from drillstring.transient.observe import Observer
 
@@ -40,13 +39,12 @@ def _run(path, **kw):
     return rec
 
 
-def test_batches_take_the_same_steps_as_the_python_path(tmp_path, monkeypatch):
+def test_batches_take_the_same_steps_as_the_python_path(tmp_path):
     batched = _run(tmp_path / "batched.nc")
     with xr.open_dataset(tmp_path / "batched.nc") as ds:
         summ = json.loads(ds.attrs["run_summary_json"])
     assert summ["compiled_steps"] >= 0.8 * summ["steps"]      # the batches did the work
-    monkeypatch.setattr(run_mod, "batch_stepper", lambda prep, dt: None)
-    python = _run(tmp_path / "python.nc")
+    python = _run(tmp_path / "python.nc", batches=False)
     assert batched.t == python.t and batched.n_iter == python.n_iter
     # the same arithmetic in the same order (the compiled iteration calls the same kernels):
     # equal to the last bit on this case; 1e-13 leaves room for a BLAS dot of another build

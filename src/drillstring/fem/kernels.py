@@ -20,6 +20,8 @@ Stribeck speed, pull: :func:`.contact.contact_node`; 9 columns: no pull) of the 
 """
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 from numba import njit
 
@@ -27,6 +29,51 @@ from .contact import contact_node, contact_pass
 from .loads import drag_node, unbalance_node
 
 _DRAG_V_REG = 1e-4   # m/s, regularization of |V| in the fluid drag
+
+
+class ResidualData(NamedTuple):
+    """The model's arrays of a dynamic residual, one record for the compiled callers
+    (:func:`residual_kernel`, :func:`dynamic_forces`, ``drillstring.transient.fused``): a term
+    of the residual added to the model is added here once, not to every signature.
+
+    Mfp (n_p, n): mass coupling of the prescribed DOFs; grav, loads (6 nn,): gravity and nodal
+    loads; Pfix (ne,), geo (0 none, 1 state, 2 fixed): the geometric stiffness' axial force;
+    ray_a, ray_b: Rayleigh α, β; Tb, dmis, EAL, rp, col, ev, grp, gcol, gv: the chord-frame element
+    data (module docstring); cidx, cpar: contact nodes and parameters; me, ub: unbalance m·e and
+    phase per node (me empty: none); dcoef: drag per node (empty: none); sdof, sk: grounded
+    springs; bnode, bM, bG: point masses (mass and gyroscopic blocks); cplane, cbars, cG: the
+    compact element data (:func:`compact_element_data`; no elements: the pattern pass).
+    """
+
+    Mfp: np.ndarray
+    grav: np.ndarray
+    loads: np.ndarray
+    Pfix: np.ndarray
+    geo: int
+    ray_a: float
+    ray_b: float
+    Tb: np.ndarray
+    dmis: np.ndarray
+    EAL: np.ndarray
+    rp: np.ndarray
+    col: np.ndarray
+    ev: np.ndarray
+    grp: np.ndarray
+    gcol: np.ndarray
+    gv: np.ndarray
+    cidx: np.ndarray
+    cpar: np.ndarray
+    me: np.ndarray
+    ub: np.ndarray
+    dcoef: np.ndarray
+    sdof: np.ndarray
+    sk: np.ndarray
+    bnode: np.ndarray
+    bM: np.ndarray
+    bG: np.ndarray
+    cplane: np.ndarray
+    cbars: np.ndarray
+    cG: np.ndarray
 
 
 @njit(cache=True)
@@ -302,20 +349,20 @@ def dynamic_element_pass(qf, vf, af, geo, Pfix, Tb, dmis, EAL, rp, col, ev, grp,
 
 
 @njit(cache=True)
-def dynamic_forces(qf, vf, af, geo, Pfix, Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, cidx, cpar, me, ub, dcoef,
-                   sdof, sk, bnode, bM, bG, cplane, cbars, cG, ray_a, ray_b):
-    """Both passes of a dynamic residual at full qf, vf (af empty: no inertia): the full force
-    f, inertia M a (empty without af), element axial forces P, and the contact force (nc,4) and
-    normal force (nc,) at the contact nodes."""
+def dynamic_forces(qf, vf, af, md):
+    """Both passes of a dynamic residual at full qf, vf (af empty: no inertia) of the model
+    ``md`` (:class:`ResidualData`): the full force f, inertia M a (empty without af), element
+    axial forces P, and the contact force (nc,4) and normal force (nc,) at the contact nodes."""
     nf = qf.shape[0]
     f = np.zeros(nf)
     fm = np.zeros(nf if af.shape[0] > 0 else 0)
-    P = np.empty(Tb.shape[1])
-    dynamic_element_pass(qf, vf, af, geo, Pfix, Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, cplane, cbars, cG,
-                         ray_a, ray_b, f, fm, P)
-    fc = np.zeros((cidx.shape[0], 4))
-    Fn = np.zeros(cidx.shape[0])
-    node_pass(qf, vf, af, True, f, fm, cidx, cpar, me, ub, dcoef, sdof, sk, bnode, bM, bG, ray_a, ray_b, fc, Fn)
+    P = np.empty(md.Tb.shape[1])
+    dynamic_element_pass(qf, vf, af, md.geo, md.Pfix, md.Tb, md.dmis, md.EAL, md.rp, md.col, md.ev, md.grp, md.gcol,
+                         md.gv, md.cplane, md.cbars, md.cG, md.ray_a, md.ray_b, f, fm, P)
+    fc = np.zeros((md.cidx.shape[0], 4))
+    Fn = np.zeros(md.cidx.shape[0])
+    node_pass(qf, vf, af, True, f, fm, md.cidx, md.cpar, md.me, md.ub, md.dcoef, md.sdof, md.sk, md.bnode, md.bM,
+              md.bG, md.ray_a, md.ray_b, fc, Fn)
     return f, fm, P, fc, Fn
 
 
@@ -404,27 +451,25 @@ def reduce_forces(f, fm, grav, loads, Mfp, pa, free, r, ma):
 
 
 @njit(cache=True)
-def residual_kernel(q, v, a, free, pdof, pq, pv, pa, Mfp, grav, loads, Pfix, geo, ray_a, ray_b,
-                    Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, cidx, cpar, me, ub, dcoef, sdof, sk, bnode, bM, bG,
-                    cplane, cbars, cG):
-    """Reduced residual r (n,) and, if a is given, M a (n,), from the free DOFs q, v, a.
+def residual_kernel(q, v, a, free, pdof, pq, pv, pa, md):
+    """Reduced residual r (n,) and, if a is given, M a (n,), from the free DOFs q, v, a of the
+    model ``md`` (:class:`ResidualData`).
 
     Expands to full vectors (prescribed DOFs ``pdof`` at pq, pv), runs both passes, takes off
     gravity and loads, adds the mass coupling M_fp a_p (``Mfp`` (np,n) dense columns).
     Returns r, M a (empty without a), the full q and v, the element axial forces P, and the
     contact force (nc,4) and normal force (nc,) at the contact nodes.
     """
-    nf = grav.shape[0]
+    nf = md.grav.shape[0]
     n = free.shape[0]
     inertia = a.shape[0] > 0
     qf, vf = np.zeros(nf), np.zeros(nf)
     af = np.zeros(nf if inertia else 0)
     expand_free(q, v, a, free, pdof, pq, pv, qf, vf, af)
-    f, fm, P, fc, Fn = dynamic_forces(qf, vf, af, geo, Pfix, Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, cidx, cpar,
-                                      me, ub, dcoef, sdof, sk, bnode, bM, bG, cplane, cbars, cG, ray_a, ray_b)
+    f, fm, P, fc, Fn = dynamic_forces(qf, vf, af, md)
     r = np.empty(n)
     ma = np.empty(n if inertia else 0)
-    reduce_forces(f, fm, grav, loads, Mfp, pa, free, r, ma)
+    reduce_forces(f, fm, md.grav, md.loads, md.Mfp, pa, free, r, ma)
     return r, ma, qf, vf, P, fc, Fn
 
 

@@ -55,7 +55,7 @@ from .assembly import NDOF, Assembler
 from .boundary import Supports
 from .contact import contact_kernel, damping_ratio
 from .geometry import chord_frames, geometric_offsets, transformation_matrix, transformations
-from .kernels import compact_element_data, contact_forces, element_pass, residual_kernel, tangent_kernel
+from .kernels import ResidualData, compact_element_data, contact_forces, element_pass, residual_kernel, tangent_kernel
 from .loads import G_ACC, added_mass_per_length, gravity_element_loads
 from .section import area, polar_moment, poisson, second_moment, shear_coefficient
 
@@ -530,13 +530,13 @@ class FEModel:
         return pq, pv, pa
 
     @property
-    def kernel_args(self) -> tuple:
-        """The model's arrays in the order :func:`~.kernels.residual_kernel` takes them after
-        (q, v, a, free, pdof, pq, pv, pa): for compiled callers that fuse the residual with
-        their own work (``drillstring.transient.fused``). Bends and extra terms are not in it."""
+    def kernel_args(self) -> ResidualData:
+        """The model's arrays of :func:`~.kernels.residual_kernel` (after q, v, a, free, pdof, pq,
+        pv, pa) as one record: for compiled callers that fuse the residual with their own work
+        (``drillstring.transient.fused``). Bends and extra terms are not in it."""
         args = self._kernel_args
         if args is None:
-            args = self._kernel_args = (
+            args = self._kernel_args = ResidualData(
                 self._Mfp, self.gravity_full, self.loads_full, self._Pfix, self._geo, float(self._rayleigh[0]),
                 float(self._rayleigh[1]), self._Tb, self._dmis, self._EAL, self._rp, self._col, self._ev,
                 self._grp, self._gcol, self._gv, self._cidx, self._cpar,
@@ -553,7 +553,7 @@ class FEModel:
         """One compiled pass: reduced r and M a (a may be empty), full q and v."""
         pq, pv, pa = self.prescribed_at(t)
         r, ma, qf, vf, P, fc, Fn = residual_kernel(q, v, a, self._free_idx, self._pdof, pq, pv, pa,
-                                                   *self.kernel_args)
+                                                   self.kernel_args)
         self._last_contact = (qf, vf, fc, Fn)
         if self.bends:
             fb = np.zeros(qf.size)

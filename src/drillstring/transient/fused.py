@@ -53,12 +53,12 @@ def _point_laws(kind, dofs, par, qf, vf, red, r):
 
 @njit(cache=True)
 def balance_kernel(x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, free, pdof, pq, pv, pa, red_idx,
-                   kind, dofs, par, Mfp, grav, loads, Pfix, geo, ray_a, ray_b, Tb, dmis, EAL, rp, col, ev,
-                   grp, gcol, gv, cidx, cpar, me, ub, dcoef, sdof, sk, bnode, bM, bG, cplane, cbars, cG):
+                   kind, dofs, par, md):
     """Kinematics, residual with point laws, and balance at the increment x (module docstring).
 
     :func:`~drillstring.integrators.generalized_alpha.kinematics`, the residual of
-    :func:`~drillstring.fem.kernels.residual_kernel` (the same helpers) with the point laws, and
+    :func:`~drillstring.fem.kernels.residual_kernel` of the model ``md`` (its
+    :class:`~drillstring.fem.kernels.ResidualData`; the same helpers) with the point laws, and
     :func:`~drillstring.integrators.generalized_alpha.balance`, in one call. Returns ``red``
     (6,n): the rows R, g, a, v, q, M a (the integrator's), ‖R‖, R_ref, ``full`` (3,nf): the rows
     q, v, a of all DOFs, the contact forces (nc,4) and normal forces (nc,). Stacked rows: every
@@ -66,14 +66,13 @@ def balance_kernel(x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, free, pdof, 
     """
     n = free.shape[0]
     red = np.empty((6, n))
-    full = np.zeros((3, grav.shape[0]))
+    full = np.zeros((3, md.grav.shape[0]))
     a, v, q = kinematics(x, c0, q_n, v_tilde, bh2, gh)
     qf, vf, af = full[0], full[1], full[2]
     expand_free(q, v, a, free, pdof, pq, pv, qf, vf, af)
-    f, fm, _, fc, Fn = dynamic_forces(qf, vf, af, geo, Pfix, Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, cidx, cpar,
-                                      me, ub, dcoef, sdof, sk, bnode, bM, bG, cplane, cbars, cG, ray_a, ray_b)
+    f, fm, _, fc, Fn = dynamic_forces(qf, vf, af, md)
     g, Ma = red[1], red[5]
-    reduce_forces(f, fm, grav, loads, Mfp, pa, free, g, Ma)
+    reduce_forces(f, fm, md.grav, md.loads, md.Mfp, pa, free, g, Ma)
     _point_laws(kind, dofs, par, qf, vf, red_idx, g)
     for p in range(pdof.shape[0]):      # after the passes: the observer's full a has a_p too
         af[pdof[p]] = pa[p]
@@ -122,7 +121,7 @@ class _FusedBalance:
         pq, pv, pa = self._at(t)
         red, nR, ref, full, fc, Fn = balance_kernel(
             x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, self.free, self.pdof, pq, pv, pa, self.red,
-            self.kind, self.dofs, self.par, *self.model.kernel_args)
+            self.kind, self.dofs, self.par, self.model.kernel_args)
         R, g, a, v, q, Ma = red
         qf, vf, af = full
         self.model.note_contact(qf, vf, fc, Fn)
@@ -161,9 +160,7 @@ def _dot(x):
 @njit(cache=True)
 def run_steps(q, v, a, g, Ma, a_prev, G, H, Pinv, index, ts, PQ, PV, PA, PAR, am, af, beta, gamma, h,
               max_iter, rtol_q, atol_q, rtol_r, atol_r, refactor_ratio, hole_idx, clearance, lim,
-              free, pdof, red_idx, kind, dofs, Mfp, grav, loads, Pfix, geo, ray_a, ray_b, Tb, dmis, EAL, rp, col,
-              ev, grp, gcol, gv, cidx, cpar, me, ub, dcoef, sdof, sk, bnode, bM, bG, cplane, cbars, cG,
-              Q, V, A, Gs, Ms, QF, VF, AF, FC, FN, NIT):
+              free, pdof, red_idx, kind, dofs, md, Q, V, A, Gs, Ms, QF, VF, AF, FC, FN, NIT):
     """Up to ``ts.size`` full steps of size h of the generalized-α solver's modified Newton, with the
     factorization (G, H, Pinv, index) of its iteration matrix kept throughout.
 
@@ -175,25 +172,23 @@ def run_steps(q, v, a, g, Ma, a_prev, G, H, Pinv, index, ts, PQ, PV, PA, PAR, am
     and the caller takes that step in Python, which repeats the same iterations up to there.
 
     State of the last accepted step in: q, v, a, g (its force), Ma (its M a), a_prev (the
-    acceleration before it). Per step m of the batch: ts[m] its end time, PQ/PV/PA[m] the
+    acceleration before it). The model: ``md`` (its :class:`~drillstring.fem.kernels.ResidualData`),
+    its DOF maps and point laws as :func:`balance_kernel` takes them. Per step m of the batch: ts[m] its end time, PQ/PV/PA[m] the
     prescribed motions, PAR[m] the point laws' parameters at ts[m]. Accepted steps go to rows m
     of Q, V, A, Gs, Ms (free DOFs: q, v, a, g, M a), QF, VF, AF (full q, v, a), FC, FN (contact
     forces at the contact nodes), NIT (Newton iterations). Returns (accepted steps, reason:
     BATCH_FULL or BATCH_NEEDS_PYTHON).
     """
-    n = q.shape[0]
     cm, cf = 1.0 - am, 1.0 - af
     bh2, gh = beta * h * h, gamma * h
     q_n, v_n, a_n, g_n, Ma_last, a_p = q, v, a, g, Ma, a_prev
     for m in range(ts.shape[0]):
-        t1 = ts[m]
         c0, v_tilde, x = _predict(v_n, a_n, h, beta, gamma, a_p)
         Ma_n = am * Ma_last
         f_n = af * g_n
         red, nR, ref, full, fc, Fn = balance_kernel(
             x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, free, pdof, PQ[m], PV[m], PA[m], red_idx, kind, dofs,
-            PAR[m], Mfp, grav, loads, Pfix, geo, ray_a, ray_b, Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, cidx, cpar,
-            me, ub, dcoef, sdof, sk, bnode, bM, bG, cplane, cbars, cG)
+            PAR[m], md)
         if not np.isfinite(nR):
             return m, BATCH_NEEDS_PYTHON
         prev = np.inf
@@ -207,8 +202,7 @@ def run_steps(q, v, a, g, Ma, a_prev, G, H, Pinv, index, ts, PQ, PV, PA, PAR, am
                 return m, BATCH_NEEDS_PYTHON
             red2, nR2, ref2, full2, fc2, Fn2 = balance_kernel(
                 x_new, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, free, pdof, PQ[m], PV[m], PA[m], red_idx, kind,
-                dofs, PAR[m], Mfp, grav, loads, Pfix, geo, ray_a, ray_b, Tb, dmis, EAL, rp, col, ev, grp, gcol, gv,
-                cidx, cpar, me, ub, dcoef, sdof, sk, bnode, bM, bG, cplane, cbars, cG)
+                dofs, PAR[m], md)
             if nR2 > nR:               # _attempt rebuilds the stale tangent here: Python's step
                 return m, BATCH_NEEDS_PYTHON
             x = x_new
@@ -329,7 +323,7 @@ class BatchStepper:
         m, why = run_steps(state.q, state.v, state.a, state.force, c.Ma, c.a_prev, G, H, Pinv, index, ts,
                            self._PQ[sl], self._PV[sl], self._PA[sl], self._PAR[sl],
                            sv.alpha_m, sv.alpha_f, sv.beta, sv.gamma, self.dt, *self._newton, *self._hole,
-                           self.free, self.pdof, self.red, self.kind, self.dofs, *self.model.kernel_args,
+                           self.free, self.pdof, self.red, self.kind, self.dofs, self.model.kernel_args,
                            self._Q, self._V, self._A, self._G, self._M, self.qf, self.vf, self.af, self.fc, self.fn,
                            self.n_iter)
         self.last_t = ts[:m]

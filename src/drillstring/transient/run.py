@@ -217,7 +217,8 @@ def _attrs(prep: Prepared) -> dict:
 
 def run_transient(case, out, *, resume: bool = False, duration: float | None = None,
                   progress: Callable[[dict], None] | None = None, max_steps: int | None = None,
-                  prepared: Prepared | None = None, observers: list[Observer] | None = None) -> Path:
+                  prepared: Prepared | None = None, observers: list[Observer] | None = None,
+                  batches: bool = True) -> Path:
     """Run the transient simulation of ``case`` into the results file ``out`` (netCDF).
 
     ``resume``: continue from the checkpoint next to ``out``. ``duration`` overrides
@@ -226,6 +227,8 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
     called about twice a second with a dict: t, t_end, steps, rtf (simulated/wall time),
     newton_per_step, rejected. ``observers``: more observers of the run
     (:class:`~.observe.Observer`), after the standard ones (:func:`~.observe.default_observers`).
+    ``batches``: False takes every step through the solver's own (Python) step, the path the
+    compiled batches (:func:`~.fused.run_steps`) repeat bit for bit (tests and benchmarks).
     """
     out = Path(out)
     prep = prepared if prepared is not None else prepare(case, duration=duration)
@@ -315,7 +318,7 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
 
     # steps in compiled batches (fused.run_steps) where the solver's own step is not needed:
     # a batch ends at a checkpoint, at the run's end and at max_steps
-    stepper = batch_stepper(prep, dt)
+    stepper = batch_stepper(prep, dt) if batches else None
     stop = StopSignals().__enter__()   # SIGTERM / SIGINT: stop after the step (batch), flush, checkpoint
     try:
         while k < n_steps:
