@@ -50,6 +50,13 @@ def test_batches_take_the_same_steps_as_the_python_path(tmp_path):
     # equal to the last bit on this case; 1e-13 leaves room for a BLAS dot of another build
     np.testing.assert_allclose(np.array(batched.q), np.array(python.q), rtol=1e-13, atol=1e-18)
     np.testing.assert_allclose(np.array(batched.v), np.array(python.v), rtol=1e-13, atol=1e-16)
+    # and every variable of the results file: the standard observers see a whole batch at once
+    # (Observers.step_batch) in the batched run, each step in the Python one
+    with xr.open_dataset(tmp_path / "batched.nc") as a, xr.open_dataset(tmp_path / "python.nc") as b:
+        assert set(a.data_vars) == set(b.data_vars) and a.sizes == b.sizes
+        for name in a.data_vars:
+            if np.issubdtype(a[name].dtype, np.number):
+                np.testing.assert_allclose(a[name].values, b[name].values, rtol=1e-13, atol=1e-12, err_msg=name)
 
 
 def test_killed_batched_run_resumes_and_matches(tmp_path):
