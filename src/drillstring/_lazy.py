@@ -7,15 +7,27 @@ the names are listed once and each submodule is imported on first access::
     from .._lazy import exports
     __getattr__, __dir__, __all__ = exports(__name__, {"prepare": ".run", "SimulationSpec": ".spec"})
 
-``from pkg import name`` and ``pkg.name`` behave as with an eager import. A name that is also a
-submodule's name (``torsion.run_case``) must stay an eager import: the import system sets the
-submodule as the package attribute, which a module ``__getattr__`` cannot override.
+``from pkg import name`` and ``pkg.name`` behave as with an eager import, also for a name that is
+a submodule's name too (``torsion.run_case``, ``lumped.derive``): importing a submodule makes
+the import system set it as the package attribute, which would hide the function of that name;
+the package's module class drops that assignment, so ``pkg.run_case`` is the function, as after
+an eager ``from .run_case import run_case`` (the submodule stays in ``sys.modules``).
 """
 from __future__ import annotations
 
 import importlib
 import sys
+import types
 from typing import Callable
+
+
+class _Package(types.ModuleType):
+    """A package whose exported names are never shadowed by submodules of the same name."""
+
+    def __setattr__(self, name: str, value) -> None:
+        if isinstance(value, types.ModuleType) and name in self.__dict__.get("_lazy_exports", ()):
+            return
+        super().__setattr__(name, value)
 
 
 def exports(package: str, names: dict[str, str]) -> tuple[Callable, Callable, list[str]]:
@@ -35,4 +47,7 @@ def exports(package: str, names: dict[str, str]) -> tuple[Callable, Callable, li
     def __dir__() -> list[str]:
         return sorted(set(vars(sys.modules[package])) | set(names))
 
+    module = sys.modules[package]
+    module._lazy_exports = frozenset(names)
+    module.__class__ = _Package
     return __getattr__, __dir__, list(names)

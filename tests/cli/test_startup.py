@@ -61,6 +61,25 @@ def test_check_of_a_transient_case_imports_neither_numba_nor_xarray():
     assert not {"pint", *HEAVY} & set(info["modules"]), {"pint", *HEAVY} & set(info["modules"])
 
 
+def test_check_of_a_lumped_case_imports_no_plotting_nor_solver():
+    info, out = _probe("check", str(ROOT / "examples" / "pz5_2d" / "case.toml"))
+    assert info["code"] == 0 and "case is valid" in out
+    assert not {"pint", *HEAVY} & set(info["modules"]), {"pint", *HEAVY} & set(info["modules"])
+
+
+def test_lazy_package_names_are_the_objects_not_the_submodules():
+    # torsion.run_case and lumped.derive are both a submodule and a function of that name: the
+    # package attribute is the function (as with the eager imports), whichever is imported first
+    code = ("import drillstring.torsion.run_case, drillstring.lumped.derive\n"
+            "from drillstring.torsion import run_case\nfrom drillstring.lumped import derive, LumpedParameters\n"
+            "import drillstring.torsion as t, types\n"
+            "assert callable(run_case) and not isinstance(run_case, types.ModuleType) and t.run_case is run_case\n"
+            "assert callable(derive) and not isinstance(derive, types.ModuleType)\n"
+            "assert 'simulate' in dir(t) and set(t.__all__) >= {'run_case', 'simulate', 'torsion_spec'}\n")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=300)
+    assert r.returncode == 0, r.stderr[-2000:]
+
+
 def test_help_lines_are_the_commands_own():
     """The light registry of cli.py says what each command's docstring says, and each module
     registers the command of its own name."""

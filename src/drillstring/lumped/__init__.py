@@ -12,12 +12,15 @@ fluid terms), :mod:`.equations` (compiled right-hand side, eqs. 1-13), :mod:`.so
 (xarray Dataset, netCDF), :mod:`.figures` (Figs. 3-6), :mod:`.from_case` (parameters from a
 :class:`~drillstring.case.Case`).
 """
-from .derive import Derived, derive
-from .figures import plot_lumped, plot_study
-from .from_case import lumped_from_case
-from .params import LumpedParameters, lumped_parameters
-from .postprocess import summary
-from .results import load, parameters_of, run_lumped, save
+# names imported on first use (drillstring._lazy): `import drillstring.lumped.from_case` (what
+# `drillstring check` needs) pulls in neither matplotlib nor the solver
+from .._lazy import exports
 
-__all__ = ["LumpedParameters", "lumped_parameters", "Derived", "derive", "run_lumped", "save",
-           "load", "parameters_of", "plot_lumped", "plot_study", "summary", "lumped_from_case"]
+__getattr__, __dir__, __all__ = exports(__name__, {
+    **dict.fromkeys(["LumpedParameters", "lumped_parameters"], ".params"),
+    **dict.fromkeys(["Derived", "derive"], ".derive"),
+    **dict.fromkeys(["run_lumped", "save", "load", "parameters_of"], ".results"),
+    **dict.fromkeys(["plot_lumped", "plot_study"], ".figures"),
+    "summary": ".postprocess",
+    "lumped_from_case": ".from_case",
+})

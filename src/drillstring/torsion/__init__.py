@@ -4,15 +4,16 @@ Build a model from plain arrays with ``string_from_arrays`` + ``TorsionModel`` (
 ``model_from_case``; ``model_from_segments`` for segment tables), run it with ``simulate`` and analyse with the functions of
 ``drillstring.torsion.analysis``.
 """
-from drillstring.torsion.build import model_from_case, model_from_segments
-from drillstring.torsion.friction import SoftStringFriction, friction_torque, static_capacity_per_metre
-from drillstring.torsion.model import TorsionModel, TorsionString, segment_nodes, string_from_arrays
-from drillstring.torsion.simulate import TorsionResult, simulate
-from drillstring.torsion.topdrive import ImposedSpeed, PITopDrive, SpeedRamp
-from drillstring.torsion.spec import TorsionSpec, torsion_spec
-from drillstring.torsion.run_case import run_case
+# names imported on first use (drillstring._lazy): `import drillstring.torsion.spec` (what
+# `drillstring check` needs) pulls in neither the simulation nor its analysis (scipy, xarray)
+from .._lazy import exports
 
-__all__ = ["ImposedSpeed", "PITopDrive", "SoftStringFriction", "SpeedRamp", "TorsionModel",
-           "TorsionResult", "TorsionSpec", "TorsionString", "run_case", "torsion_spec", "friction_torque", "model_from_case",
-           "model_from_segments", "segment_nodes", "simulate",
-           "static_capacity_per_metre", "string_from_arrays"]
+__getattr__, __dir__, __all__ = exports(__name__, {
+    **dict.fromkeys(["model_from_case", "model_from_segments"], ".build"),
+    **dict.fromkeys(["SoftStringFriction", "friction_torque", "static_capacity_per_metre"], ".friction"),
+    **dict.fromkeys(["TorsionModel", "TorsionString", "segment_nodes", "string_from_arrays"], ".model"),
+    **dict.fromkeys(["TorsionResult", "simulate"], ".simulate"),
+    **dict.fromkeys(["ImposedSpeed", "PITopDrive", "SpeedRamp"], ".topdrive"),
+    **dict.fromkeys(["TorsionSpec", "torsion_spec"], ".spec"),
+    "run_case": ".run_case",
+})
