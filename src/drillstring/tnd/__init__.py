@@ -11,15 +11,16 @@ Quick use::
 The physics works on plain arrays (:class:`StationModel`, :func:`evaluate`) so it can be used
 and tested without a case file.
 """
-from .analysis import evaluate, evaluate_case, max_wob
-from .broomstick import Broomstick, broomstick, broomstick_case
-from .buckling import BucklingLimits, HelicalModel, limits
-from .figures import plot_broomstick, plot_force_torque, plot_side_force, save_all
-from .loadcases import LOAD_CASE_NAMES, LoadCase, combined, standard_load_cases
-from .result import LoadCaseResult, TndResult
-from .stations import StationModel, build_stations
+# names imported on first use (drillstring._lazy): the physics does not import the figures
+# (matplotlib) nor the tables (xarray) until they are asked for
+from .._lazy import exports
 
-__all__ = ["evaluate", "evaluate_case", "max_wob", "Broomstick", "broomstick", "broomstick_case",
-           "BucklingLimits", "HelicalModel", "limits", "plot_broomstick", "plot_force_torque",
-           "plot_side_force", "save_all", "LOAD_CASE_NAMES", "LoadCase", "combined",
-           "standard_load_cases", "LoadCaseResult", "TndResult", "StationModel", "build_stations"]
+__getattr__, __dir__, __all__ = exports(__name__, {
+    **dict.fromkeys(["evaluate", "evaluate_case", "max_wob"], ".analysis"),
+    **dict.fromkeys(["Broomstick", "broomstick", "broomstick_case"], ".broomstick"),
+    **dict.fromkeys(["BucklingLimits", "HelicalModel", "limits"], ".buckling"),
+    **dict.fromkeys(["plot_broomstick", "plot_force_torque", "plot_side_force", "save_all"], ".figures"),
+    **dict.fromkeys(["LOAD_CASE_NAMES", "LoadCase", "combined", "standard_load_cases"], ".loadcases"),
+    **dict.fromkeys(["LoadCaseResult", "TndResult"], ".result"),
+    **dict.fromkeys(["StationModel", "build_stations"], ".stations"),
+})
