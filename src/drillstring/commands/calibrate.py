@@ -43,7 +43,7 @@ def calibrate(case_file: Path = typer.Argument(..., help="Case file (TOML) of th
     """Fit friction factors per hole section to the measured hook loads and torques of LOG."""
     from ..case import load_case
     from ..errors import CaseError
-    from ..field import Rules, calibrate as fit, classify, read_log
+    from ..field import Rules, calibrate as fit, check_depths, classify, read_log, resolve_sections
     from ..field.calibrate import bootstrap as run_bootstrap
     from ..field.figures import plot_calibration
     from ..field.writeback import write_case as write_back
@@ -61,7 +61,9 @@ def calibrate(case_file: Path = typer.Argument(..., help="Case file (TOML) of th
     if show_rules:
         print_table("classification rules (--rule NAME=VALUE)", [{"rule": n, "value": v, "decides": d}
                                                                   for n, v, d in rules.describe()])
+    resolve_sections(case, sections)                 # a bad --sections before the log is read
     lg = read_log(log_file)
+    check_depths(lg, case.td)
     cls = classify(lg, rules, fitted=fams)
     console.print(f"log {log_file.name}: {lg.n} samples; by operation (kept / all): " + ", ".join(
         f"{k} {v[1]}/{v[0]}" for k, v in cls.counts().items()))
