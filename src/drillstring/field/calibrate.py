@@ -29,7 +29,7 @@ from scipy.optimize import least_squares
 from ..errors import CaseError
 from ..tnd.adapter import DEFAULT_RPM, DEFAULT_TRIP_SPEED
 from ..tnd.loadcases import LoadCase
-from .classify import FITTED_DEFAULT, LABELS, Classification, Rules, classify
+from .classify import FITTED_DEFAULT, Classification, Rules, classify
 from .log import FieldLog, check_depths
 from .model import ModelGrid, SectionGroup, resolve_sections
 
@@ -278,7 +278,7 @@ def calibrate(case, lg: FieldLog, *, sections: str | Sequence[str] = ("cased", "
     if not used:
         counts = ", ".join(f"{k}: {v[1]} kept of {v[0]}" for k, v in cls.counts().items())
         raise CaseError("LOG", lg.source, f"no load case has {min_samples} usable samples ({counts}); see the "
-                                         f"classification rules (--rules)")
+                                         f"classification rules (--show-rules, --rule)")
     lcs = [_case_of(f, cls, lg, index[f], case) for f in used]
 
     # parameters: one per group, or per group and family kind
