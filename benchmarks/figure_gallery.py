@@ -1,7 +1,7 @@
 """Every figure of every bundled example, into one folder to look at.
 
     python benchmarks/figure_gallery.py [--out out/gallery] [--only jinqian_511_7_h1,pz5_2d]
-                                        [--transient 0.3] [--lumped 5] [--torsion 10]
+                                        [--transient 0.3] [--lumped 5] [--torsion 10] [--units field]
 
 For each ``examples/<name>/case.toml``: the well figures and string schematic (``well/``), the
 soft-string torque and drag with its broomstick chart (``tnd/``), the FE static equilibrium
@@ -27,8 +27,11 @@ def _stage(label: str, fn):
     return paths
 
 
-def gallery(name: str, out: Path, t_transient: float, t_lumped: float, t_torsion: float) -> list[Path]:
+def gallery(name: str, out: Path, t_transient: float, t_lumped: float, t_torsion: float,
+            units: str = "si") -> list[Path]:
     import xarray as xr
+
+    from drillstring.display_units import display_units
 
     from drillstring.case import load_case
     from drillstring.fem.analysis import modal_analysis, static_analysis
@@ -39,12 +42,14 @@ def gallery(name: str, out: Path, t_transient: float, t_lumped: float, t_torsion
     case = load_case(ROOT / "examples" / name / "case.toml")
     d = out / name
     print(f"{name} ({case.name}, model {case.model})")
-    paths = _stage("well", lambda: well_figures(case, d / "well"))
+    u = display_units(units)
+    paths = _stage("well", lambda: well_figures(case, d / "well", u))
     soft = evaluate_case(case)
     broom = broomstick_case(case, n_depths=25) if case.string.reaches_surface else None
-    paths += _stage("tnd", lambda: save_all(soft, d / "tnd", broom, title=case.name))
-    paths += _stage("static", lambda: static_figures(static_analysis(case), d / "static", soft, title=case.name))
-    paths += _stage("modal", lambda: modal_figures(modal_analysis(case), d / "modal", title=case.name))
+    paths += _stage("tnd", lambda: save_all(soft, d / "tnd", broom, title=case.name, units=u))
+    paths += _stage("static", lambda: static_figures(static_analysis(case), d / "static", soft, title=case.name,
+                                                     units=u))
+    paths += _stage("modal", lambda: modal_figures(modal_analysis(case), d / "modal", title=case.name, units=u))
     if case.model == "lumped":
         from drillstring.lumped import plot_lumped, run_lumped
         from drillstring.lumped.from_case import lumped_from_case
@@ -52,7 +57,7 @@ def gallery(name: str, out: Path, t_transient: float, t_lumped: float, t_torsion
         def lumped():
             ds = run_lumped(lumped_from_case(case), t_end=t_lumped)
             ds.attrs["case_name"] = case.name
-            return plot_lumped(ds, d / "run")
+            return plot_lumped(ds, d / "run", units=u)
         paths += _stage("lumped", lumped)
     elif case.model == "torsion":
         from drillstring.torsion import run_case
@@ -61,7 +66,7 @@ def gallery(name: str, out: Path, t_transient: float, t_lumped: float, t_torsion
         def torsion():
             p = run_case(case, d / "run" / "torsion.nc", duration=t_torsion)
             with xr.open_dataset(p, engine="h5netcdf") as ds:
-                return plot_torsion(ds.load(), d / "run")
+                return plot_torsion(ds.load(), d / "run", units=u)
         paths += _stage("torsion", torsion)
     elif case.simulation is not None and t_transient > 0:
         from drillstring.transient import run_transient
@@ -70,7 +75,7 @@ def gallery(name: str, out: Path, t_transient: float, t_lumped: float, t_torsion
         def transient():
             p = run_transient(case, d / "run" / "transient.nc", duration=t_transient)
             with xr.open_dataset(p, engine="h5netcdf") as ds:
-                return plot_transient(ds.load(), d / "run")
+                return plot_transient(ds.load(), d / "run", units=u)
         paths += _stage("transient", transient)
     return paths
 
@@ -82,11 +87,12 @@ def main(argv=None) -> None:
     ap.add_argument("--transient", type=float, default=0.3, help="simulated seconds of the FE runs (0: none)")
     ap.add_argument("--lumped", type=float, default=5.0, help="simulated seconds of the lumped run")
     ap.add_argument("--torsion", type=float, default=10.0, help="simulated seconds of the torsional run")
+    ap.add_argument("--units", default="si", help="si or field (ft, in, klbf, ft·lbf, °/100 ft)")
     a = ap.parse_args(argv)
     names = [n for n in a.only.split(",") if n] or sorted(p.parent.name for p in (ROOT / "examples").glob("*/case.toml"))
     total = []
     for n in names:
-        total += gallery(n, a.out, a.transient, a.lumped, a.torsion)
+        total += gallery(n, a.out, a.transient, a.lumped, a.torsion, a.units)
     print(f"{len(total)} figures under {a.out}/")
 
 

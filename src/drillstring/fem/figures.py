@@ -43,7 +43,8 @@ def _profile_pair(title: str, xlabel: str, md, curves, bha_top, extra=None, unit
     if above.any() and curves:   # whole string on the scale of the string above the BHA
         ref = max(float(np.nanmax(np.abs(y[above]))) for _, y in curves)
         peak = max(float(np.nanmax(np.abs(y))) for _, y in curves)
-        if ref > 0 and peak > 1.5 * ref:
+        # zoom only to a real scale: round-off (1e-12 of the peak) above the BHA is no scale
+        if ref > 1e-3 * peak and peak > 1.5 * ref:
             axes[0].set_xlim(0, 1.3 * ref)
             to = (f"{peak:.0f}" if units is None or units.system == "si" or not quantity
                   else f"{peak * units.factor(quantity) / _drawn_factor(quantity):.0f} {units.unit(quantity)}")
@@ -82,6 +83,8 @@ def static_figures(res: StaticResult, out: Path, soft=None, title: str = "", uni
                               units, "displacement")
     for ax in axes:
         ax.set_xlim(left=0)
+    if np.nanmax(np.abs(res.node["radial_offset"])) < 1e-6:      # < 1 µm everywhere: say why the curves lie on 0
+        no_data(axes[0], "the string stays on the hole axis\nin every load case (straight vertical hole)")
     written.append(_save(fig, out / "deflection.png"))
 
     q = res.contact_per_length()

@@ -188,6 +188,9 @@ def plot_profiles(ds: xr.Dataset, units=None):
                 ax.set_xlabel(f"impacts per {units.unit('depth')}")
         if not np.any(series[3][1][sel] > 0):
             no_data(axes[r, 3], "no impacts")
+        for c in range(3):       # a profile that is zero all along: say so rather than leave it blank
+            if not np.any(np.nan_to_num(series[c][2][sel]) > 0):
+                no_data(axes[r, c], "zero all along\n(no wall contact recorded)")
     axes[0, 3].set_title(f"onsets where peak contact ≥ {IMPACT_FORCE:g} N", fontsize=8)
     axes[1, 0].set_title("BHA (shaded above)", fontsize=8)
     unique_legend(axes[0, 0], fontsize=8, loc="upper right")
