@@ -118,6 +118,13 @@ def test_hook_speed_sign_is_read_the_same_way(case):
         assert drop == pytest.approx(40e3, rel=1e-3)   # rotating: no axial friction, the WOB itself
 
 
+def test_tnd_result_states_its_vertical_buckling_conditions(case):
+    from drillstring.tnd.buckling import VERTICAL_CONDITIONS
+    res = evaluate_case(case, cases=[LoadCase("rotating_off_bottom", rpm=1.0)])
+    assert res.attrs["vertical_buckling"] == VERTICAL_CONDITIONS
+    assert "pinned" in VERTICAL_CONDITIONS and "8.36" in VERTICAL_CONDITIONS
+
+
 def test_g_from_the_case_in_every_model(case):
     lc = [LoadCase("rotating_off_bottom", rpm=1.0)]
     light = case.replace(g=9.0)

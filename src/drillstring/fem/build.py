@@ -16,7 +16,7 @@ import numpy as np
 
 from ..errors import CaseError
 from ..mesh import build_mesh
-from ..operations import rotating_case
+from ..operations import gravity, rotating_case
 from .boundary import TX, U, EndConditions, drilling_supports
 from .model import Bend, FEModel, Sections, WallContact
 
@@ -91,7 +91,7 @@ def sections_of(case, mesh, eccentricity: float | None = None) -> Sections:
     e = mesh.elem
     ecc = e.eccentricity if eccentricity is None else np.full(mesh.n_elements, float(eccentricity))
     return Sections.from_pipe(e.od, e.id, e.E, e.G, e.rho, case.mud.density, case.mud.added_mass_coefficient,
-                              linear_mass=e.linear_mass, eccentricity=ecc, g=case.g)
+                              linear_mass=e.linear_mass, eccentricity=ecc, g=gravity(case))
 
 
 def wall_contact_of(mesh, v_reg: float = 1e-3, delta_s: float | None = 3e-4, static_ratio: float = 1.0,
