@@ -8,7 +8,10 @@ pick-up and slack-off hook loads and the rotating off-bottom torque, and writes 
 intervals; headers ``name_unit`` as every table of the package, docs/outputs.md), ``residuals.csv`` (every sample used), ``residuals_by_depth.csv`` (mean residual per
 depth bin and where it departs from the model), ``classified.csv`` (each sample's load case and
 why it was dropped), ``calibration.png`` (measured points on the model's curves) and
-``calibrated_case.toml`` (the case with the fitted factors).
+``calibrated_case.toml`` (the case with the fitted factors). ``--units field`` writes the tables
+and draws the figure in ft, klbf and ft·lbf (``md_ft``, ``hook_load_measured_klbf``; friction
+factors are dimensionless); ``--loss soft_l1|huber`` fits robustly (a tight spot does not pull
+the factors; :mod:`drillstring.field.calibrate`).
 """
 from __future__ import annotations
 
@@ -29,6 +32,11 @@ def calibrate(case_file: Path = typer.Argument(..., help="Case file (TOML) of th
                                                                            "out/<case>/calibrate)."),
               families: str = typer.Option("pick_up,slack_off,rotating_off_bottom",
                                            help="Load cases fitted (also back_reaming)."),
+              loss: str = typer.Option("linear", "--loss", help="linear (least squares), soft_l1 or huber (robust: "
+                                                                "samples many noise levels off, a tight spot, weigh "
+                                                                "less)."),
+              units: Optional[str] = typer.Option(None, "--units", help="Table and figure units: si or field "
+                                                                        "(default: the case's display_units)."),
               by_family: bool = typer.Option(False, "--by-family", help="Separate factors for tripping and for "
                                                                         "rotating in every group."),
               rule: List[str] = typer.Option([], "--rule", help="Change a classification rule, e.g. "
@@ -42,6 +50,7 @@ def calibrate(case_file: Path = typer.Argument(..., help="Case file (TOML) of th
               ) -> None:
     """Fit friction factors per hole section to the measured hook loads and torques of LOG."""
     from ..case import load_case
+    from ..display_units import display_units
     from ..errors import CaseError
     from ..field import Rules, calibrate as fit, check_depths, classify, read_log, resolve_sections
     from ..field.calibrate import bootstrap as run_bootstrap
@@ -50,6 +59,7 @@ def calibrate(case_file: Path = typer.Argument(..., help="Case file (TOML) of th
     from ._files import claim, default_out, write_csv
 
     case = load_case(case_file)
+    u = display_units(units, case)
     changes = {}
     for item in rule:
         if "=" not in item:
@@ -68,32 +78,35 @@ def calibrate(case_file: Path = typer.Argument(..., help="Case file (TOML) of th
     console.print(f"log {log_file.name}: {lg.n} samples; by operation (kept / all): " + ", ".join(
         f"{k} {v[1]}/{v[0]}" for k, v in cls.counts().items()))
     cal = fit(case, lg, sections=sections, families=fams, by_family=by_family, spacing=spacing,
-              grid_step=grid_step, classification=cls)
+              grid_step=grid_step, classification=cls, loss=loss)
     if bootstrap:
         run_bootstrap(case, cal, n=bootstrap)
     rows = cal.summary_rows()
-    print_table(f"{case.name}: friction factors fitted to {log_file.name} ({sum(v[1] for v in cls.counts().values())} "
+    print_table(f"{case.name}: friction factors{'' if loss == 'linear' else f' ({loss} loss)'} fitted to {log_file.name} ({sum(v[1] for v in cls.counts().values())} "
                 f"samples, {cal.elapsed_s:.2f} s, {cal.n_evaluations} model evaluations)",
                 [{k: v for k, v in r.items() if k != "sections"} for r in rows], floatfmt="{:.4f}")
     for (fam, ch), sig in cal.sigma.items():
-        unit = "kN" if ch == "hook_load" else "kN·m"
-        console.print(f"  {fam} {ch}: residual {sig / 1e3:.3g} {unit} RMS, correlation time "
+        q = "force" if ch == "hook_load" else "torque"
+        console.print(f"  {fam} {ch}: residual {u(sig, q):.3g} {u.unit(q)} {'RMS' if loss == 'linear' else '(robust scale)'}, correlation time "
                       f"{cal.decay.get((fam, ch), 0.0):.3g} s")
     departs = [r for r in cal.depth_bins() if r["departure"]]
     for text in cal.diagnostics:
         console.print(f"[yellow]note:[/] {text}")
     if departs:
         console.print(f"[yellow]departures from the model[/] in {len(departs)} depth bins (residuals_by_depth.csv), "
-                      "e.g. " + "; ".join(f"{r['load_case']} {r['depth_top_m']:.0f}–{r['depth_bottom_m']:.0f} m: "
-                                          f"{r['mean_residual'] / 1e3:+.1f}" for r in departs[:3]))
+                      "e.g. " + "; ".join(f"{r['load_case']} {u(r['depth_top_m'], 'depth'):.0f}–"
+                                          f"{u(r['depth_bottom_m'], 'depth'):.0f} {u.unit('depth')}: "
+                                          f"{_signed(u, r)}" for r in departs[:3]))
     if out is None:
         out = default_out(case, "calibrate")
     else:
         claim(out, case)
-    written = [write_csv(out / "calibration.csv", rows), write_csv(out / "residuals.csv", cal.residual_rows()),
-               write_csv(out / "residuals_by_depth.csv", _bins_si(cal.depth_bins())),
-               write_csv(out / "classified.csv", _classified_rows(lg, cls))]
-    fig = plot_calibration(cal, title=f"{case.name}: friction calibration on {log_file.name}")
+    # tables in SI (name_unit headers), then in the display units (md_ft, hook_load_measured_klbf)
+    written = [u.convert_csv(write_csv(out / "calibration.csv", rows)),
+               u.convert_csv(write_csv(out / "residuals.csv", cal.residual_rows())),
+               u.convert_csv(write_csv(out / "residuals_by_depth.csv", _bins_si(cal.depth_bins()))),
+               u.convert_csv(write_csv(out / "classified.csv", _classified_rows(lg, cls)))]
+    fig = plot_calibration(cal, title=f"{case.name}: friction calibration on {log_file.name}", units=u)
     fig.savefig(out / "calibration.png", dpi=120)
     written.append(out / "calibration.png")
     if write_case:
@@ -104,6 +117,12 @@ def calibrate(case_file: Path = typer.Argument(..., help="Case file (TOML) of th
         written.append(write_back(case_file, out / "calibrated_case.toml", frictions,
                                   note=f"calibrated on {log_file.name}"))
     console.print("wrote " + ", ".join(str(p) for p in written))
+
+
+def _signed(u, r) -> str:
+    """A bin's mean residual with its unit in the display units (``+25.1 kN``)."""
+    q = "force" if r["channel"] == "hook_load" else "torque"
+    return f"{u(r['mean_residual'], q):+.1f} {u.unit(q)}"
 
 
 def _bins_si(rows):

@@ -15,6 +15,17 @@ in time: their own autocorrelation at lags of 1, 2, … samples within one run, 
 lag where it is not significantly positive (rig signals are not white: heave, stick-slip,
 sensor filters). With uncorrelated residuals ``B = A`` and this is the usual ``(J^T J)^-1 s^2``.
 Optionally a moving-block bootstrap (:func:`bootstrap`) refits resampled residuals.
+
+Robust loss (``loss="soft_l1"`` or ``"huber"``): a tight spot, a ledge or a mis-labelled stand
+gives residuals of many noise levels that pull a least-squares fit. With a robust loss
+:func:`scipy.optimize.least_squares` minimises ``sum rho(r_i)`` of the noise-scaled residuals
+``r_i`` with ``f_scale`` noise standard deviations as the point where the loss turns from
+quadratic to linear; the noise of each channel is then the MAD of its residuals (1.4826 MAD: the
+RMS would count the tight spot as noise). The intervals are the M-estimator's sandwich (Huber
+1967): ``A = sum psi'(r_i) J_i J_i^T`` and ``B`` as above with the influences ``psi(r_i)`` in
+place of the residuals (their variance and autocorrelation), with ``J`` the Jacobian of the
+scaled residuals themselves (not scipy's loss-modified one). With ``loss="linear"``
+(``psi(r) = r``, ``psi' = 1``) this is the estimator above, unchanged.
 """
 from __future__ import annotations
 
@@ -35,13 +46,18 @@ from .model import ModelGrid, SectionGroup, resolve_sections
 
 log = logging.getLogger(__name__)
 
-__all__ = ["Calibration", "Parameter", "calibrate", "bootstrap", "FAMILIES", "Z95"]
+__all__ = ["Calibration", "Parameter", "calibrate", "bootstrap", "FAMILIES", "Z95", "LOSSES"]
 
 Z95 = 1.959963984540054   # two-sided 95 % of the normal distribution (n >> number of parameters)
 #: load-case families that can be fitted, and the measured channels each one fits
 FAMILIES = {"pick_up": ("hook_load",), "slack_off": ("hook_load",), "rotating_off_bottom": ("surface_torque",),
             "back_reaming": ("hook_load", "surface_torque")}
 #: per-family parameters: which factor a family uses when fitting by family
+#: losses of :func:`calibrate` (scipy.optimize.least_squares names)
+LOSSES = ("linear", "soft_l1", "huber")
+#: default robust-loss scale in noise standard deviations: Huber's loss with c = 1.5 keeps about
+#: 96 % of least squares' efficiency on normal noise (Huber 1981, sec. 4.6)
+F_SCALE = 1.5
 _FAMILY_KIND = {"pick_up": "trip", "slack_off": "trip", "rotating_off_bottom": "rotating", "back_reaming": "rotating"}
 
 
@@ -200,6 +216,17 @@ def _autocorrelation(r: np.ndarray, t: np.ndarray, max_lag: int = 60) -> np.ndar
     return np.asarray(rho)
 
 
+def _jacobian(fun, x: np.ndarray, step: float = 1e-4) -> np.ndarray:
+    """Jacobian of the scaled residuals ``fun`` at ``x`` by central differences (``step`` in the
+    friction factor: the model is smooth in it, the error is O(step^2))."""
+    cols = []
+    for k in range(x.size):
+        h = np.zeros_like(x)
+        h[k] = step
+        cols.append((fun(x + h) - fun(x - h)) / (2 * step))
+    return np.column_stack(cols)
+
+
 def _meat(J: np.ndarray, t: np.ndarray, rho: np.ndarray) -> np.ndarray:
     """``sum_ij J_i J_j^T rho(|i - j|)`` over the pairs of one run (samples sorted by time)."""
     B = J.T @ J
@@ -211,6 +238,26 @@ def _meat(J: np.ndarray, t: np.ndarray, rho: np.ndarray) -> np.ndarray:
         C = value * (J[i].T @ J[i + k])
         B += C + C.T
     return B
+
+
+def _psi(r: np.ndarray, loss: str, c: float) -> tuple[np.ndarray, np.ndarray]:
+    """Influence ``psi(r)`` and its slope ``psi'(r)`` of scipy's ``loss`` at scale ``c`` for the
+    residuals ``r`` (scipy minimises ``0.5 c^2 sum rho((r/c)^2)``, so ``psi = rho'(z) r`` and
+    ``psi' = rho'(z) + 2 z rho''(z)`` with ``z = (r/c)^2``)."""
+    if loss == "linear":
+        return r, np.ones_like(r)
+    z = (r / c) ** 2
+    if loss == "soft_l1":
+        return r / np.sqrt(1.0 + z), (1.0 + z) ** -1.5
+    if loss == "huber":
+        inner = z <= 1.0
+        return np.where(inner, r, c * np.sign(r)), inner.astype(float)
+    raise CaseError("--loss", loss, f"one of {', '.join(LOSSES)}")
+
+
+def _robust_scale(r: np.ndarray) -> float:
+    """Normal-consistent scale of residuals that may hold outliers: 1.4826 MAD about the median."""
+    return float(1.4826 * np.median(np.abs(r - np.median(r))))
 
 
 def _case_of(fam: str, cls: Classification, lg: FieldLog, idx: np.ndarray, case) -> LoadCase:
@@ -231,7 +278,8 @@ def _case_of(fam: str, cls: Classification, lg: FieldLog, idx: np.ndarray, case)
 def calibrate(case, lg: FieldLog, *, sections: str | Sequence[str] = ("cased", "open"),
               rules: Rules | None = None, families: Sequence[str] = FITTED_DEFAULT, by_family: bool = False,
               spacing: float = 10.0, grid_step: float = 30.0, min_samples: int = 10,
-              classification: Classification | None = None, model: ModelGrid | None = None) -> Calibration:
+              classification: Classification | None = None, model: ModelGrid | None = None,
+              loss: str = "linear", f_scale: float = F_SCALE) -> Calibration:
     """Fit friction factors per group of hole sections to the log's hook loads and torques.
 
     Parameters
@@ -255,8 +303,16 @@ def calibrate(case, lg: FieldLog, *, sections: str | Sequence[str] = ("cased", "
     model:
         A :class:`ModelGrid` made before for the same case, sections and families (``Calibration.model``
         of an earlier fit): refits of other logs of the same trip skip building the stations.
+    loss, f_scale:
+        ``"linear"`` (least squares), ``"soft_l1"`` or ``"huber"`` (robust: a tight spot does not
+        pull the factors; see the module docstring), with the loss's scale ``f_scale`` in noise
+        standard deviations of each channel.
     """
     t0 = _time.perf_counter()
+    if loss not in LOSSES:
+        raise CaseError("--loss", loss, f"one of {', '.join(LOSSES)}")
+    if not (np.isfinite(f_scale) and f_scale > 0):
+        raise CaseError("f_scale", f_scale, "a positive number of noise standard deviations")
     bad = [f for f in families if f not in FAMILIES]
     if bad:
         raise CaseError("--families", ",".join(bad), f"load cases that can be fitted: {', '.join(FAMILIES)}")
@@ -354,21 +410,23 @@ def calibrate(case, lg: FieldLog, *, sections: str | Sequence[str] = ("cased", "
             th[free] = x
             return residuals(th, sig)
         sol = least_squares(fun, np.clip(x0, 1e-3, 1.99), bounds=(0.0, 2.0), diff_step=1e-4, x_scale=0.1,
-                            xtol=1e-7, ftol=1e-9)
+                            xtol=1e-7, ftol=1e-9, loss=loss, f_scale=f_scale)
         th = theta_start.copy()
         th[free] = sol.x
-        return th, sol
+        return th, sol, fun
 
     diagnostics = []
     if not free.any():
         raise CaseError("--sections", ",".join(p for p in pnames), "no bit depth of the log puts pipe in these sections")
-    theta, sol = fit(theta, sigma)
-    # second pass: each channel weighted by its own residual noise
+    theta, sol, _ = fit(theta, sigma)
+    # second pass: each channel weighted by its own residual noise (robust: the MAD's, so a tight
+    # spot is not counted as noise)
     preds, _, _ = predictions(theta)
     for (_, fam, ch, _, y, _), p in zip(resid_groups, preds):
         r = y - p
-        sigma[(fam, ch)] = float(np.sqrt(np.mean(r ** 2))) or sigma[(fam, ch)]
-    theta, sol = fit(theta, sigma)
+        scale = _robust_scale(r) if loss != "linear" else float(np.sqrt(np.mean(r ** 2)))
+        sigma[(fam, ch)] = scale or sigma[(fam, ch)]
+    theta, sol, fun = fit(theta, sigma)
     sig_fit = dict(sigma)          # the weights of the final fit (sol.jac carries them)
     preds, hook, torque = predictions(theta)
     n_res = sum(y.size for *_, y, _ in resid_groups)
@@ -376,25 +434,31 @@ def calibrate(case, lg: FieldLog, *, sections: str | Sequence[str] = ("cased", "
     dof_factor = n_res / max(n_res - npar, 1)
 
     # covariance: sandwich with each residual group's variance and correlation in time
-    J = sol.jac
+    J = sol.jac if loss == "linear" else _jacobian(fun, theta[free])
     if np.any(~np.isfinite(J)) or np.linalg.matrix_rank(J) < npar:
         raise CaseError("--sections", ",".join(pnames), "the log does not tell these factors apart (singular "
                                                         "Jacobian): fit fewer sections or add load cases")
-    A = J.T @ J
+    A = np.zeros((npar, npar))
     B = np.zeros_like(A)
     decay = {}
     row0 = 0
     for (_, fam, ch, idx, y, t), p in zip(resid_groups, preds):
         m = y.size
         r = (y - p) / sig_fit[(fam, ch)]
+        psi, dpsi = _psi(r, loss, f_scale)
+        Jg = J[row0:row0 + m]
+        A += Jg.T @ (dpsi[:, None] * Jg)
         order = np.argsort(t, kind="stable")
-        rho = _autocorrelation(r[order], t[order])
+        rho = _autocorrelation(psi[order], t[order])
         # correlation time: the sum of the autocorrelation in sample intervals (1 + 2 sum rho = variance inflation)
         decay[(fam, ch)] = float(np.sum(rho) * np.median(np.diff(np.sort(t)))) if rho.size else 0.0
-        s2 = float(np.mean(r ** 2)) * dof_factor
-        sigma[(fam, ch)] = float(np.sqrt(s2)) * sig_fit[(fam, ch)]
-        B += s2 * _meat(J[row0:row0 + m][order], t[order], rho)
+        s2 = float(np.mean(psi ** 2)) * dof_factor
+        # the channel's noise: RMS of the residuals (least squares) or their robust scale
+        sigma[(fam, ch)] = (float(np.sqrt(s2)) if loss == "linear" else _robust_scale(r)) * sig_fit[(fam, ch)]
+        B += s2 * _meat(Jg[order], t[order], rho)
         row0 += m
+    if np.linalg.matrix_rank(A) < npar:
+        raise CaseError("--loss", loss, "the robust fit discounts every sample of a factor; use --loss linear")
     Ainv = np.linalg.inv(A)
     cov_free = Ainv @ B @ Ainv
     cov = np.zeros((len(pnames), len(pnames)))
@@ -438,7 +502,8 @@ def calibrate(case, lg: FieldLog, *, sections: str | Sequence[str] = ("cased", "
                        samples, {"depth": grid, "cases": tuple(used), "fitted": (hook, torque), "initial": (h0, t0_)},
                        float(sol.cost), model.n_evaluations, elapsed, cov, diagnostics, model=model,
                        options={"sections": sections, "families": tuple(families), "by_family": by_family,
-                                "spacing": spacing, "grid_step": grid_step, "min_samples": min_samples})
+                                "spacing": spacing, "grid_step": grid_step, "min_samples": min_samples,
+                                "loss": loss, "f_scale": f_scale})
 
 
 def bootstrap(case, cal: Calibration, n: int = 100, seed: int = 0, block: float | None = None) -> dict:
@@ -474,7 +539,8 @@ def bootstrap(case, cal: Calibration, n: int = 100, seed: int = 0, block: float 
         opts = cal.options
         fit = calibrate(case, lg_b, sections=opts["sections"], families=opts["families"], by_family=opts["by_family"],
                         spacing=opts["spacing"], grid_step=opts["grid_step"], min_samples=opts["min_samples"],
-                        classification=cal.classification, model=cal.model)
+                        classification=cal.classification, model=cal.model, loss=opts.get("loss", "linear"),
+                        f_scale=opts.get("f_scale", F_SCALE))
         values[b] = [p.value for p in fit.parameters]
     interval = {p.name: (float(np.percentile(values[:, k], 2.5)), float(np.percentile(values[:, k], 97.5)))
                 for k, p in enumerate(cal.parameters)}

@@ -1,7 +1,8 @@
 """Figures of a calibration: measured points beside the model's curves, and residuals by depth.
 
 Same conventions as :mod:`drillstring.tnd.figures` (matplotlib :class:`~matplotlib.figure.Figure`
-without pyplot, kN and kN·m, depth down, one colour per load case).
+without pyplot, kN and kN·m, depth down, one colour per load case; ``units``: a
+:class:`~drillstring.display_units.DisplayUnits`, field units relabel the axes in klbf, ft·lbf and ft).
 """
 from __future__ import annotations
 
@@ -9,7 +10,7 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
-from ..plots.style import depth_axis, no_data, plain_ticks, pretty
+from ..plots.style import depth_axis, no_data, plain_ticks, pretty, show_units
 from .calibrate import Calibration
 
 __all__ = ["plot_calibration", "measured_points"]
@@ -36,7 +37,7 @@ def _fmt(p) -> str:
     return f"{p.name} μ = {p.value:.3f} ± {p.hi95 - p.value:.3f}"
 
 
-def plot_calibration(cal: Calibration, title: str = "") -> Figure:
+def plot_calibration(cal: Calibration, title: str = "", units=None) -> Figure:
     """Hook load and torque vs bit depth: the log's kept samples (dots), the model at the fitted
     factors (solid) and at the case's factors (dashed); residuals by depth on the right."""
     fig = Figure(figsize=(16, 6.5))
@@ -81,6 +82,9 @@ def plot_calibration(cal: Calibration, title: str = "") -> Figure:
     ax_r.set_xlabel("hook-load residual, measured − model (kN)")
     ax_q.set_xlabel("torque residual, measured − model (kN·m)")
     depth_axis(ax_h, "bit depth, MD (m)")
+    for ax, q in ((ax_h, "force"), (ax_t, "torque"), (ax_r, "force"), (ax_q, "torque")):
+        show_units(ax, "x", units, q)        # drawn in kN, kN·m and m; ticks and labels in the display units
+    show_units(ax_h, "y", units, "depth")
     cases = [Line2D([], [], color=COLOURS.get(n, f"C{j}"), marker=".", ls="-", label=pretty(n))
              for j, n in enumerate(cal.grid["cases"])]
     styles = [Line2D([], [], color="k", ls="-", label="model, fitted: " + "; ".join(_fmt(p) for p in cal.parameters
