@@ -218,13 +218,13 @@ def _end_forces(qf, dofs, T, K0, off, feq, P, Tq, Mb):
     """Tension, torque (+ drive torque carried down-hole) and bending moment of a few elements:
     rows 6, 9, 10, 11 of K₀ (T q_e + offset) − f_eq (see FEModel.end_force_operator)."""
     d = np.empty(12)
+    r = np.empty(4)
     for k in range(dofs.shape[0]):
         for i in range(12):
             s = off[k, i]
             for j in range(12):
                 s += T[k, i, j] * qf[dofs[k, j]]
             d[i] = s
-        r = np.empty(4)
         for m, i in enumerate((6, 9, 10, 11)):
             s = -feq[k, i]
             for j in range(12):
@@ -277,15 +277,17 @@ MONITOR_ROWS = tuple(MONITOR)
 
 
 @njit(cache=True)
-def _monitor_rows(qf, vf, af, mon, C, P, T, Mb, A, c, I, J):
-    """The monitor quantities (rows in MONITOR_ROWS order, one column per monitor node) in one pass.
+def _monitor_rows(out, qf, vf, af, mon, C, PTM, ms, A, c, I, J):
+    """The monitor quantities into out (rows in MONITOR_ROWS order, one column per monitor
+    node) in one pass; PTM[:, ms[i]]: tension, torque and bending moment of monitor i's element.
 
     Whirl from the lateral displacement (v, w); its direction relative to the spin's sense
     (+1 forward, −1 backward, 0 below 0.1 rad/s); radial and tangential accelerations in the
     whirl frame; von Mises stress at the outer fibre from tension, bending and torque.
     """
-    out = np.empty((len(MONITOR_ROWS), mon.size))
+    P, T, Mb = PTM[0], PTM[1], PTM[2]
     for i in range(mon.size):
+        e = ms[i]
         n = mon[i]
         b = 6 * n
         v, w = qf[b + 1], qf[b + 2]
@@ -295,8 +297,8 @@ def _monitor_rows(qf, vf, af, mon, C, P, T, Mb, A, c, I, J):
         spin = vf[b + 3]
         wsig = -wspeed if spin < 0.0 else wspeed
         co, si = np.cos(ang), np.sin(ang)
-        sig = abs(P[i]) / A[i] + Mb[i] * c[i] / I[i]
-        tau = abs(T[i]) * c[i] / J[i]
+        sig = abs(P[e]) / A[i] + Mb[e] * c[i] / I[i]
+        tau = abs(T[e]) * c[i] / J[i]
         out[0, i] = qf[b]
         out[1, i] = v
         out[2, i] = w
@@ -311,8 +313,8 @@ def _monitor_rows(qf, vf, af, mon, C, P, T, Mb, A, c, I, J):
         out[11, i] = C[0, n]
         out[12, i] = C[1, n]
         out[13, i] = C[2, n]
-        out[14, i] = P[i]
-        out[15, i] = T[i]
+        out[14, i] = P[e]
+        out[15, i] = T[e]
         out[16, i] = np.sqrt(sig * sig + 3.0 * tau * tau)
     return out
 
@@ -347,14 +349,9 @@ def _fill_row(row, qf, vf, af, mon, C, sel, props, axial_top, extra, dofs, TK, O
     row[9] = qf[0]                # hook_position
     row[10] = extra[4]            # newton_iterations
     row[11] = extra[5]            # substeps
-    ms = sel[1:]
-    m = _monitor_rows(qf, vf, af, mon, C, PTM[0][ms], PTM[1][ms], PTM[2][ms], props[0], props[1], props[2],
-                      props[3])
-    o = 12
-    for i in range(m.shape[0]):
-        for k in range(m.shape[1]):
-            row[o] = m[i, k]
-            o += 1
+    # the monitor block in place: row[12:] viewed as (MONITOR_ROWS, monitors), row by row
+    _monitor_rows(row[12:].reshape((len(MONITOR_ROWS), mon.size)), qf, vf, af, mon, C, PTM, sel[1:], props[0],
+                  props[1], props[2], props[3])
 
 
 @njit(cache=True)
