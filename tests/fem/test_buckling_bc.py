@@ -7,8 +7,9 @@ WOB), lengths in units of (EI/w)^(1/3) (17.7 m for 5 in pipe in 1.2 SG mud):
 
 * bit pinned (y = y'' = 0), top held at Λ = L/m (y = y' = 0): f(Λ) = F/(w m) falls slowly with
   the length: 1.94 at Λ = 8.36, 1.65 at 30 (500 m of 5 in pipe), 1.45 at 184 (3000 m), towards
-  1.0188 as Λ → ∞. The lateral reaction at the bit makes y' ~ 1/x far above it (y' solves an
-  Airy equation with a constant right-hand side), so the held top keeps mattering, like ln Λ;
+  1.0188 as Λ → ∞, like 1/ln Λ (f ≈ 1.019 + 2.2/ln Λ). The lateral reaction at the bit makes
+  y' ~ 1/x far above it (y' solves an Airy equation with a constant right-hand side), so the
+  held top keeps mattering;
 * no lateral reaction at the bit (top free laterally): y' = Ai(x − f) exactly and y''(0) = 0 gives
   Ai'(−f) = 0, f = 1.01879 at any length beyond a few m;
 * bit clamped (y' = 0, seed 000 eq. 11): 3.07 at Λ = 56.5 (1000 m), towards Ai's zero 2.338.
@@ -108,8 +109,13 @@ def test_lubinski_194_is_the_pinned_bit_held_at_8_units():
 def test_long_string_tends_to_the_airy_limit():
     # held top: f falls monotonically with length towards Ai'(−f) = 0 ...
     airy = -ai_zeros(1)[1][0]                    # 1.018793
-    f = [ode_coefficient(lam, per=10) for lam in (30.0, 184.0, 1000.0)]
+    lams = (30.0, 184.0, 1000.0)
+    f = [ode_coefficient(lam, per=10) for lam in lams]
     assert f[0] > f[1] > f[2] > airy
+    # like 1/ln Λ (the bit's reaction C shrinks as 1/ln Λ, module docstring): (f − 1.019) ln Λ is
+    # 2.22 at 184 and 2.25 at 1000 units (2.20 at 100, 2.26 at 3000): within 3 %
+    rate = [(fi - airy) * np.log(lam) for fi, lam in zip(f[1:], lams[1:])]
+    assert rate[1] == pytest.approx(rate[0], rel=0.03)
     # ... and with no lateral reaction at the bit (top free) the FE is that limit at any length
     e2, e1 = (fe_coefficient(1000.0, h=h, top="free")[0] - airy for h in (2.0, 1.0))
     # measured 1.0e-3 and 2.5e-4 above the exact Airy zero with 2 m and 1 m elements: second

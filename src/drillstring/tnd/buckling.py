@@ -17,8 +17,8 @@ Formulas and sources:
   the string held laterally (on the axis, vertical) ``LUBINSKI_HELD_LENGTH`` = 8.36 units above
   the bit (148 m for 5 in drill pipe in 1.2 SG mud). The value depends on that length because
   the bit's lateral reaction makes the slope decay only like 1/x above it: held at 30 units (500 m of that pipe) the onset
-  is 1.65, at 184 units (3000 m) 1.45, tending (like ln L) to 1.019 (Ai'(-f) = 0), the value of a
-  string with no lateral reaction at the bit at any length; a clamped bit (seed 000 eq. 11)
+  is 1.65, at 184 units (3000 m) 1.45, tending like 1/ln L (1.019 + 2.2/ln(L/unit)) to
+  1.019 (Ai'(-f) = 0), the value of a string with no lateral reaction at the bit at any length; a clamped bit (seed 000 eq. 11)
   gives more (3.07 at 56.5 units, tending to Ai's zero 2.338). The FE buckling solve
   (:func:`drillstring.fem.buckling.buckling_load`) answers the conditions of its model and so
   gives 1.45-1.65 for a 500-3000 m string held at the hook; 1.94 is the classic screening
