@@ -16,8 +16,6 @@ import numpy as np
 import typer
 
 from ..case import load_case
-from ..fem.analysis import modal_analysis
-from ..fem.figures import modal_figures
 from ._common import console, parse_floats, print_table
 from ._files import claim, default_out
 
@@ -34,6 +32,8 @@ def modal(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
                                                                     "case's display_units)."),
           ) -> None:
     """Modes, Campbell diagram and critical speeds of CASE."""
+    from ..fem.analysis import modal_analysis
+    from ..fem.figures import modal_figures
     case = load_case(case_file)
     from ..display_units import display_units
     u = display_units(units, case)

@@ -4,7 +4,6 @@ from __future__ import annotations
 from pathlib import Path
 
 import typer
-import xarray as xr
 
 from ..errors import CaseError
 from ._common import console
@@ -17,6 +16,7 @@ def plot(result: Path = typer.Argument(..., help="Results file (netCDF) of `dril
          ) -> None:
     """Figures of RESULT: orbits, whirl, spin, forces at monitors, profiles along MD, hook load
     (a transient run); or the figures of a static.nc / modal.nc result."""
+    import xarray as xr
     if not result.exists():
         raise CaseError("RESULT", str(result), "no such file")
     out = result.with_suffix("") if out is None else out

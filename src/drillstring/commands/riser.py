@@ -17,13 +17,9 @@ from typing import Optional
 
 import numpy as np
 import typer
-import xarray as xr
 
 from ..case import load_case
 from ..errors import CaseError
-from ..riser.analysis import riser_from_case, riser_static, riser_transient
-from ..riser.figures import coupled_figures, envelope_figure, modes_figure, time_figure
-from ..riser.model import mode_shapes
 from ._common import console, print_table
 from ._files import claim, default_out, write_csv
 
@@ -38,6 +34,10 @@ def riser(case_file: Path = typer.Argument(..., help="Case file (TOML) with [ris
                                                                     "case's display_units)."),
           ) -> None:
     """Static, modal and time response of the riser of CASE in its sea."""
+    import xarray as xr
+    from ..riser.analysis import riser_from_case, riser_static, riser_transient
+    from ..riser.figures import coupled_figures, envelope_figure, modes_figure, time_figure
+    from ..riser.model import mode_shapes
     case = load_case(case_file)
     from ..display_units import display_units
     u = display_units(units, case)

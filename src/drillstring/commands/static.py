@@ -16,9 +16,6 @@ import typer
 from ..case import load_case
 from ..display_units import display_units
 from ..errors import CaseError
-from ..fem.analysis import static_analysis
-from ..fem.build import FEOptions
-from ..fem.figures import static_figures
 from ._common import console, print_table
 from ._files import claim, default_out, write_csv
 
@@ -34,6 +31,9 @@ def static(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
                                                                      "case's display_units)."),
            ) -> None:
     """Stiff-string (FE) static equilibrium of CASE: deflection, contact, axial force, torque, stress."""
+    from ..fem.build import FEOptions
+    from ..fem.analysis import static_analysis
+    from ..fem.figures import static_figures
     case = load_case(case_file)
     u = display_units(units, case)
     if bit_tilt not in ("free", "fixed"):

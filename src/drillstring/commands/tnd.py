@@ -16,7 +16,7 @@ from rich.table import Table
 
 from ..case import load_case
 from ..display_units import display_units
-from ..tnd import HelicalModel, broomstick_case, evaluate_case, save_all
+from ..tnd.buckling import HelicalModel
 from ._common import console, parse_floats
 from ._files import claim, default_out
 
@@ -38,6 +38,7 @@ def tnd(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
                                                                "(see drillstring calibrate)."),
         ) -> None:
     """Soft-string torque and drag of CASE for the standard load cases."""
+    from ..tnd import broomstick_case, evaluate_case, save_all   # numba, matplotlib: when run
     case = load_case(case_file)
     u = display_units(units, case)
     res = evaluate_case(case, spacing=spacing, friction=friction, helical_model=helical,

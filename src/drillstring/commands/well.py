@@ -8,7 +8,6 @@ import typer
 
 from ..case import load_case
 from ..display_units import display_units
-from ..plots.well_figures import well_figures
 from ._common import console, print_table
 from ._files import claim, default_out, write_csv
 
@@ -36,6 +35,7 @@ def well(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
          units: Optional[str] = typer.Option(None, "--units", help="Table units: si or field (default: the case's "
                                                                    "display_units).")) -> None:
     """Print the survey table of CASE; write it as CSV with the well figures."""
+    from ..plots.well_figures import well_figures
     case = load_case(case_file)
     u = display_units(units, case)
     if out is None:
