@@ -13,17 +13,17 @@ Formulas and sources:
   (Wu & Juvkam-Wold 1993): ``5.55 (EI w^2)^(1/3)``. Conditions of the 1.94 (checked against
   the FE and an independent solve of EI y'''' - ((w x - F) y')' = 0 in
   ``tests/fem/test_buckling_bc.py``; lengths in units of (EI/w)^(1/3), w buoyed, as here):
-  the bit held on the hole axis and free to tilt (pinned), no wall contact before onset, and
-  the string held laterally (on the axis, vertical) ``LUBINSKI_HELD_LENGTH`` = 8.36 units above
-  the bit (148 m for 5 in drill pipe in 1.2 SG mud). The value depends on that length because
-  the bit's lateral reaction makes the slope decay only like 1/x above it: held at 30 units (500 m of that pipe) the onset
-  is 1.65, at 184 units (3000 m) 1.45, tending like 1/ln L (1.019 + 2.2/ln(L/unit)) to
-  1.019 (Ai'(-f) = 0), the value of a string with no lateral reaction at the bit at any length; a clamped bit (seed 000 eq. 11)
-  gives more (3.07 at 56.5 units, tending to Ai's zero 2.338). The FE buckling solve
-  (:func:`drillstring.fem.buckling.buckling_load`) answers the conditions of its model and so
-  gives 1.45-1.65 for a 500-3000 m string held at the hook; 1.94 is the classic screening
-  value, kept here, not a lower bound for long strings (``VERTICAL_CONDITIONS`` goes into
-  every T&D result's attributes);
+  the bit held on the hole axis and free to tilt (pinned), no wall contact before onset, and the
+  string held laterally (on the axis, vertical) ``LUBINSKI_HELD_LENGTH`` = 8.36 units above the
+  bit (148 m for 5 in drill pipe in 1.2 SG mud). The value depends on that length because the
+  bit's lateral reaction makes the slope decay only like 1/x above it: held at 30 units (500 m of
+  that pipe) the onset is 1.65, at 184 units (3000 m) 1.45, tending like 1/ln L (1.019 +
+  2.2/ln(L/unit)) to 1.019 (Ai'(-f) = 0), the value of a string with no lateral reaction at the
+  bit at any length; a clamped bit (seed 000 eq. 11) gives more (3.07 at 56.5 units, tending to
+  Ai's zero 2.338). The FE buckling solve (:func:`drillstring.fem.buckling.buckling_load`) answers
+  the conditions of its model and so gives 1.45-1.65 for a 500-3000 m string held at the hook;
+  1.94 is the classic screening value, kept here, not a lower bound for long strings
+  (``VERTICAL_CONDITIONS`` goes into every T&D result's attributes);
 * curved hole, building (Mitchell 1999, "A buckling criterion for constant-curvature
   wellbores", SPE J. 4(4)): ``(4 EI / (r R)) [1 + sqrt(1 + r R^2 w sin(inc) / (4 EI))]`` with
   ``R = 1/build``. It tends to Dawson-Paslay as R -> infinity. In a building section compression
