@@ -7,6 +7,10 @@ it by F·K_G¹ (K_G per newton of tension), so the onset is the smallest F with
 det(K_t − F K_G¹) = 0, found as the largest eigenvalue 1/F of K_G¹ φ = (1/F) K_t φ. For a pipe
 on the low side of a straight inclined hole this is Dawson & Paslay's sinusoidal load
 2√(EI w sin α / r) when the pipe is long against the buckle half-wave π(EI r/(w sin α))^¼.
+In a vertical hole (no contact before onset) the onset depends on where the string is held:
+bit pinned and the top held 8.36 (EI/w)^(1/3) above it gives Lubinski's 1.94 (EI w²)^(1/3), the
+top held at the hook of a 500–3000 m string 1.65–1.45, no lateral reaction at the bit 1.019
+(``tests/fem/test_buckling_bc.py``, docs/TND.md).
 """
 from __future__ import annotations
 
