@@ -13,7 +13,6 @@ import typer
 
 from ..errors import CaseError
 from ..output_guard import check_overwritable, lock_output
-from ..transient.output import consolidate, open_results, store_path
 from ._common import console
 
 
@@ -22,6 +21,7 @@ def export(result: Path = typer.Argument(..., help="Results file (or its .store 
            out: Path = typer.Option(None, "--out", "-o", help="File to write (default: RESULT itself)."),
            ) -> None:
     """Write the results of RESULT (from its store if the run left one) as one netCDF file."""
+    from ..transient.output import consolidate, open_results, store_path
     if to.lower() not in ("netcdf", "nc", "netcdf4"):
         raise CaseError("--to", to, "netcdf (the only export format)")
     result = Path(result)

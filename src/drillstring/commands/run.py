@@ -17,7 +17,6 @@ from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 from ..case import load_case
 from ..errors import CaseError
 from ..output_guard import check_overwritable, lock_output
-from ..transient.output import commit_file
 from ._common import console
 
 
@@ -71,6 +70,7 @@ def run(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
         duration: float = typer.Option(None, "--duration", help="Simulated time (s), overrides simulation.duration."),
         ) -> None:
     """Transient simulation of CASE; results written while the run goes."""
+    from ..transient.output import commit_file
     case = load_case(case_file)
     out = _default_out(case_file) if out is None else out
     if resume and case.model != "fem":

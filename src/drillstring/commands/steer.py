@@ -20,10 +20,7 @@ import numpy as np
 import typer
 
 from ..case import load_case
-from ..fem.build import FEOptions
 from ..errors import CaseError
-from ..post.steering import static_sweep, summarize
-from ..post.steering_plot import polar_figure
 from ..string.motor import motors_of
 from ._common import console, default_out, print_table, write_csv
 
@@ -69,6 +66,9 @@ def steer(case_file: Path = typer.Argument(..., help="Case file (TOML) with a be
                                                                     "case's display_units); the CSVs stay SI."),
           ) -> None:
     """Bit side force over one revolution of the bend and the resultant steering force (seed 004 eqs. 10–14)."""
+    from ..fem.build import FEOptions
+    from ..post.steering import static_sweep, summarize
+    from ..post.steering_plot import polar_figure
     case = load_case(case_file)
     from ..display_units import display_units
     u = display_units(units, case)
