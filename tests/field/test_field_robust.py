@@ -92,37 +92,42 @@ def _rows(path):
         return list(csv.DictReader(fh))
 
 
-def test_units_field_tables_and_figure(trip, tmp_path):
+def test_units_field_tables_and_figure(field_case, trip, tmp_path):
     from drillstring.cli import app
+    from drillstring.field import read_log
     log = write_log_csv(trip.log, tmp_path / "trip.csv")
-    outs = {}
-    for system in ("si", "field"):
-        outs[system] = tmp_path / system
-        r = CliRunner().invoke(app, ["calibrate", str(CASE), str(log), "-o", str(outs[system]), "--spacing",
-                                     str(SPACING), "--grid-step", str(FIT_GRID), "--units", system, "--loss", "huber",
-                                     "--no-write-case"])
-        assert r.exit_code == 0, r.output
+    out = tmp_path / "field"
+    r = CliRunner().invoke(app, ["calibrate", str(CASE), str(log), "-o", str(out), "--spacing", str(SPACING),
+                                 "--grid-step", str(FIT_GRID), "--units", "field", "--loss", "huber",
+                                 "--no-write-case"])
+    assert r.exit_code == 0, r.output
     assert "klbf" in r.output and "ft·lbf" in r.output
-    si, fi = _rows(outs["si"] / "residuals.csv"), _rows(outs["field"] / "residuals.csv")
+    # the same fit in SI, in process (same file, options and loss: the same numbers)
+    cal = calibrate(field_case, read_log(log), spacing=SPACING, grid_step=FIT_GRID, loss="huber")
+    si, fi = cal.residual_rows(), _rows(out / "residuals.csv")
+    assert len(si) == len(fi)
     assert list(fi[0]) == ["sample", "load_case", "bit_depth_ft", "hook_load_measured_klbf", "hook_load_model_klbf",
                            "hook_load_residual_klbf", "surface_torque_measured_ft_lbf", "surface_torque_model_ft_lbf",
                            "surface_torque_residual_ft_lbf"]
     ft, klbf, ftlbf = 0.3048, 4448.2216152605, 1.3558179483314004       # exact definitions (NIST SP 811)
     for a, b in zip(si[:50], fi[:50]):
-        # both tables carry 6 significant digits: 2e-5 relative is their rounding, nothing else
-        assert float(b["bit_depth_ft"]) == pytest.approx(float(a["bit_depth_m"]) / ft, rel=2e-5)
-        assert float(b["hook_load_measured_klbf"]) == pytest.approx(float(a["hook_load_measured_N"]) / klbf,
-                                                                     rel=2e-5)
+        # the table carries 6 significant digits: 1e-5 relative is its rounding, nothing else
+        assert float(b["bit_depth_ft"]) == pytest.approx(a["bit_depth_m"] / ft, rel=1e-5)
+        assert float(b["hook_load_model_klbf"]) == pytest.approx(a["hook_load_model_N"] / klbf, rel=1e-5)
     rot = [(a, b) for a, b in zip(si, fi) if a["load_case"] == "rotating_off_bottom"][:20]
     assert rot
     for a, b in rot:
-        assert float(b["surface_torque_measured_ft_lbf"]) == pytest.approx(
-            float(a["surface_torque_measured_N_m"]) / ftlbf, rel=2e-5)
-    bins = _rows(outs["field"] / "residuals_by_depth.csv")[0]
+        assert float(b["surface_torque_measured_ft_lbf"]) == pytest.approx(a["surface_torque_measured_N_m"] / ftlbf,
+                                                                           rel=1e-5)
+    bins = _rows(out / "residuals_by_depth.csv")[0]
     assert {"depth_top_ft", "depth_bottom_ft", "mean_residual_klbf", "std_error_ft_lbf"} <= set(bins)
-    # friction factors are dimensionless: the same numbers in both systems
-    assert _rows(outs["si"] / "calibration.csv") == _rows(outs["field"] / "calibration.csv")
-    assert "bit_depth_ft" in _rows(outs["field"] / "classified.csv")[0]
+    # friction factors are dimensionless: the same numbers as in SI
+    table = {row["parameter"]: row for row in _rows(out / "calibration.csv")}
+    for p in cal.parameters:
+        assert float(table[p.name]["friction"]) == pytest.approx(p.value, rel=1e-5)
+        assert float(table[p.name]["hi95"]) == pytest.approx(p.hi95, rel=1e-5)
+    assert "bit_depth_ft" in _rows(out / "classified.csv")[0]
+    assert (out / "calibration.png").is_file()
 
 
 def test_units_field_figure_axes(field_case, trip):

@@ -1,6 +1,6 @@
 """``drillstring calibrate CASE LOG``: friction factors per hole section from a rig log.
 
-Reads the log (CSV with units in the header, or LAS 2.0), labels every sample by the operation
+Reads the log (CSV with units in the header, LAS 2.0 or WITSML 1.4.1 log XML), labels every sample by the operation
 (rules printed with ``--show-rules``, changed with ``--rule NAME=VALUE``), drops slips,
 connections and accelerations, fits one friction factor per group of ``--sections`` to the
 pick-up and slack-off hook loads and the rotating off-bottom torque, and writes into ``--out``
@@ -25,7 +25,8 @@ from ._common import console, print_table
 
 def calibrate(case_file: Path = typer.Argument(..., help="Case file (TOML) of the well the log was measured in."),
               log_file: Path = typer.Argument(..., metavar="LOG", help="Rig log: CSV with units in the header "
-                                                                       "(e.g. 'hook_load [kN]') or LAS 2.0."),
+                                                                       "(e.g. 'hook_load [kN]'), LAS 2.0 or "
+                                                                       "WITSML 1.4.1 log XML."),
               sections: str = typer.Option("cased,open", help="Groups of hole sections with one friction factor "
                                                               "each: cased, open, all, hole.N or a section name."),
               out: Optional[Path] = typer.Option(None, "--out", "-o", help="Output folder (default "

@@ -9,6 +9,9 @@ whose delimiter sniffing, header-unit parsing and length units this reuses):
   ``bit_depth_m``, ``surface_torque_N_m``; docs/outputs.md), or a second header row of units. Lines starting with ``#`` are comments; empty cells are gaps.
 * **LAS 2.0** (``~Version`` … ``~Curve`` … ``~ASCII``), read with lasio: curve mnemonics and
   units (``DBTM .M``, ``HKLD .KLB``, ``TQA .KFT.LBF``, ``RPM .RPM``); NULL values are gaps.
+* **WITSML 1.4.1 log XML** (``<logs><log>`` with ``<logCurveInfo>`` and ``<logData>``; depth- or
+  time-indexed), read with the standard library's XML parser as the survey reader reads WITSML
+  trajectories: :mod:`drillstring.field.witsml`. Curve mnemonics and units map by the rules below.
 
 Columns (case-insensitive; rig mnemonics in brackets). ``bit_depth`` and ``hook_load`` are
 required, the others optional:
@@ -112,6 +115,7 @@ class FieldLog:
     headers: dict = field(default_factory=dict)
     units: dict = field(default_factory=dict)
     line: np.ndarray | None = None
+    item: str = "column"        # what a header is called in messages ("curve" for WITSML)
 
     @property
     def n(self) -> int:
@@ -124,7 +128,7 @@ class FieldLog:
         """``file: column 'header', line L`` of sample ``k`` (for messages)."""
         line = int(self.line[k]) if self.line is not None else k + 1
         head = self.headers.get(channel, channel)
-        return f"{Path(self.source).name or 'log'}: column {head!r}, line {line}"
+        return f"{Path(self.source).name or 'log'}: {self.item} {head!r}, line {line}"
 
     def in_file_units(self, channel: str, value: float) -> str:
         """``value`` (SI) as ``'<number> <unit>'`` in the unit the file wrote for ``channel``."""
@@ -215,19 +219,25 @@ def _match(names: list[str]) -> dict[str, int]:
 
 
 def _build(path: Path, headers: list[str], units: list[str | None], columns: list[np.ndarray],
-           lines: np.ndarray) -> FieldLog:
+           lines: np.ndarray, *, item: str = "column", forced: dict[str, int] | None = None) -> FieldLog:
+    """The log of ``columns`` (values as written) with their ``headers`` and ``units``; ``forced``:
+    channels whose column is known otherwise (a WITSML log's index curve), ``item``: "column" or
+    "curve" in messages."""
     names = [_name_of(h) for h in headers]
     index = _match(names)
+    for ch, j in (forced or {}).items():
+        if ch not in index and j not in index.values():
+            index[ch] = j
     fname = path.name
     if "bit_depth" not in index:
-        raise CaseError(f"{fname}: columns", headers, "a log needs a bit depth column: bit_depth [m] (or 'bit depth "
+        raise CaseError(f"{fname}: {item}s", headers, "a log needs a bit depth column: bit_depth [m] (or 'bit depth "
                                                       "(ft)', DBTM, or a plain depth/md column)")
     if "hook_load" not in index:
-        raise CaseError(f"{fname}: columns", headers, "a log needs a hook load column: hook_load [kN] (or klbf, HKLD)")
+        raise CaseError(f"{fname}: {item}s", headers, "a log needs a hook load column: hook_load [kN] (or klbf, HKLD)")
     values, hdrs, unit_of = {}, {}, {}
     for ch, j in index.items():
         kind = CHANNELS[ch][0]
-        where = f"{fname}: column {headers[j]!r}"
+        where = f"{fname}: {item} {headers[j]!r}"
         unit = units[j]
         if not unit:
             raise UnitError(where, headers[j], f"has no unit: write it in the header ('{names[j]} [{_SI_UNIT[kind]}]') "
@@ -235,11 +245,11 @@ def _build(path: Path, headers: list[str], units: list[str | None], columns: lis
         values[ch] = columns[j] * _unit_scale(unit, kind, where)
         hdrs[ch], unit_of[ch] = headers[j], unit.strip()
     out = FieldLog(values.pop("bit_depth"), values.pop("hook_load"), source=str(path), headers=hdrs, units=unit_of,
-                   line=lines, **values)
+                   line=lines, item=item, **values)
     _validate(out)
     ignored = [headers[j] for j in range(len(headers)) if j not in index.values()]
     if ignored:
-        log.info("log %s: columns not used: %s", fname, ", ".join(ignored))
+        log.info("log %s: %ss not used: %s", fname, item, ", ".join(ignored))
     return out
 
 
@@ -357,7 +367,7 @@ def _read_las(path: Path, text: str) -> FieldLog:
 
 
 def read_log(path: str | Path) -> FieldLog:
-    """Read a rig log (delimited text or LAS 2.0; see the module docstring) into SI arrays.
+    """Read a rig log (delimited text, LAS 2.0 or WITSML 1.4.1; see the module docstring) into SI arrays.
 
     Raises :class:`CaseError` (a :class:`UnitError` for units) naming the file, column and line.
     """
@@ -368,6 +378,9 @@ def read_log(path: str | Path) -> FieldLog:
     except UnicodeDecodeError as exc:
         raise CaseError(FIELD, str(path), f"is not UTF-8 text ({exc.reason} at byte {exc.start})") from None
     head = text.lstrip()[:400]
+    if head.startswith("<"):
+        from .witsml import read_witsml_log
+        return read_witsml_log(path, text)
     if re.match(r"~v", head, re.IGNORECASE) or path.suffix.lower() == ".las":
         return _read_las(path, text)
     return _read_delimited(path, text)
