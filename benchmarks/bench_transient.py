@@ -85,7 +85,7 @@ def recorded_states(n_steps, dt, every=1, batches=True):
     case = bench_case(n_steps * dt, dt)
     rec = Recorder(every)
     with tempfile.TemporaryDirectory() as tmp:
-        run_transient(case, Path(tmp) / "ref.nc", observers=[rec], batches=batches)
+        run_transient(case, Path(tmp) / "ref.nc", observers=[rec], **({} if batches else {"batches": False}))
     return np.array(rec.t), np.array(rec.q), np.array(rec.v)
 
 
@@ -253,14 +253,15 @@ def run_once(args, profile, verbose, elements=None):
         def progress(info):
             rss.append((info["t"], _rss_mib()))
 
+        kw = {"batches": False} if args.no_batches else {}   # (the code before the batches has no such argument)
         if args.memory:
             tracemalloc.start()
         t0 = time.perf_counter()
         if not profile:
-            run_transient(case, out, prepared=prep, progress=progress, observers=[final], batches=not args.no_batches)
+            run_transient(case, out, prepared=prep, progress=progress, observers=[final], **kw)
         else:
             prof.enable()
-            run_transient(case, out, prepared=prep, progress=progress, observers=[final], batches=not args.no_batches)
+            run_transient(case, out, prepared=prep, progress=progress, observers=[final], **kw)
             prof.disable()
         wall = time.perf_counter() - t0
         traced = tracemalloc.get_traced_memory() if args.memory else None

@@ -1,4 +1,4 @@
-"""One compiled call per Newton iterate of a transient FE run.
+"""One compiled call per Newton iterate of a transient FE run, and many steps per compiled call.
 
 The generalized-α solver evaluates, at each Newton iterate x (the step increment), the Newmark
 kinematics (a, v, q from x), the model's forces g and inertia M a, and the balance
@@ -14,6 +14,15 @@ what the kernel does not cover: a bent housing (its prebend turns with the spin)
 term without ``compiled_law`` (the RGD bit with its history). Those runs take the general path,
 with the same equations; the tests check that both paths give the same iterates and the same
 steps (tests/fem/test_fast_kernels.py).
+
+:func:`run_steps` goes one level up (issue 16): up to a batch of whole steps in one compiled
+call — predictor, the modified-Newton iterations with the kept factorization, the convergence
+and acceptance tests, the accepted states written into preallocated buffers — and returns to
+Python only where the solver's own step must act (a fresh tangent, a rejection or substep, a
+state the run does not accept) or at the batch's end (checkpoint, run end). It repeats the
+Python step's arithmetic operation for operation (the same compiled helpers in the same order),
+so a batched run equals the unbatched one bit for bit (tests/transient/test_batch_steps.py).
+:class:`BatchStepper` drives it for :func:`~drillstring.transient.run.run_transient`.
 """
 from __future__ import annotations
 
