@@ -165,6 +165,10 @@ def compare(ref: dict, got: dict, tol=EXACT) -> tuple[bool, str]:
         a, b = ref[k], got[k]
         if a.shape != b.shape:
             return False, f"{k}: shape {a.shape} vs {b.shape}"
+        if a.dtype.kind not in "biufc":     # text (e.g. the monitor_label coordinate): equal, exactly
+            if not np.array_equal(a, b):
+                return False, f"{k}: text differs"
+            continue
         if not np.allclose(a, b, equal_nan=True, **tol):
             d = np.nanmax(np.abs(a - b))
             return False, f"{k}: max |diff| {d:.3g}"
