@@ -4,9 +4,9 @@ string (vertical 150 m, build, hold at 70°; 0.3 s of simulated time from the st
 What the short runs can show and the paper reports (its Figs. 4–7): contact pattern (vertical
 nodes free, inclined nodes on the low side, the stabilizer moving less than the pipe above it),
 friction growing with curvature and with the friction coefficient, friction torque growing with
-WOB. The tripping drags are checked against the soft-string model (drillstring.tnd): see
-examples/jinqian_511_7_h1/TRANSIENT.md for why the paper's "lowering drag > lifting drag" is
-not what either model gives.
+WOB. The tripping drags (both readings of "lifting / lowering friction") are checked in
+test_tripping_readings.py: see examples/jinqian_511_7_h1/README.md for which reading orders
+lifting and lowering the paper's way.
 """
 from __future__ import annotations
 
@@ -14,7 +14,6 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from drillstring.tnd import evaluate_case
 from drillstring.transient import postprocess as pp
 from drillstring.transient import run_transient
 
@@ -65,23 +64,6 @@ def test_friction_torque_grows_with_wob(tmp_path):
             tq[wob] = float(ds["friction_torque_mean"].sum())
     # seed 000 Fig. 7: more WOB, more bending of the compressed lower string, more wall torque
     assert tq["50 kN"] > 1.2 * tq["10 kN"]
-
-
-def test_tripping_drag_matches_soft_string(tmp_path):
-    hl = {}
-    for run in ("off_bottom", "tripping_out", "tripping_in"):
-        with _run(tmp_path, run, {"run": run, "top_drive": {"rpm": 0.0}, "unbalance": None}) as ds:
-            hl[run] = pp.mean_hook_load(ds, t_from=0.1)
-    fe = pp.drag(hl["off_bottom"], hl["tripping_out"], hl["tripping_in"])
-    rows = {r["load_case"]: r for r in evaluate_case(short_well(None)).summary_rows()}
-    ss = pp.drag(rows["rotating_off_bottom"]["hook_load_N"], rows["pick_up"]["hook_load_N"],
-                 rows["slack_off"]["hook_load_N"])
-    # stiff (FE) against soft string (Johancsik, validated in tests/tnd): 20 %, the bending
-    # stiffness of the collars and HWDP in the 8°/30 m build adds wall force the soft string lacks
-    assert fe["lifting"] == pytest.approx(ss["lifting"], rel=0.2)
-    assert fe["lowering"] == pytest.approx(ss["lowering"], rel=0.2)
-    # both models: lifting drag > lowering drag (tension pulls the string into the build)
-    assert fe["lifting"] > fe["lowering"] and ss["lifting"] > ss["lowering"]
 
 
 def test_lateral_motion_grows_with_rpm(tmp_path):

@@ -1,4 +1,5 @@
-"""Static equilibrium with wall contact: Newton with line search and load stepping.
+"""Static equilibrium with wall contact: Newton with line search, pseudo-transient continuation,
+a stability check past buckling, and load stepping.
 
 Solves r(q; λ) = f_int(q) − λ f_ext − f_contact(q, v_kin) = 0 for λ → 1. The friction direction
 comes from an imposed kinematic velocity v_kin (tripping speed on u, surface rotation on θx),
@@ -12,6 +13,32 @@ w_lat + T κ (gravity across the hole plus the tension pulling the string to the
 the bends), with T from the weight below. Newton then corrects it (from a given start first,
 e.g. a neighbouring load case, then from the guess). If both fail the load is applied in
 increments from the guess (λ ramps the loads and the pre-bend, not the guess).
+
+Buckled strings (sliding with WOB: the compression reaches the vertical pipe above the
+kick-off): the compressed vertical pipe has no lateral support until it reaches the wall, the
+straight state is a saddle, and the tangent has near-zero and negative lateral pivots. Newton's
+step there is metres long in a few nodes, the half-clearance cap shrinks the whole step to
+~1e-4 of itself and the iteration stalls (the Jinqian case sliding at 50 kN stalled at
+‖r‖ = 7e4 N; load stepping from λ → 0 does not help, the unloaded string floats off the wall).
+Two additions handle it:
+
+* pseudo-transient continuation (Kelley & Keyes 1998, "switched evolution relaxation"): solve
+  (K + s D) Δq = −r with D the lateral (v, w) DOFs and a pseudo-stiffness s (N/m per DOF) that
+  falls with the residual, s = s₀ ‖r‖/‖r₀‖ (≤ s₀, ×4 after a rejected step). Every shifted
+  tangent is regular; as r → 0, s → 0 and the step becomes Newton's (quadratic at the end). It
+  follows a damped path, so it drifts towards a stable state instead of jumping to a saddle;
+* stability past buckling: when the converged string has compression somewhere, the inertia of
+  the symmetric linearization K_lin(P, frictionless contact springs) — the modal analysis's
+  matrix, :func:`~drillstring.fem.modal.negative_eigenvalues` — tells whether the state is a
+  saddle. If it is, the state is displaced along its most unstable mode (of K_lin φ = ω² M φ,
+  scaled so the largest lateral motion is the local radial clearance: the pipe is put on the
+  wall) and the continuation is run again. This is done whenever the continuation creeps
+  (what makes the sliding cases converge), and for a state Newton converged to only with
+  ``StaticOptions(stabilize=True)``, until no negative pivot is left (or ``max_perturb``
+  tries). ``StaticState.unstable_modes`` counts the negative pivots of the state returned.
+  The symmetric part of the frictional tangent itself is not used for this: the friction's
+  ∂(axial)/∂(radial) coupling μk makes it indefinite on the wall whether the string is stable
+  or not.
 """
 from __future__ import annotations
 
@@ -19,6 +46,7 @@ import logging
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from ..errors import CaseError, ConvergenceError
@@ -36,17 +64,43 @@ class StaticOptions:
     max_cuts: int = 8
     line_search: int = 10        # halvings of the step at most
     initial_guess: bool = True
+    # pseudo-transient continuation: starting lateral pseudo-stiffness (N/m per DOF; of the
+    # order of the bending stiffness 48EI/L³ of a 6 m drill-pipe span, 1.3e5 N/m) and its
+    # iterations; after as many the state is checked for buckling modes (the pipe creeps to the wall)
+    ptc_shift: float = 1e5
+    ptc_iter: int = 150
+    # continuations from a stable state that creeps at most: a helix in a vertical hole is
+    # nearly neutral round the hole (the static friction is axial only) and settles over
+    # ~1000 iterations (the Jinqian case sliding at 50 kN: ‖r‖∞ 3 N → 1e-5 N, the hook load
+    # changing by 3 N of 276 kN on the way)
+    ptc_rounds: int = 20
+    # past buckling (module docstring): pushes along unstable modes while the continuation
+    # creeps, at most; ``stabilize`` also pushes a state that Newton converged to a saddle (off by
+    # default: it costs minutes on a whole well and changed the hook load by 42 N of 41 kN in
+    # a 600 m well sliding at 50 kN; the negative pivots left are counted either way)
+    stabilize: bool = False
+    max_perturb: int = 8
 
     def __post_init__(self):
         if not self.tol > 0:
             raise CaseError("static.tol", self.tol, "> 0")
         if self.max_iter < 1:
             raise CaseError("static.max_iter", self.max_iter, ">= 1")
+        if not self.ptc_shift > 0:
+            raise CaseError("static.ptc_shift", self.ptc_shift, "> 0 N/m")
+        if self.ptc_iter < 1:
+            raise CaseError("static.ptc_iter", self.ptc_iter, ">= 1")
+        if self.ptc_rounds < 0:
+            raise CaseError("static.ptc_rounds", self.ptc_rounds, ">= 0")
+        if self.max_perturb < 0:
+            raise CaseError("static.max_perturb", self.max_perturb, ">= 0")
 
 
 @dataclass(frozen=True)
 class StaticState:
-    """Equilibrium: free DOFs q, full q, the kinematic velocity used, reactions (full), iterations."""
+    """Equilibrium: free DOFs q, full q, the kinematic velocity used, reactions (full), iterations;
+    ``unstable_modes``: negative pivots of the linearization left (0: stable or not checked, −1:
+    not decidable)."""
 
     q: np.ndarray
     q_full: np.ndarray
@@ -54,6 +108,7 @@ class StaticState:
     reactions: np.ndarray
     iterations: int
     residual_norm: float
+    unstable_modes: int = 0
 
 
 def kinematic_velocity(model: FEModel, axial_speed=0.0, spin=0.0):
@@ -116,6 +171,44 @@ def solve_static(model: FEModel, v_kin=None, q0=None, options: StaticOptions = S
         if ok:
             log.info("static: converged in %d iterations (‖r‖ = %.3g N)", it, rn)
             break
+    if not ok:   # a buckled or barely supported string: pseudo-transient continuation from the guess
+        q_new = qg.copy()
+        rn_ref = float(np.linalg.norm(model.static_residual(q_new, v_kin, 1.0)))
+        perturbed = stable_rounds = 0
+        while True:
+            ok, q_new, it, rn = _ptc(model, q_new, v_kin, tol, options, rn_ref)
+            total += it
+            if ok:
+                log.info("static: converged by pseudo-transient continuation (%d iterations in all, ‖r‖ = %.3g N)",
+                         total, rn)
+                break
+            # the continuation creeps: a string that is buckling slowly; push it along its mode
+            n_neg, step = _unstable_step(model, q_new)
+            log.info("static: continuation at ‖r‖ = %.3g N with %d negative pivot(s)%s", rn, n_neg,
+                     ": displaced along the most unstable mode" if step is not None else "")
+            if step is not None:
+                if perturbed == options.max_perturb:
+                    break
+                perturbed += 1
+                q_new = q_new + step
+                continue
+            # stable, and close: full Newton steps (the monotone test of the continuation
+            # rejects the first one, which presses a node into the wall and raises ‖r‖ ×100),
+            # then Newton with its line search; else more continuation (a stable state that
+            # creeps, towards the wall or round a vertical hole)
+            ok, q_pol, it, rn = _newton_full(model, q_new, v_kin, tol, options)
+            total += it
+            if not ok:
+                ok, q_pol, it, rn = _newton(model, q_new.copy(), v_kin, 1.0, tol, options)
+                total += it
+            if ok:
+                q_new = q_pol
+                log.info("static: converged by pseudo-transient continuation and Newton (%d iterations "
+                         "in all, ‖r‖ = %.3g N)", total, rn)
+                break
+            stable_rounds += 1
+            if stable_rounds > options.ptc_rounds:
+                break
     q_conv = q_new if ok else qg.copy()
     lam = 1.0 if ok else 0.0
     dlam = 0.5
@@ -138,10 +231,155 @@ def solve_static(model: FEModel, v_kin=None, q0=None, options: StaticOptions = S
             dlam /= 2.0
             log.info("static: cutting the load step to %.4f", dlam)
     q = q_conv
+    if options.stabilize:
+        q, unstable, it = _stabilize(model, q, v_kin, tol, options)
+        total += it
+    else:
+        unstable = _unstable_count(model, q)
     qf, _, _ = model.expand(q, 0.0)
     rfull = _full_static_residual(model, qf, v_kin, 1.0)
     reactions = np.where(model.free, 0.0, rfull)
-    return StaticState(q, qf, v_kin, reactions, total, _norm(rfull[model.free]))
+    return StaticState(q, qf, v_kin, reactions, total, _norm(rfull[model.free]), unstable)
+
+
+def _all_lateral(model):
+    """Reduced indices of the lateral DOFs (v, w) of every node."""
+    red = model.asm.reduced_index
+    nodes = np.arange(model.n_nodes)
+    idx = np.concatenate([red[6 * nodes + 1], red[6 * nodes + 2]])
+    return idx[idx >= 0]
+
+
+def _ptc(model, q, v_kin, tol, opt, rn_ref=None):
+    """Pseudo-transient continuation at full load (module docstring): (K + s D) Δq = −r,
+    s = s₀ min(1, ‖r‖₂/‖r₀‖₂), ×4 after a step that doubles ‖r‖₂; ‖r₀‖₂ = ``rn_ref`` (the
+    residual of the first start, so that a continuation resumed near equilibrium is not damped
+    as hard as the first) or the start's. Returns (ok, q, iterations, ‖r‖∞)."""
+    D = np.zeros(model.n)
+    D[_all_lateral(model)] = 1.0
+    lat, clr = _lateral_index(model)
+    cap = 0.5 * np.maximum(clr, 1e-3)        # the same half-clearance cap as Newton's
+    r = model.static_residual(q, v_kin, 1.0)
+    rn = float(np.linalg.norm(r))
+    rn0 = rn if rn_ref is None else max(rn_ref, rn)
+    s = opt.ptc_shift * min(1.0, rn / max(rn0, 1e-300))
+    for it in range(1, opt.ptc_iter + 1):
+        if _norm(r) <= tol:
+            return True, q, it - 1, _norm(r)
+        A = (model.static_tangent(q, v_kin, 1.0) + sp.diags(s * D)).tocsc()
+        try:
+            dq = spla.splu(A).solve(-r)
+        except RuntimeError:   # singular even with the shift (no lateral DOF carries it): stiffer
+            s *= 4.0
+            continue
+        a = 1.0
+        if lat.size:
+            a = min(1.0, float(np.min(cap / np.maximum(np.abs(dq[lat]), 1e-300))))
+        qt = q + a * dq
+        rt = model.static_residual(qt, v_kin, 1.0)
+        nt = float(np.linalg.norm(rt))
+        if not np.isfinite(nt) or nt > 2.0 * rn:
+            s *= 4.0
+            continue
+        q, r, rn = qt, rt, nt
+        s = opt.ptc_shift * min(1.0, rn / max(rn0, 1e-300))
+    return _norm(r) <= tol, q, opt.ptc_iter, _norm(r)
+
+
+def _newton_full(model, q, v_kin, tol, opt, max_iter=30):
+    """Newton without line search (half-clearance cap only), from a state close to equilibrium.
+    Returns (ok, q, iterations, ‖r‖∞); q is the start again when it does not converge."""
+    lat, clr = _lateral_index(model)
+    cap = 0.5 * np.maximum(clr, 1e-3)
+    qt = q.copy()
+    r = model.static_residual(qt, v_kin, 1.0)
+    for it in range(1, max_iter + 1):
+        if _norm(r) <= tol:
+            return True, qt, it - 1, _norm(r)
+        try:
+            dq = spla.splu(model.static_tangent(qt, v_kin, 1.0).tocsc()).solve(-r)
+        except RuntimeError:
+            break
+        a = 1.0
+        if lat.size:
+            a = min(1.0, float(np.min(cap / np.maximum(np.abs(dq[lat]), 1e-300))))
+        qt = qt + a * dq
+        r = model.static_residual(qt, v_kin, 1.0)
+        if not np.all(np.isfinite(r)):
+            break
+    if _norm(r) <= tol:
+        return True, qt, max_iter, _norm(r)
+    return False, q, max_iter, _norm(model.static_residual(q, v_kin, 1.0))
+
+
+def _unstable_count(model, q):
+    """Negative pivots of the linearization at q (0 for a string in tension everywhere)."""
+    from .buckling import contact_springs   # fem.buckling imports this module
+    from .modal import negative_eigenvalues
+
+    if model.contact is None:
+        return 0
+    qf, _, _ = model.expand(q, 0.0)
+    P = model.axial_forces(qf)
+    if not np.any(P < 0):
+        return 0
+    n_neg = negative_eigenvalues(model.linear_stiffness(P, contact_springs(model, qf)).tocsc())
+    if n_neg > 0:
+        log.warning("static: the equilibrium found is past buckling (%d negative pivot(s) of the "
+                    "linearized stiffness; StaticOptions(stabilize=True) pushes it to a stable state)", n_neg)
+    return n_neg
+
+
+def _unstable_step(model, q):
+    """(negative pivots of the linearization at q, a displacement along its most unstable mode
+    scaled so the largest lateral motion is that node's radial clearance, or None when the state
+    is stable, in tension everywhere, or no mode is found)."""
+    from .buckling import contact_springs   # fem.buckling imports this module
+    from .modal import negative_eigenvalues
+
+    if model.contact is None:
+        return 0, None
+    qf, _, _ = model.expand(q, 0.0)
+    P = model.axial_forces(qf)
+    if not np.any(P < 0):     # a string in tension everywhere cannot have buckled
+        return 0, None
+    Ks = model.linear_stiffness(P, contact_springs(model, qf)).tocsc()
+    n_neg = negative_eigenvalues(Ks)
+    if n_neg <= 0:
+        return n_neg, None
+    try:   # the most negative ω² (1/s²): shift-invert well below them
+        v0 = np.random.default_rng(0).standard_normal(Ks.shape[0])    # reproducible runs
+        w2, phi = spla.eigsh(Ks, k=min(n_neg, 6), M=model.mass().tocsc(), sigma=-1e4, which="LM", v0=v0)
+    except (spla.ArpackNoConvergence, spla.ArpackError, RuntimeError) as exc:
+        log.warning("static: no unstable mode found (%s)", exc)
+        return n_neg, None
+    phi = phi[:, int(np.argmin(w2))]
+    lat, clr = _lateral_index(model)
+    j = int(np.argmax(np.abs(phi[lat])))
+    return n_neg, phi * (clr[j] / max(abs(phi[lat][j]), 1e-300))
+
+
+def _stabilize(model, q, v_kin, tol, opt):
+    """Displace a converged saddle along its most unstable mode and re-converge (module docstring).
+    Returns (q, negative pivots left, iterations)."""
+    rn_ref = _norm(model.gravity_full + model.loads_full) * np.sqrt(model.n)   # a load-scale ‖r₀‖₂
+    total = 0
+    n_neg = 0
+    for k in range(opt.max_perturb + 1):
+        n_neg, step = _unstable_step(model, q)
+        if step is None or k == opt.max_perturb:
+            break
+        ok, q_new, it, rn = _ptc(model, q + step, v_kin, tol, opt, rn_ref)
+        total += it
+        log.info("static: %d negative pivot(s); displaced along the most unstable mode: %s in %d iterations",
+                 n_neg, "converged" if ok else "no convergence", it)
+        if not ok:
+            break
+        q = q_new
+    if n_neg > 0:
+        log.warning("static: the equilibrium found is past buckling (%d negative pivot(s) of the "
+                    "linearized stiffness)", n_neg)
+    return q, max(n_neg, 0) if n_neg >= 0 else -1, total
 
 
 def _full_static_residual(model, qf, v_kin, lam):
@@ -162,6 +400,9 @@ def _lateral_index(model):
     return np.concatenate(idx), np.concatenate(c)
 
 
+STALL = 40   # Newton iterations without a halving of ‖r‖ that count as a stall
+
+
 def _newton(model, q, v_kin, lam, tol, opt):
     r = model.static_residual(q, v_kin, lam)
     rn = _norm(r)
@@ -169,9 +410,15 @@ def _newton(model, q, v_kin, lam, tol, opt):
     # a Newton step may not move a node across more than half its clearance: the contact is a
     # stiff penalty and a linear prediction far beyond the next contact state is meaningless
     cap = 0.5 * np.maximum(clr, 1e-3)
+    window = rn
     for it in range(1, opt.max_iter + 1):
         if rn <= tol:
             return True, q, it - 1, rn
+        # stalled (the capped steps of a buckled string): no halving of ‖r‖ in STALL iterations
+        if it % STALL == 0:
+            if rn > 0.5 * window:
+                return False, q, it, rn
+            window = rn
         K = model.static_tangent(q, v_kin, lam).tocsc()
         try:
             dq = spla.splu(K).solve(-r)
