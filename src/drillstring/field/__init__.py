@@ -10,8 +10,10 @@ Quick use::
     cal = calibrate(case, lg, sections="cased,open")
     cal.values            # {'cased': 0.2.., 'open': 0.3..}
     cal.summary_rows()    # factors with their 95 % intervals
+    calibrate(case, lg, loss="soft_l1")   # robust: a tight spot does not pull the factors
 
-:mod:`.log` reads the log (CSV with units in the header, LAS 2.0), :mod:`.classify` maps samples
+:mod:`.log` reads the log (CSV with units in the header, LAS 2.0; WITSML 1.4.1 log XML through
+:mod:`.witsml`), :mod:`.classify` maps samples
 to load cases by the operation and drops connections, slips and accelerations, :mod:`.model`
 evaluates the soft string on a depth grid, :mod:`.calibrate` fits the factors,
 :mod:`.writeback` writes them into a case file, :mod:`.synthetic` makes a rig log from a case.
