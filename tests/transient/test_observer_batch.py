@@ -32,7 +32,8 @@ class Recorder(Observer):
         r = self.rec
         fc, fn = self.m.contact_node_forces(s.qf, s.vf)       # the converged residual's, copied
         for key, val in (("k", s.k), ("t", s.t), ("qf", s.qf.copy()), ("vf", s.vf.copy()), ("af", s.af.copy()),
-                         ("n_iter", s.n_iter), ("n_sub", s.n_substeps), ("terms", self.terms_now()),
+                         ("n_iter", s.n_iter), ("n_sub", s.n_substeps),
+                         ("terms", self.terms_now() if s.terms is None else np.array(s.terms)),   # (a batch's)
                          ("fc", fc), ("fn", fn)):
             r[key].append(val)
 
