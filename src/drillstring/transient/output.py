@@ -22,6 +22,12 @@ leaves variables of different lengths, and its checksums are an optional codec. 
 renamed into place are atomic per flush with the libraries already used (h5py, h5netcdf), and
 the manifest's checksums cover every byte.
 
+Segments are written by the writer's own thread while the run goes on (:class:`ResultWriter`):
+one per checkpoint by default (or when a group's buffer is full), in order, each before the
+checkpoint that counts it. Format 2 holds one dataset per group of rows and one for the whole
+variables (a few datasets per segment instead of one per variable: HDF5's per-dataset cost
+dominated the write); format-1 stores are still read.
+
 Dimensions ``time`` and ``snapshot`` (and any an observer declares with size None) are
 unlimited; variables are declared by the run's observers (:mod:`.observe`), each appending its
 own rows (:meth:`ResultWriter.append`) or writing whole variables (:meth:`ResultWriter.put`).
