@@ -101,6 +101,10 @@ def test_python_api_builds_the_same_case(tmp_path):
 @pytest.mark.parametrize("path", EXAMPLES, ids=[p.parent.name for p in EXAMPLES])
 def test_every_example_loads_and_says_its_source(path):
     case = load_case(path)
+    if case.source.startswith("synthetic"):
+        # a synthetic example (no published data exists for it) names the issue that specifies it
+        assert re.search(r"\(issue \d+\)", case.source)
+        return
     # one example per seed, plus external validation cases that name their section
     assert re.search(r"seed 00[0-4]|validation README section \d", case.source)
     assert "Table" in case.source or "section" in case.source
