@@ -9,7 +9,7 @@ Two forms, both read with xarray (:func:`open_results`):
   temporary name, fsynced and renamed; then the manifest is rewritten the same way. A run
   killed at any instant (SIGKILL included) leaves every segment the manifest names complete
   and checked: everything up to the last flush is readable. A damaged segment is detected by
-  its checksum (and HDF5's Fletcher-32 of each chunk), never read as zeros.
+  its SHA-256, checked before every read of it, never read as zeros.
 * **the results file** ``<out>`` (one netCDF-4 file, ``xarray.open_dataset(out)``), written from
   the store (temporary name, fsync, rename) whenever the run ends: complete, stopped by
   SIGTERM/SIGINT, by ``max_steps`` or by a typed error. The store stays beside it (a resume
@@ -437,14 +437,16 @@ class ResultWriter:
         values flattened in the order the segment record lists them)."""
         tmp = self.store / (name + ".tmp")
         # plain HDF5 through h5py, one dataset per group (h5netcdf's bookkeeping costs ~17 ms per
-        # variable, one h5py dataset ~0.4 ms); names, dimensions and units are the manifest's
+        # variable, one h5py dataset ~0.4 ms); names, dimensions and units are the manifest's. No
+        # Fletcher-32: the manifest's SHA-256 covers every byte and is checked before each read
+        # (Fletcher-32 was 5 of the 9 ms CPU of a 3 MB segment); the results file keeps it
         put_names = sorted(puts)
         flat = (np.concatenate([np.ravel(puts[n]) for n in put_names]) if put_names else np.zeros(0))
         with h5py.File(tmp, "w") as f:
             for key, buf, kk, k in blocks:
                 data = buf[:k] if kk == k else np.concatenate([buf[:kk], np.full((k - kk, buf.shape[1]), np.nan)])
-                f.create_dataset(_group_dataset(key), data=data, **_checked(data))
-            f.create_dataset("puts", data=flat, **_checked(flat))
+                f.create_dataset(_group_dataset(key), data=data)
+            f.create_dataset("puts", data=flat)
         commit_file(tmp, self.store / name)
         for key, buf, _, _ in blocks:
             self._free[key].append(buf)        # written: the loop may fill it again
@@ -507,7 +509,8 @@ def verify_segment(store: Path, seg: dict) -> None:
 
 
 def _read_nc(path: Path) -> dict:
-    """name -> array of a segment file's datasets (Fletcher-32 checked on every chunk)."""
+    """name -> array of a segment file's datasets (read after its SHA-256 was checked; format-1
+    segments also carry Fletcher-32 per chunk)."""
     out = {}
     try:
         with h5py.File(path, "r") as f:
