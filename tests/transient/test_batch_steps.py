@@ -104,3 +104,25 @@ def test_six_by_six_block_factor_is_the_general_one_bit_for_bit():
     for x, y in zip(a[:3], b[:3]):
         np.testing.assert_array_equal(x, y)     # same operations in the same order
     assert a[3] == b[3]
+
+
+def test_batches_with_a_pi_top_drive_and_a_ramped_hook_equal_the_python_path(tmp_path):
+    # the other compiled point law (the PI top drive on the top's spin) and a prescribed axial
+    # motion with an acceleration (the speed ramp: M_fp a_p enters every residual)
+    sim = {**SIM, "duration": "0.09 s", "top_drive": {"model": "pi", "ramp_time": "0.5 s", "start_rotating": False},
+           "axial": {"top": "position", "hook_speed": "0.2 m/s", "speed_ramp_time": "0.5 s"}}
+    runs = []
+    for batches in (True, False):
+        rec = _Record()
+        run_transient(short_well(sim), tmp_path / f"b{batches}.nc", observers=[rec], batches=batches)
+        runs.append(rec)
+        with xr.open_dataset(tmp_path / f"b{batches}.nc") as ds:
+            summ = json.loads(ds.attrs["run_summary_json"])
+        assert (summ["compiled_steps"] > 0.5 * summ["steps"]) == batches
+    a, b = runs
+    assert a.t == b.t and a.n_iter == b.n_iter
+    np.testing.assert_allclose(np.array(a.q), np.array(b.q), rtol=1e-13, atol=1e-18)   # as above
+    np.testing.assert_allclose(np.array(a.v), np.array(b.v), rtol=1e-13, atol=1e-16)
+    with xr.open_dataset(tmp_path / "bTrue.nc") as x, xr.open_dataset(tmp_path / "bFalse.nc") as y:
+        np.testing.assert_allclose(x["top_drive_torque"].values, y["top_drive_torque"].values, rtol=1e-13)
+        assert np.ptp(x["top_drive_torque"].values) > 0     # the controller acted
