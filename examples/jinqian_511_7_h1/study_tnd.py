@@ -178,14 +178,20 @@ def main(argv=None) -> None:
     def kn(v):
         return f"{v / 1e3:7.1f}"
 
-    print("build deg/30m  TVD m  inc@TD  pick-up  slack-off  sliding  rot. sum(muN)   [kN]")
+    wob = case.operation.wob
+    print(f"lifting = pick-up drag; lowering reading 1 = slack-off drag (bit off bottom); reading 2 = sliding "
+          f"with {wob / 1e3:.0f} kN WOB, H_ref - H - WOB [whole shortfall H_ref - H]   (README.md)")
+    print("build deg/30m  TVD m  inc@TD  lifting  lower.r1  lower.r2 [shortfall]  rot. sum(muN)   [kN]")
     for r in curv:
         print(f"{r['build_deg_per_30m']:6d} {r['tvd_td_m']:9.1f} {r['inc_td_deg']:6.1f} {kn(r['pick_up_drag_N'])} "
-              f"{kn(r['slack_off_drag_N'])}  {kn(r['sliding_drag_N'])}  {kn(r['rotating_wall_friction_N'])}")
-    print("friction   pick-up  slack-off  sliding  rot. sum(muN)   [kN]")
+              f"{kn(r['slack_off_drag_N'])}  {kn(r['sliding_drag_N'])} [{kn(r['sliding_drag_N'] + wob)}]  "
+              f"{kn(r['rotating_wall_friction_N'])}")
+    print("friction   lifting  lower.r1  lower.r2 [shortfall]  rot. sum(muN)   [kN]")
     for r in fric:
         print(f"{r['friction']:6.2f}  {kn(r['pick_up_drag_N'])}  {kn(r['slack_off_drag_N'])}  "
-              f"{kn(r['sliding_drag_N'])}  {kn(r['rotating_wall_friction_N'])}")
+              f"{kn(r['sliding_drag_N'])} [{kn(r['sliding_drag_N'] + wob)}]  {kn(r['rotating_wall_friction_N'])}")
+    print(f"seed 000 at 12 deg/30 m: lifting {PAPER['lifting_12deg']:.0f}, lowering {PAPER['lowering_12deg']:.0f} "
+          "(reading not stated)")
     print(f"wrote {out}")
 
 

@@ -1,0 +1,177 @@
+"""Seed 000's "lifting vs lowering friction" under both readings, three models (issue 17).
+
+    PYTHONPATH=src python examples/jinqian_511_7_h1/study_readings.py [--rates 12 3.9668] [--wob 30 50 70]
+                                                                      [--no-transient] [--no-static]
+
+Definitions (one per reading; H_ref is the hook load of the same string at rest off bottom,
+the string's axial weight, since wall friction then has no axial part):
+
+* lifting friction                        = H_pick-up − H_ref          (bit off bottom, hook moving up);
+* lowering friction, reading 1 (free end) = H_ref − H_slack-off         (bit off bottom, hook moving down);
+* lowering friction, reading 2 (eq. 11)   = H_ref − H_sliding − WOB     (bit on the rock, WOB at the bit,
+  constant hook load at the top, the string lowered without rotation: the hook-load shortfall
+  that the WOB does not explain), and the whole shortfall H_ref − H_sliding beside it.
+
+Models: the soft string (``drillstring.tnd``, 1 m stations), the static stiff string
+(``drillstring.fem.analysis.static_analysis``, the pick-up / slack-off / sliding load cases)
+and the transient FE (``run_transient``): tripping out / in at 0.3 m/s from the off-bottom
+state (reading 1, the runs of ``study_transient.py``), and for reading 2 a drilling run
+without rotation, the rock face moving at the case's ROP (10 m/h), with the hook load held at
+the soft string's sliding hook load for that WOB; the WOB the run settles to is measured, and
+the friction is H_ref − H − WOB(mean). The string slides at the ROP, 2.8 mm/s: the friction
+regularization speed of these runs is 1e-4 m/s (the case's 0.01 m/s would mobilize 27 % of
+μN at that speed, 99.94 % at 1e-4), and a rock dashpot 10× the case's settles the string-on-rock
+oscillation the friction starts (the run starts from a static state without axial friction).
+(A rock face moving at tripping speed, 0.3 m/s, does not give a steady mean in 2 s: the
+string starts at rest and its acceleration enters the WOB.)
+
+Writes ``transient_study/readings.csv`` (``--csv``) and prints the table README.md quotes.
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import logging
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parents[1] / "src"))
+sys.path.insert(0, str(HERE))
+
+from drillstring.case import load_case  # noqa: E402
+from drillstring.errors import DrillstringError  # noqa: E402
+from drillstring.fem.analysis import static_analysis  # noqa: E402
+from drillstring.tnd import evaluate_case  # noqa: E402
+from drillstring.tnd.loadcases import LoadCase  # noqa: E402
+from drillstring.transient import postprocess as pp  # noqa: E402
+from drillstring.transient import run_transient  # noqa: E402
+from study_transient import MON, with_build_rate  # noqa: E402
+
+OUT = HERE / "transient_study"
+RUNS = HERE.parents[1] / "out" / "jinqian_readings"
+PAPER = {"lifting_12": 225.0, "lowering_12": 283.0}   # seed 000 section 4.2, kN
+V_REG = 1e-4   # m/s: the friction regularization speed of the on-bottom runs (see the docstring)
+
+
+def soft(case, wobs):
+    r0 = evaluate_case(case)
+    ref = r0["rotating_off_bottom"].hook_load
+    out = {"ref": ref, "lift": r0["pick_up"].hook_load - ref, "low1": ref - r0["slack_off"].hook_load}
+    for w in wobs:
+        h = evaluate_case(case.replace(**{"operation.wob": f"{w} kN"}))["sliding"].hook_load
+        out[f"hook_slide{w}"] = h
+        out[f"low2_{w}"] = ref - h - w * 1e3
+    return out
+
+
+def static(case, wobs):
+    lcs = [LoadCase("rotating_off_bottom", rpm=2 * np.pi), LoadCase("pick_up", hook_speed=1.0),
+           LoadCase("slack_off", hook_speed=-1.0)] + [LoadCase(f"sliding{w}", wob=w * 1e3, hook_speed=-1.0)
+                                                       for w in wobs]
+    out = {}
+    for lc in lcs:    # one at a time: a case that does not converge leaves the others
+        t0 = time.perf_counter()
+        try:
+            st = static_analysis(case, load_cases=[lc])
+            out[lc.name] = float(st.hook_load[0])
+            logging.info("static %s: %.1f kN (%d iterations, %.0f s)", lc.name, out[lc.name] / 1e3,
+                         int(st.iterations[0]), time.perf_counter() - t0)
+        except DrillstringError as exc:
+            logging.warning("static %s did not converge: %s", lc.name, exc)
+    res = {}
+    if "rotating_off_bottom" in out:
+        ref = out["rotating_off_bottom"]
+        res["ref"] = ref
+        if "pick_up" in out:
+            res["lift"] = out["pick_up"] - ref
+        if "slack_off" in out:
+            res["low1"] = ref - out["slack_off"]
+        for w in wobs:
+            if f"sliding{w}" in out:
+                res[f"low2_{w}"] = ref - out[f"sliding{w}"] - w * 1e3
+    return res
+
+
+def transient(case, tag, wobs, hooks, duration):
+    RUNS.mkdir(parents=True, exist_ok=True)
+    base = {"duration": duration, "monitor": MON, "unbalance": None, "top_drive": {"rpm": 0.0},
+            "output": {"profile_start": duration / 2, "snapshot_interval": "0.5 s"}}
+    hl = {}
+    for kind in ("off_bottom", "tripping_out", "tripping_in"):
+        p = run_transient(case.replace(simulation=dict(base, run=kind)), RUNS / f"{tag}_{kind}.nc")
+        with xr.open_dataset(p) as ds:
+            hl[kind] = pp.mean_hook_load(ds, duration / 2)
+    ref = hl["off_bottom"]
+    res = {"ref": ref, "lift": hl["tripping_out"] - ref, "low1": ref - hl["tripping_in"]}
+    for w in wobs:
+        sim = dict(base, run="drilling", wob=f"{w} kN", axial={"top": "hook_load", "hook_load": float(hooks[w])},
+                   bit={"rock_damping": "2e5 N*s/m"}, friction_v_reg=f"{V_REG} m/s")
+        p = run_transient(case.replace(simulation=sim), RUNS / f"{tag}_slide{w}.nc")
+        with xr.open_dataset(p) as ds:
+            wob = float(ds["wob"].sel(time=slice(duration / 2, None)).mean())
+            h = pp.mean_hook_load(ds, duration / 2)
+            res[f"low2_{w}"] = ref - h - wob
+            res[f"wob_{w}"] = wob
+            res[f"sumf_{w}"] = pp.whole_well_friction(ds)
+        logging.info("transient %s sliding %d kN: WOB settles to %.1f kN, friction %.1f kN (Σ wall %.1f kN)",
+                     tag, w, wob / 1e3, res[f"low2_{w}"] / 1e3, res[f"sumf_{w}"] / 1e3)
+    return res
+
+
+def main(argv=None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--rates", type=float, nargs="*", default=[12.0, 3.9668344], help="build rates, deg/30 m")
+    ap.add_argument("--wob", type=int, nargs="*", default=[30, 50, 70], help="WOB of reading 2, kN")
+    ap.add_argument("--duration", type=float, default=2.0, help="simulated time per transient run (s)")
+    ap.add_argument("--no-transient", action="store_true")
+    ap.add_argument("--no-static", action="store_true")
+    ap.add_argument("--csv", default="readings.csv", help="file name in transient_study/")
+    args = ap.parse_args(argv)
+    logging.basicConfig(level=logging.INFO, format="%(asctime)s %(message)s")
+    for name in ("drillstring", "pint"):
+        logging.getLogger(name).setLevel(logging.WARNING)
+    base = load_case(HERE / "case.toml")
+    rows = []
+    for rate in args.rates:
+        case = with_build_rate(base, rate)
+        tag = f"dls{rate:g}"
+        models = {"soft string": soft(case, args.wob)}
+        if not args.no_static:
+            models["static FE"] = static(case, args.wob)
+        if not args.no_transient:
+            hooks = {w: models["soft string"][f"hook_slide{w}"] for w in args.wob}
+            models["transient FE"] = transient(case, tag, args.wob, hooks, args.duration)
+        for model, r in models.items():
+            row = {"build_deg_per_30m": round(rate, 3), "model": model,
+                   "lifting_kN": r.get("lift", np.nan) / 1e3, "lowering_free_end_kN": r.get("low1", np.nan) / 1e3}
+            for w in args.wob:
+                row[f"lowering_on_bottom_{w}kN_kN"] = r.get(f"low2_{w}", np.nan) / 1e3
+                row[f"shortfall_on_bottom_{w}kN_kN"] = (r[f"low2_{w}"] / 1e3 + w) if f"low2_{w}" in r else np.nan
+                if f"wob_{w}" in r:
+                    row[f"wob_settled_{w}kN_kN"] = r[f"wob_{w}"] / 1e3
+            rows.append(row)
+    OUT.mkdir(parents=True, exist_ok=True)
+    keys = list(dict.fromkeys(k for r in rows for k in r))
+    with (OUT / args.csv).open("w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=keys)
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: (f"{v:.4g}" if isinstance(v, float) else v) for k, v in r.items()})
+    wl = args.wob
+    print("lifting / lowering friction (kN); reading 1: bit off bottom, free end; reading 2: bit on bottom "
+          "(eq. 11), friction = H_ref − H − WOB [whole shortfall H_ref − H]")
+    print(f"{'build':>7} {'model':14} {'lifting':>8} {'low. r1':>8} " + " ".join(f"{'r2 @' + str(x) + ' kN':>16}" for x in wl))
+    for r in rows:
+        cells = " ".join(f"{r[f'lowering_on_bottom_{x}kN_kN']:7.1f} [{r[f'shortfall_on_bottom_{x}kN_kN']:6.1f}]" for x in wl)
+        print(f"{r['build_deg_per_30m']:7.3g} {r['model']:14} {r['lifting_kN']:8.1f} {r['lowering_free_end_kN']:8.1f} {cells}")
+    print(f"{12:7d} {'seed 000':14} {PAPER['lifting_12']:8.1f} {PAPER['lowering_12']:8.1f}   (reading not stated)")
+    print(f"wrote {OUT / args.csv}")
+
+
+if __name__ == "__main__":
+    main()
