@@ -92,29 +92,35 @@ def _update(x, d_neg, lam):
 
 
 @njit(cache=True)
+def kinematics_into(x, c0, q_n, v_tilde, bh2, gh, a, v, q):
+    """a = (x − c0)/(β h²), v = ṽ + γ h a, q = q_n + x in one sweep, into a, v, q."""
+    for i in range(x.shape[0]):
+        ai = (x[i] - c0[i]) / bh2
+        a[i] = ai
+        v[i] = v_tilde[i] + gh * ai
+        q[i] = q_n[i] + x[i]
+
+
+@njit(cache=True)
 def kinematics(x, c0, q_n, v_tilde, bh2, gh):
     """a = (x − c0)/(β h²), v = ṽ + γ h a, q = q_n + x in one sweep (the Newton loop's vectors)."""
     n = x.shape[0]
     a = np.empty(n)
     v = np.empty(n)
     q = np.empty(n)
-    for i in range(n):
-        ai = (x[i] - c0[i]) / bh2
-        a[i] = ai
-        v[i] = v_tilde[i] + gh * ai
-        q[i] = q_n[i] + x[i]
+    kinematics_into(x, c0, q_n, v_tilde, bh2, gh, a, v, q)
     return a, v, q
 
 
 @njit(cache=True, fastmath={"reassoc", "contract"})
-def balance(Ma, Ma_n, g, f_n, cm, cf):
-    """R = cm M a + Ma_n + cf g + f_n, ‖R‖ (inf if not finite) and the reference max(‖inertia‖, ‖forces‖).
+def balance_into(Ma, Ma_n, g, f_n, cm, cf, R):
+    """R = cm M a + Ma_n + cf g + f_n into R; returns ‖R‖ (inf if not finite) and the reference
+    max(‖inertia‖, ‖forces‖).
 
     The sums of squares are reassociated (``fastmath`` reassoc/contract, no finite-math
     assumption) so that they vectorize: a serial sum over 2 500 unknowns cost as much as the
     rest of the sweep."""
     n = g.shape[0]
-    R = np.empty(n)
     si = 0.0
     sf = 0.0
     sr = 0.0
@@ -127,7 +133,16 @@ def balance(Ma, Ma_n, g, f_n, cm, cf):
         sf += forces * forces
         sr += r * r
     nR = np.sqrt(sr) if np.isfinite(sr) else np.inf    # a non-finite R[k] makes sr non-finite
-    return R, nR, np.sqrt(max(si, sf))
+    return nR, np.sqrt(max(si, sf))
+
+
+@njit(cache=True)
+def balance(Ma, Ma_n, g, f_n, cm, cf):
+    """R = cm M a + Ma_n + cf g + f_n, ‖R‖ (inf if not finite) and the reference max(‖inertia‖,
+    ‖forces‖) (:func:`balance_into`)."""
+    R = np.empty(g.shape[0])
+    nR, ref = balance_into(Ma, Ma_n, g, f_n, cm, cf, R)
+    return R, nR, ref
 
 
 _NONE = np.zeros(0)

@@ -31,7 +31,7 @@ from numba import njit
 
 from ..controls import pi_torque
 from ..fem.kernels import dynamic_forces, expand_free, reduce_forces
-from ..integrators.generalized_alpha import _predict, _update, balance, kinematics
+from ..integrators.generalized_alpha import _predict, _update, balance_into, kinematics_into
 from ..integrators.linalg import _bt_solve6
 from .bitrock import LAW_PI_TOP_DRIVE, LAW_RATE_INDEPENDENT_BIT, rate_independent_law
 from .resume import _worst_excess
@@ -74,22 +74,18 @@ def balance_kernel(x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, free, pdof, 
     array handed back to Python costs its boxing, as much as a sweep over it.
     """
     n = free.shape[0]
-    red = np.empty((6, n))
+    red = np.empty((6, n))             # written in place: no temporaries, no row copies
     full = np.zeros((3, md.grav.shape[0]))
-    a, v, q = kinematics(x, c0, q_n, v_tilde, bh2, gh)
+    R, g, a, v, q, Ma = red[0], red[1], red[2], red[3], red[4], red[5]
+    kinematics_into(x, c0, q_n, v_tilde, bh2, gh, a, v, q)
     qf, vf, af = full[0], full[1], full[2]
     expand_free(q, v, a, free, pdof, pq, pv, qf, vf, af)
     f, fm, _, fc, Fn = dynamic_forces(qf, vf, af, md)
-    g, Ma = red[1], red[5]
     reduce_forces(f, fm, md.grav, md.loads, md.Mfp, pa, free, g, Ma)
     _point_laws(kind, dofs, par, qf, vf, red_idx, g)
     for p in range(pdof.shape[0]):      # after the passes: the observer's full a has a_p too
         af[pdof[p]] = pa[p]
-    R, nR, ref = balance(Ma, Ma_n, g, f_n, cm, cf)
-    red[0, :] = R
-    red[2, :] = a
-    red[3, :] = v
-    red[4, :] = q
+    nR, ref = balance_into(Ma, Ma_n, g, f_n, cm, cf, R)
     return red, nR, ref, full, fc, Fn
 
 
