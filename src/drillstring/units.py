@@ -63,6 +63,9 @@ class _Registry:
     def __getattr__(self, name: str):
         return getattr(_registry(), name)
 
+    def __call__(self, *args, **kwargs):     # ureg("6 in"), as pint's registry
+        return _registry()(*args, **kwargs)
+
     def __repr__(self) -> str:
         return f"<lazy {_registry()!r}>"
 
