@@ -1,8 +1,8 @@
 """``drillstring compare RESULT MEASURED.csv``: measured downhole accelerations against the
 simulated ones at the nearest monitor node (seed 002 §3.3, Figs. 8–9).
 
-MEASURED.csv: time and accelerations with units in the header (``time [s], radial [g],
-tangential [g]``; :mod:`drillstring.post.compare`). Each measured column is matched by name
+MEASURED.csv: time and accelerations with units in the header (``time_s, radial_g,
+tangential_g`` or ``time [s], radial [g], tangential [g]``; :mod:`drillstring.post.compare`). Each measured column is matched by name
 (radial/lateral, tangential, axial) to the monitor's ``acc_lateral_g``, ``acc_tangential_g``,
 ``acc_axial_g``; both are resampled onto one clock, band-passed with the tool's filter
 (``--highpass``, ``--lowpass``, Hz) and compared: Pearson r (at zero lag and the best within
