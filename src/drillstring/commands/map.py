@@ -16,12 +16,14 @@ import numpy as np
 import typer
 
 from ..errors import CaseError
-from ..sweep.dataset import display_values, gather
-from ..sweep.maps import case_limits, default_limits, parse_limit, plot_maps, safe_window
 from ._common import console
+
+# the sweep package (xarray, pandas, matplotlib) is imported inside the functions: `map --help`
+# and the rest of the CLI do not pay for it
 
 
 def _select(ds, at: list[str]):
+    from ..sweep.dataset import display_values
     for spec in at:
         if "=" not in spec:
             raise CaseError("--at", spec, "FIELD=VALUE in the field's display unit, e.g. operation.wob=8")
@@ -51,6 +53,8 @@ def map_(sweep_dir: Path = typer.Argument(..., help="Sweep directory (the -o of 
                                              "base case's display_units)."),
          ) -> None:
     """Heatmaps of each metric over the two swept fields, and the combined safe window."""
+    from ..sweep.dataset import display_values, gather
+    from ..sweep.maps import case_limits, default_limits, parse_limit, plot_maps, safe_window
     if not Path(sweep_dir).is_dir():
         raise CaseError("SWEEP_DIR", str(sweep_dir), "is not a folder (give the -o of drillstring sweep)")
     ds = _select(gather(sweep_dir), at)

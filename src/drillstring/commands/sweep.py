@@ -16,14 +16,13 @@ from pathlib import Path
 from typing import List, Optional
 
 import typer
-from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
 from ..case import load_case
 from ..errors import CaseError
-from ..sweep import analysis_names, get_analysis, run_sweep
-from ..sweep.execute import check_sweep_dir
-from ..sweep.grid import Grid
 from ._common import console, print_table
+
+# the sweep package (xarray, pandas, dask: ~1 s) and rich.progress are imported inside the
+# command, so `drillstring sweep --help` and the CLI's other commands do not pay for them
 
 #: Metrics printed in the closing table (all are in summary.csv).
 HEADLINE = {
@@ -37,6 +36,7 @@ HEADLINE = {
 
 
 def _options(analysis: str, **given) -> dict:
+    from ..sweep import get_analysis
     allowed = get_analysis(analysis).options
     out = {}
     for k, v in given.items():
@@ -72,6 +72,12 @@ def sweep(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
                                             "extrapolation, e.g. '5 m/h'."),
           ) -> None:
     """Run ANALYSIS on every case of a grid of CASE's fields, in parallel; one summary Dataset."""
+    from rich.progress import (BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn,
+                               TimeRemainingColumn)
+
+    from ..sweep import analysis_names, get_analysis, run_sweep
+    from ..sweep.execute import check_sweep_dir
+    from ..sweep.grid import Grid
     if analysis not in analysis_names():
         raise CaseError("--analysis", analysis, f"one of {', '.join(analysis_names())}")
     if workers is not None and workers < 1:

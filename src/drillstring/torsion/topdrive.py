@@ -13,7 +13,6 @@ from typing import Literal
 
 import numpy as np
 
-from drillstring.controls import pi_torque
 from drillstring.errors import CaseError
 
 
@@ -91,5 +90,8 @@ class PITopDrive:
 
     def motor_torque(self, t: float, phi: float, omega: float):
         """Motor torque (N*m) and its derivatives with respect to phi and omega."""
+        # imported here: the law is compiled (numba), and `check` of a torsion case builds this
+        # drive without running it (after the first step the import is a dict lookup)
+        from drillstring.controls import pi_torque
         return pi_torque(self.ramp.omega(t), self.ramp.angle(t), omega, phi, self.kp, self.ki,
                          self.torque_limit)
