@@ -12,6 +12,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
 from typer.testing import CliRunner
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -65,6 +66,28 @@ def test_check_of_a_lumped_case_imports_no_plotting_nor_solver():
     info, out = _probe("check", str(ROOT / "examples" / "pz5_2d" / "case.toml"))
     assert info["code"] == 0 and "case is valid" in out
     assert not {"pint", *HEAVY} & set(info["modules"]), {"pint", *HEAVY} & set(info["modules"])
+
+
+EXAMPLE_CASES = sorted((ROOT / "examples").glob("*/case.toml"))
+
+
+def test_examples_are_found():
+    assert len(EXAMPLE_CASES) >= 7           # the parametrized test below must not pass empty
+
+
+@pytest.mark.parametrize("case", EXAMPLE_CASES, ids=lambda p: p.parent.name)
+def test_check_of_every_bundled_example_imports_no_model_library(case):
+    # torsion_well_b included: its top drive's compiled PI law (numba) is loaded on the first step
+    info, out = _probe("check", str(case))
+    assert info["code"] == 0 and "case is valid" in out, out
+    assert not set(HEAVY) & set(info["modules"]), set(HEAVY) & set(info["modules"])
+
+
+@pytest.mark.parametrize("command", ["sweep", "map"])
+def test_sweep_and_map_help_import_no_sweep_package(command):
+    info, out = _probe(command, "--help")
+    assert info["code"] == 0 and "--help" in out
+    assert not {"xarray", "pandas", "dask"} & set(info["modules"]), set(HEAVY) & set(info["modules"])
 
 
 def test_lazy_package_names_are_the_objects_not_the_submodules():
