@@ -55,8 +55,8 @@ def check(case_file: Path = typer.Argument(..., help="Case file (TOML)."),
     elif case.simulation is not None:
         from ..transient.spec import simulation_spec
         spec = simulation_spec(case)
-        from ..transient.monitors import mesh_of, monitor_nodes
-        monitor_nodes(mesh_of(case), spec)          # node numbers inside the transient mesh
+        from ..transient.monitors import monitor_nodes
+        monitor_nodes(mesh, spec)   # node numbers inside the transient mesh (mesh_of(case) is this build_mesh(case))
         if spec.integrator == "central_difference":  # its stability limit needs the model: build it
             from ..transient import prepare
             prepare(case, spec)
