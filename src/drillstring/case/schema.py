@@ -22,7 +22,6 @@ from ..string.motor import check_motors
 from ..string.drillstring import DrillString
 from ..well.hole import Hole, HoleSection
 from ..well.plan import Segment, WellPlan
-from ..well.survey_file import read_survey
 from ..well.trajectory import Trajectory
 from ..quantities import (Angle, AngularVelocity, Curvature, Density, Force, FrozenModel, Length,
                          Number, Pressure, Stiffness, Torque, Velocity)
@@ -357,6 +356,7 @@ class Case(FrozenModel):
         path = Path(w.survey_file)
         if not path.is_absolute():
             path = self._base_dir / path
+        from ..well.survey_file import read_survey   # csv/LAS/WITSML readers (xml): only for survey files
         md, inc, azi = read_survey(path, w.survey_units)
         return Trajectory(md, inc, azi, tie, field=f"well.survey_file ({path.name})")
 
