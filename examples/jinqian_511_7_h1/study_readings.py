@@ -16,14 +16,16 @@ Models: the soft string (``drillstring.tnd``, 1 m stations), the static stiff st
 (``drillstring.fem.analysis.static_analysis``, the pick-up / slack-off / sliding load cases)
 and the transient FE (``run_transient``): tripping out / in at 0.3 m/s from the off-bottom
 state (reading 1, the runs of ``study_transient.py``), and for reading 2 a drilling run
-without rotation, the rock face moving at the case's ROP (10 m/h), with the hook load held at
-the soft string's sliding hook load for that WOB; the WOB the run settles to is measured, and
-the friction is H_ref − H − WOB(mean). The string slides at the ROP, 2.8 mm/s: the friction
-regularization speed of these runs is 1e-4 m/s (the case's 0.01 m/s would mobilize 27 % of
-μN at that speed, 99.94 % at 1e-4), and a rock dashpot 10× the case's settles the string-on-rock
-oscillation the friction starts (the run starts from a static state without axial friction).
-(A rock face moving at tripping speed, 0.3 m/s, does not give a steady mean in 2 s: the
-string starts at rest and its acceleration enters the WOB.)
+without rotation, the rock face moving down at 0.05 m/s, with the hook load held at the soft
+string's sliding hook load for that WOB; the mean WOB from the second half of the run is
+measured, and the friction is H_ref − H − WOB(mean), beside Σ of the wall friction. Friction
+regularization 1e-4 m/s in these runs (the case's 0.01 m/s mobilizes only 27 % of μN at the
+case's ROP of 2.8 mm/s), rock dashpot 1e6 N·s/m (≈ critical for the string on the rock spring;
+50× the case's; at steady sliding it carries no force). Started from a static state without
+axial friction, the string oscillates axially on the rock spring while it slides (the bit never
+stops, and a Coulomb friction that does not change sign does not damp it): with the case's
+dashpot the mean of a 3 s run is no equilibrium (README.md); with 1e6 N·s/m it decays over
+~5 s, so these runs need ``--duration 8`` (mean over the second half).
 
 Writes ``transient_study/readings.csv`` (``--csv``) and prints the table README.md quotes.
 """
@@ -56,6 +58,8 @@ OUT = HERE / "transient_study"
 RUNS = HERE.parents[1] / "out" / "jinqian_readings"
 PAPER = {"lifting_12": 225.0, "lowering_12": 283.0}   # seed 000 section 4.2, kN
 V_REG = 1e-4   # m/s: the friction regularization speed of the on-bottom runs (see the docstring)
+ROP = 0.05     # m/s: the rock face speed of the on-bottom runs (see the docstring)
+ROCK_C = 1e6   # N·s/m: rock dashpot of the on-bottom runs, ≈ critical for the string on the rock spring
 
 
 def soft(case, wobs):
@@ -110,7 +114,7 @@ def transient(case, tag, wobs, hooks, duration):
     res = {"ref": ref, "lift": hl["tripping_out"] - ref, "low1": ref - hl["tripping_in"]}
     for w in wobs:
         sim = dict(base, run="drilling", wob=f"{w} kN", axial={"top": "hook_load", "hook_load": float(hooks[w])},
-                   bit={"rock_damping": "2e5 N*s/m"}, friction_v_reg=f"{V_REG} m/s")
+                   bit={"rock_damping": f"{ROCK_C} N*s/m", "rop": f"{ROP} m/s"}, friction_v_reg=f"{V_REG} m/s")
         p = run_transient(case.replace(simulation=sim), RUNS / f"{tag}_slide{w}.nc")
         with xr.open_dataset(p) as ds:
             wob = float(ds["wob"].sel(time=slice(duration / 2, None)).mean())
@@ -127,7 +131,7 @@ def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--rates", type=float, nargs="*", default=[12.0, 3.9668344], help="build rates, deg/30 m")
     ap.add_argument("--wob", type=int, nargs="*", default=[30, 50, 70], help="WOB of reading 2, kN")
-    ap.add_argument("--duration", type=float, default=2.0, help="simulated time per transient run (s)")
+    ap.add_argument("--duration", type=float, default=8.0, help="simulated time per transient run (s)")
     ap.add_argument("--no-transient", action="store_true")
     ap.add_argument("--no-static", action="store_true")
     ap.add_argument("--csv", default="readings.csv", help="file name in transient_study/")
