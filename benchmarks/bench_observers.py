@@ -60,18 +60,23 @@ class Timers:
 def instrument(timers: Timers):
     """Wrap the observers' calls and the store's segment writes with timers; returns an undo."""
     undo = []
+    inside = set()       # labels being timed (no double count of nested calls)
 
     def wrap(cls, meth, label):
         orig = getattr(cls, meth)
 
         def timed(self, *a, **kw):
+            name = label(self) if callable(label) else label
+            if name in inside:            # observe_batch calling step: counted once, by the outer call
+                return orig(self, *a, **kw)
+            inside.add(name)
             t0, c0 = time.perf_counter(), time.thread_time()
             try:
                 return orig(self, *a, **kw)
             finally:
-                name = label(self) if callable(label) else label
                 timers.add(name + " [wall]", time.perf_counter() - t0)
                 timers.add(name + " [CPU]", time.thread_time() - c0)
+                inside.discard(name)
 
         setattr(cls, meth, timed)
         undo.append((cls, meth, orig))
