@@ -155,7 +155,9 @@ def main(argv=None) -> None:
                    "lifting_kN": r.get("lift", np.nan) / 1e3, "lowering_free_end_kN": r.get("low1", np.nan) / 1e3}
             for w in args.wob:
                 row[f"lowering_on_bottom_{w}kN_kN"] = r.get(f"low2_{w}", np.nan) / 1e3
-                row[f"shortfall_on_bottom_{w}kN_kN"] = (r[f"low2_{w}"] / 1e3 + w) if f"low2_{w}" in r else np.nan
+                # H_ref − H: the friction plus the WOB the run carries (the target WOB in the static models)
+                row[f"shortfall_on_bottom_{w}kN_kN"] = ((r[f"low2_{w}"] + r.get(f"wob_{w}", w * 1e3)) / 1e3
+                                                       if f"low2_{w}" in r else np.nan)
                 if f"wob_{w}" in r:
                     row[f"wob_settled_{w}kN_kN"] = r[f"wob_{w}"] / 1e3
             rows.append(row)
