@@ -102,6 +102,10 @@ def instrument(timers: Timers):
             wrap(observe.Observers, meth, "observers (total, loop thread)")
             flag(observe.Observers, meth, "obs")
     flag(output.ResultWriter, "close", "close")
+    # the bench's own recorder (states kept for the replay) runs among the observers: timed apart,
+    # and taken off the observers' total
+    for meth in ("step", "observe_batch"):
+        wrap(Recorder, meth, "bench recorder (taken off the total)")
     # a flush the loop waits for (the checkpoints': the segments must be durable before it)
     orig_flush = output.ResultWriter.flush
 
@@ -223,6 +227,11 @@ def run_once(duration: float, dt: float, n_replay: int = 0, batch: int = 100) ->
         res[k] = v if k.startswith("store segments") else v / steps
     # the store's work in the loop's thread: inside the observers' total (flushes from append) and
     # at checkpoints; in the writer thread: its CPU time (taken from the loop when no core is spare)
+    for kind in ("wall", "CPU"):
+        rec_t = res.pop(f"bench recorder (taken off the total) [{kind}]", 0.0)
+        key = f"observers (total, loop thread) [{kind}]"
+        if key in res:
+            res[key] -= rec_t
     ck = res.get("store flush at checkpoints (loop thread waits, wall)", 0.0)
     writer_cpu = res.get("store segment writes (writer thread, CPU)", 0.0)
     res["observers + store [wall]"] = res.get("observers (total, loop thread) [wall]", 0.0) + ck + writer_cpu
