@@ -115,7 +115,11 @@ def transient(case, tag, wobs, hooks, duration):
     for w in wobs:
         sim = dict(base, run="drilling", wob=f"{w} kN", axial={"top": "hook_load", "hook_load": float(hooks[w])},
                    bit={"rock_damping": f"{ROCK_C} N*s/m", "rop": f"{ROP} m/s"}, friction_v_reg=f"{V_REG} m/s")
-        p = run_transient(case.replace(simulation=sim), RUNS / f"{tag}_slide{w}.nc")
+        try:
+            p = run_transient(case.replace(simulation=sim), RUNS / f"{tag}_slide{w}.nc")
+        except DrillstringError as exc:   # e.g. 12 deg/30 m: the kick-off node beyond the contact limit
+            logging.warning("transient %s sliding %d kN stopped: %s", tag, w, exc)
+            continue
         with xr.open_dataset(p) as ds:
             wob = float(ds["wob"].sel(time=slice(duration / 2, None)).mean())
             h = pp.mean_hook_load(ds, duration / 2)
