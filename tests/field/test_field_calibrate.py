@@ -51,6 +51,23 @@ def test_recovers_both_sections_on_the_bundled_synthetic_log(field_case):
         assert got[name].hi95 - got[name].lo95 < 0.01       # the log pins each factor to better than ±0.005
 
 
+def test_the_fit_does_not_depend_on_the_case_s_starting_factors(tmp_path):
+    """A planning case with other factors (0.25 cased, 0.15 open) ends at the same optimum: the
+    bundled case carries the true factors, and the fit must not merely stay where it started."""
+    from drillstring.case import load_case
+    from drillstring.field import read_log
+    text = CASE.read_text(encoding="utf-8")
+    guess = text.replace("friction = 0.20\n", "friction = 0.25\n", 1).replace("friction = 0.30\n", "friction = 0.15\n", 1)
+    assert guess != text
+    (tmp_path / "case.toml").write_text(guess, encoding="utf-8")
+    case = load_case(tmp_path / "case.toml")
+    assert [h.friction for h in case.hole_sections][:2] == [0.25, 0.15]
+    lg = read_log(ROOT / "examples" / "field_calibration" / "field_log_synthetic.csv")
+    got = {p.name: p for p in calibrate(case, lg, sections="cased,open", spacing=5.0).parameters}
+    for name, true in (("cased", 0.20), ("open", 0.30)):
+        assert got[name].lo95 <= true <= got[name].hi95, got[name]
+
+
 def test_grid_model_is_the_tnd_model(field_case):
     """Per-section friction on the grid equals tnd.evaluate with the same friction per element."""
     groups = resolve_sections(field_case, "cased,open")
