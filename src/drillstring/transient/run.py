@@ -287,6 +287,10 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
         for term, key in ((prep.bit, "bit"), (prep.top_drive, "top_drive")):
             if term is not None:
                 data[key] = term.state_dict()
+        # synchronous on purpose, not writer.checkpoint (which saves ~5 us/step): with it, the
+        # interruption matrix's SIGINT cell resumed 9e-4..3e-2 off the uninterrupted run; a signal
+        # then lands mid-interval and the resume starts from a fresh factorization (to fix: keep
+        # the factorization's base state in the checkpoint); here it lands at this checkpoint
         save_checkpoint(out, data)
 
     wall0 = time.perf_counter()
@@ -413,10 +417,10 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
                # steps taken in compiled batches (fused.run_steps) and their residual evaluations
                "compiled_steps": stepper.steps if stepper is not None else 0,
                "compiled_residuals": stepper.residuals if stepper is not None else 0}
-    stop.__exit__()
     obs.write(writer)
     writer.set_attrs({"run_summary_json": json.dumps(summary)})
     writer.close(complete=complete)
+    stop.__exit__()     # only now: a SIGTERM while the store's thread finishes must not kill the close
     if stop.signum and not complete:
         raise RunInterrupted(f"run stopped by signal {stop.signum} at t = {state.t:.4f} s (step {k}); the results "
                              f"so far are in {out} and checkpointed: continue with "
