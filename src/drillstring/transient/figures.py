@@ -161,6 +161,11 @@ def plot_profiles(ds: xr.Dataset, units=None):
               ("friction torque (N·m/m)", ds["friction_torque_mean"].values / lt,
                ds["friction_torque_max"].values / lt),
               ("impacts per metre", np.where(real, ds["impacts_per_m"].values, 0.0), None)]
+    start = float(ds.attrs.get("profile_start_s", 0.0))
+    t_end = float(ds["time"].values[-1]) if "time" in ds and ds["time"].size else 0.0
+    empty_why = (f"no profiles: they start at t = {start:g} s\n(output.profile_start),"
+                 f" the run ended at {t_end:.3g} s" if start >= t_end else
+                 "zero all along\n(no wall contact recorded)")
     fig, axes = plt.subplots(2, 4, figsize=(13, 10), gridspec_kw={"height_ratios": [3, 2]})
     for r, sel in ((0, slice(None)), (1, md >= top)):
         for c, (xl, mean, mx) in enumerate(series):
@@ -190,7 +195,7 @@ def plot_profiles(ds: xr.Dataset, units=None):
             no_data(axes[r, 3], "no impacts")
         for c in range(3):       # a profile that is zero all along: say so rather than leave it blank
             if not np.any(np.nan_to_num(series[c][2][sel]) > 0):
-                no_data(axes[r, c], "zero all along\n(no wall contact recorded)")
+                no_data(axes[r, c], empty_why)
     axes[0, 3].set_title(f"onsets where peak contact ≥ {IMPACT_FORCE:g} N", fontsize=8)
     axes[1, 0].set_title("BHA (shaded above)", fontsize=8)
     unique_legend(axes[0, 0], fontsize=8, loc="upper right")

@@ -610,6 +610,10 @@ class Profiles(Observer):
     def observe_batch(self, b, writer):
         self.n += _accumulate_batch(b.t, b.C, self.acc, self.start_time)
 
+    def attributes(self):
+        # readers tell "no wall contact" from "the run ended before the profiles began"
+        return {"profile_start_s": float(self.start_time)}
+
     def profiles(self) -> dict:
         a = dict(zip(ACC_ROWS, self.acc))
         n = max(self.n, 1)

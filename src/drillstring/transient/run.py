@@ -236,6 +236,10 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
     dt = spec.dt
     n_steps = int(round(spec.duration / dt))
     k_ck = max(1, int(round(spec.output.checkpoint_interval / dt)))
+    if spec.output.profile_start >= spec.duration:
+        log.warning("the run ends at %.4g s, before output.profile_start = %.4g s: the profiles along MD "
+                    "(contact force means and maxima, impacts) will be empty", spec.duration,
+                    spec.output.profile_start)
     model, solver, problem = prep.model, prep.solver, prep.problem
     obs = Observers(prep, default_observers(prep) + list(observers or ()))
     stats = np.zeros(5)    # newton iterations, rejected substeps, factorizations, observer wall and CPU time (s)
