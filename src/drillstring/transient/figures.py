@@ -163,8 +163,8 @@ def plot_profiles(ds: xr.Dataset, units=None):
               ("impacts per metre", np.where(real, ds["impacts_per_m"].values, 0.0), None)]
     start = float(ds.attrs.get("profile_start_s", 0.0))
     t_end = float(ds["time"].values[-1]) if "time" in ds and ds["time"].size else 0.0
-    empty_why = (f"no profiles: they start at t = {start:g} s\n(output.profile_start),"
-                 f" the run ended at {t_end:.3g} s" if start >= t_end else
+    early = start >= t_end      # the run ended before output.profile_start
+    empty_why = (f"no profiles:\nthey start at {start:g} s,\nthe run ended at {t_end:.3g} s" if early else
                  "zero all along\n(no wall contact recorded)")
     fig, axes = plt.subplots(2, 4, figsize=(13, 10), gridspec_kw={"height_ratios": [3, 2]})
     for r, sel in ((0, slice(None)), (1, md >= top)):
@@ -192,7 +192,7 @@ def plot_profiles(ds: xr.Dataset, units=None):
                 scale_axis(ax.xaxis, 1.0 / units.factor("depth"))
                 ax.set_xlabel(f"impacts per {units.unit('depth')}")
         if not np.any(series[3][1][sel] > 0):
-            no_data(axes[r, 3], "no impacts")
+            no_data(axes[r, 3], empty_why if early else "no impacts")
         for c in range(3):       # a profile that is zero all along: say so rather than leave it blank
             if not np.any(np.nan_to_num(series[c][2][sel]) > 0):
                 no_data(axes[r, c], empty_why)
