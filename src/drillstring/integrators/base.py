@@ -12,7 +12,7 @@ checkpointing and step rejection need no hidden memory. ``integrate`` is a conve
 from __future__ import annotations
 
 import logging
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, Callable
 
 import numpy as np
@@ -32,7 +32,7 @@ class IntegratorState:
 
     ``force`` is g(t, q, v), kept so the next step does not recompute it; ``h`` is the substep the
     step controller will try next (None: the requested step); ``n_ok`` counts converged substeps
-    since ``h`` last changed; ``cache`` holds reusable factorizations (not part of a checkpoint).
+    since ``h`` last changed; ``cache`` holds reusable factorizations (in a checkpoint only when asked for).
     """
 
     t: float
@@ -44,18 +44,30 @@ class IntegratorState:
     n_ok: int = 0
     cache: Any = field(default=None, repr=False, compare=False)
 
-    def checkpoint(self) -> dict:
-        """Plain arrays enough to restart (the cache is rebuilt on demand)."""
-        return {"t": self.t, "q": self.q.copy(), "v": self.v.copy(), "a": self.a.copy(),
-                "force": self.force.copy(), "h": np.nan if self.h is None else self.h,
-                "n_ok": self.n_ok}
+    def checkpoint(self, cache: bool = False) -> dict:
+        """Plain arrays enough to restart (the cache is rebuilt on demand). With ``cache`` the
+        cache's own arrays too, where it has a ``checkpoint()`` (the generalized-α solver's): a
+        run resumed there then takes the very iterations of the run that went on with it."""
+        d = {"t": self.t, "q": self.q.copy(), "v": self.v.copy(), "a": self.a.copy(),
+             "force": self.force.copy(), "h": np.nan if self.h is None else self.h,
+             "n_ok": self.n_ok}
+        if cache and callable(getattr(self.cache, "checkpoint", None)):
+            d["cache"] = self.cache.checkpoint()
+        return d
 
     @classmethod
-    def from_checkpoint(cls, d: dict) -> "IntegratorState":
+    def from_checkpoint(cls, d: dict, restore_cache: Callable[[dict, np.ndarray], Any] | None = None
+                        ) -> "IntegratorState":
+        """The state of :meth:`checkpoint`; its saved cache, if any, rebuilt by ``restore_cache``
+        (the solver's: (cache dict, the state's a) -> cache or None), else none."""
         h = float(d["h"])
-        return cls(t=float(d["t"]), q=np.asarray(d["q"], float), v=np.asarray(d["v"], float),
-                   a=np.asarray(d["a"], float), force=np.asarray(d["force"], float),
-                   h=None if np.isnan(h) else h, n_ok=int(d["n_ok"]))
+        state = cls(t=float(d["t"]), q=np.asarray(d["q"], float), v=np.asarray(d["v"], float),
+                    a=np.asarray(d["a"], float), force=np.asarray(d["force"], float),
+                    h=None if np.isnan(h) else h, n_ok=int(d["n_ok"]))
+        if restore_cache is not None and isinstance(d.get("cache"), dict):
+            # the cache is valid while the state's a is its ``a`` (the same array)
+            state = replace(state, cache=restore_cache(d["cache"], state.a))
+        return state
 
 
 @dataclass(frozen=True)

@@ -54,6 +54,20 @@ class _StepCache:
     a_prev: np.ndarray
     h: float
 
+    def checkpoint(self) -> dict:
+        """Plain arrays of the cache (``a`` is the state's own): with them a resumed run's next
+        step starts from the same factorization and predictor as the run that goes on."""
+        d = {"Ma": self.Ma.copy(), "a_prev": self.a_prev.copy(), "h": float(self.h)}
+        if self.fact is not None:
+            d["fact"] = self.fact.to_arrays()
+        return d
+
+    @classmethod
+    def from_checkpoint(cls, d: dict, a: np.ndarray) -> "_StepCache":
+        """The cache saved by :meth:`checkpoint`, valid for the state whose acceleration is ``a``."""
+        fact = Factorization.from_arrays(d["fact"]) if "fact" in d else None
+        return cls(fact, a, np.asarray(d["Ma"], float), np.asarray(d["a_prev"], float), float(d["h"]))
+
 
 @njit(cache=True)
 def _predict(v_n, a_n, h, beta, gamma, a_prev):
@@ -213,6 +227,14 @@ class GeneralizedAlpha:
         return cls(0.0, alpha, 0.25 * (1.0 + alpha) ** 2, 0.5 + alpha, **options)
 
     # -- interface --------------------------------------------------------------------------
+    @staticmethod
+    def restore_cache(d: dict, a: np.ndarray):
+        """The cache of a checkpoint (:meth:`IntegratorState.from_checkpoint`) for the state with
+        acceleration ``a``; None if it does not fit that state (then the next step refactorizes)."""
+        if not (np.shape(d.get("Ma")) == a.shape and np.shape(d.get("a_prev")) == a.shape):
+            return None
+        return _StepCache.from_checkpoint(d, a)
+
     def init(self, problem, t0: float, q0, v0, a0=None) -> IntegratorState:
         """State at t0; a0 = -M^{-1} g(t0, q0, v0) unless given (M must then be invertible)."""
         q0 = np.array(q0, dtype=float)

@@ -291,11 +291,48 @@ class Factorization:
                 return
             A = A.tocsc()
         if sp.issparse(A):
-            self._lu = spla.splu(sp.csc_matrix(A))
+            # the matrix is kept: SuperLU's factors cannot be read back, a checkpoint
+            # (:meth:`to_arrays`) refactorizes it, with the same result
+            self._A = sp.csc_matrix(A)
+            self._lu = spla.splu(self._A)
             self._kind = "sparse"
         else:
             self._lu = sla.lu_factor(np.asarray(A, dtype=float), check_finite=True)
             self._kind = "dense"
+
+    def to_arrays(self) -> dict:
+        """The factorization as plain arrays and scalars (a checkpoint; :meth:`from_arrays`
+        rebuilds one whose solves are the same to the last bit). ``tag`` must be a number or None."""
+        d = {"kind": self._kind, "tag": np.nan if self.tag is None else float(self.tag)}
+        if self._kind == "block":
+            d.update(zip(("G", "H", "Pinv", "index"), self._lu))
+        elif self._kind == "dense":
+            d.update(zip(("lu", "piv"), self._lu))
+        else:
+            A = self._A
+            d.update(data=A.data, indices=A.indices, indptr=A.indptr, shape=np.array(A.shape))
+        return d
+
+    @classmethod
+    def from_arrays(cls, d: dict) -> "Factorization":
+        """The factorization saved by :meth:`to_arrays` (a sparse one is refactorized from its matrix)."""
+        tag = float(d["tag"])
+        tag = None if np.isnan(tag) else tag
+        kind = str(d["kind"])
+        if kind == "sparse":
+            A = sp.csc_matrix((np.asarray(d["data"], float), np.asarray(d["indices"]), np.asarray(d["indptr"])),
+                              shape=tuple(int(n) for n in d["shape"]))
+            return cls(A, tag=tag)
+        self = cls.__new__(cls)
+        self.tag, self._kind = tag, kind
+        if kind == "block":
+            self._lu = (np.ascontiguousarray(d["G"], float), np.ascontiguousarray(d["H"], float),
+                        np.ascontiguousarray(d["Pinv"], float), np.ascontiguousarray(d["index"], np.int64))
+        elif kind == "dense":
+            self._lu = (np.asarray(d["lu"], float), np.asarray(d["piv"]))
+        else:
+            raise ValueError(f"unknown factorization kind {kind!r}")
+        return self
 
     def solve(self, b: np.ndarray) -> np.ndarray:
         if self._kind == "block":

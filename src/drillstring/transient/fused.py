@@ -261,7 +261,13 @@ class BatchStepper:
         m = self.model
         n, nf, nc = m.n, 6 * m.n_nodes, m.contact_nodes.size
         self.free, self.red, self.pdof = self.hook.free, self.hook.red, self.hook.pdof
-        self.kind, self.dofs = self.hook.kind, self.hook.dofs
+        # the laws' kinds and DOFs (constant in t), set here: the hook's own arrays are filled at
+        # its first call only, and a resumed run with its cache restored starts with a batch
+        self.kind, self.dofs = np.zeros_like(self.hook.kind), -np.ones_like(self.hook.dofs)
+        for i, term in enumerate(self.hook.terms):
+            kind, dofs, _ = term.compiled_law(0.0)
+            self.kind[i] = kind
+            self.dofs[i, :len(dofs)] = dofs
         B = self.size
         self._Q, self._V, self._A, self._G, self._M = (np.empty((B, n)) for _ in range(5))
         self.qf, self.vf, self.af = (np.empty((B, nf)) for _ in range(3))

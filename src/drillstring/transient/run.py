@@ -20,6 +20,10 @@
 
 At a checkpoint the factorization cache is dropped (the next step refactorizes), both in a
 run that goes on and in one resumed from it, so a resumed run repeats the uninterrupted one.
+A signal (SIGTERM / SIGINT) stops the run after its step or batch with a checkpoint there,
+between the regular ones: the uninterrupted run goes on from that step with the cache (the kept
+factorization, M a, the predictor's previous acceleration), so that checkpoint carries the
+cache and the resumed run restores it, and takes the same iterations, bit for bit.
 """
 from __future__ import annotations
 
@@ -261,7 +265,8 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
         check_same_run(saved, ident, manifest["attrs"].get("case_json"), case, manifest.get("run_id"), str(out))
         ident = identity(prep, saved["run_id"])
         k0 = int(ck["step"])
-        state = IntegratorState.from_checkpoint(ck["state"])
+        # a signal's checkpoint carries the solver's cache (an older one or a regular one: none)
+        state = IntegratorState.from_checkpoint(ck["state"], getattr(solver, "restore_cache", None))
         for term, key in ((prep.bit, "bit"), (prep.top_drive, "top_drive")):
             if term is not None and key in ck:
                 term.load_state(ck[key])
@@ -283,18 +288,19 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
         af[model.free] = state.a
         obs.start(writer, 0, state.t, qf, vf, af)
 
-    def do_checkpoint(k, state):
+    def do_checkpoint(k, state, cache=False):
+        """The checkpoint at step k; ``cache``: with the solver's cache (a signal's checkpoint,
+        where the run that goes on keeps it; at a regular one both runs drop it)."""
         obs.write(writer)
         writer.flush()
-        data = {"step": k, "state": state.checkpoint(), "observers": obs.state_dict(), "stats": stats,
+        data = {"step": k, "state": state.checkpoint(cache=cache), "observers": obs.state_dict(), "stats": stats,
                 "counts": dict(writer.counts), "identity_json": json.dumps(ident)}
         for term, key in ((prep.bit, "bit"), (prep.top_drive, "top_drive")):
             if term is not None:
                 data[key] = term.state_dict()
-        # synchronous on purpose, not writer.checkpoint (which saves ~5 us/step): with it, the
-        # interruption matrix's SIGINT cell resumed 9e-4..3e-2 off the uninterrupted run; a signal
-        # then lands mid-interval and the resume starts from a fresh factorization (to fix: keep
-        # the factorization's base state in the checkpoint); here it lands at this checkpoint
+        # synchronous (not writer.checkpoint, which saves ~5 us/step): a kill at any instant leaves
+        # a whole checkpoint. A signal landing mid-interval once resumed 9e-4..3e-2 off the
+        # uninterrupted run (a fresh factorization there); its checkpoint now keeps the cache
         save_checkpoint(out, data)
 
     wall0 = time.perf_counter()
@@ -384,7 +390,7 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
                 do_checkpoint(k, state)
                 state = replace(state, cache=None)
             elif stop.signum:
-                do_checkpoint(k, state)
+                do_checkpoint(k, state, cache=True)
             if stop.signum:
                 break
             now = time.perf_counter()
