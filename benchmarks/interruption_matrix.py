@@ -10,8 +10,8 @@ Cells (``python benchmarks/interruption_matrix.py [--seed N] [--cells a,b,...]``
 * ``kill-in-checkpoint`` / ``kill-after-checkpoint``: SIGKILL while the checkpoint's temporary
   file is half written / right after it is renamed;
 * ``sigterm`` / ``sigint``: the run stops after the step, checkpoints, exits 143 / 130 naming the
-  resume command; ``--resume`` then continues (equal to the uninterrupted run to the Newton
-  tolerance: the extra checkpoint refactorizes one step early, see TOLERANCE);
+  resume command; ``--resume`` then continues, equal to the uninterrupted run (the signal's
+  checkpoint carries the kept factorization, so the resumed steps repeat the same iterations);
 * ``truncate-segment`` / ``truncate-checkpoint``: a killed run's last segment / checkpoint cut
   in half: refused;
 * ``corrupt-segment`` / ``corrupt-results``: 64 KiB zeroed inside a segment / a complete
@@ -49,12 +49,10 @@ import xarray as xr  # noqa: E402,F401  (imported before forking: children do no
 from drillstring.transient import output  # noqa: E402
 from drillstring.transient import run as runmod  # noqa: E402  (the loop calls its own save_checkpoint name)
 
-#: A resume from a checkpoint taken at a regular interval repeats the uninterrupted arithmetic
-#: (same refactorizations): equal to round-off. A SIGTERM/SIGINT checkpoint comes between two
-#: regular ones and refactorizes one step early: equal within the Newton tolerance (1e-4 on the
-#: residual, ~1e-6 relative on the state). Absolute floors for quantities that pass through 0.
+#: A resume repeats the uninterrupted arithmetic: from a regular checkpoint (both runs drop the
+#: kept factorization there) and from a SIGTERM/SIGINT checkpoint between two regular ones (it
+#: carries the factorization): equal to round-off.
 EXACT = dict(rtol=1e-9, atol=1e-9)
-TOLERANCE = dict(rtol=1e-4, atol=1e-3)
 
 
 def case_dict(duration: str = "0.12 s", wob: str = "20 kN", friction: float = 0.3, dt: str = "1.5 ms",
@@ -309,10 +307,12 @@ class Matrix:
         out = f / "run.nc"
         c = Child(run_args(self.case, out), f)
         store = output.store_path(out)
-        while c.poll() is None:           # wait until the loop is running (two segments written)
+        # wait until the loop is running: the first checkpoint's segment is written (a segment per
+        # checkpoint, by the store's thread: the second may come only with the run's close)
+        while c.poll() is None:
             if (store / output.MANIFEST).is_file():
                 try:
-                    if len(output.read_manifest(store)["segments"]) >= 2:
+                    if len(output.read_manifest(store)["segments"]) >= 1:
                         break
                 except Exception:         # noqa: BLE001 (the manifest is being replaced)
                     pass
@@ -325,7 +325,7 @@ class Matrix:
         lines = [ln for ln in c.stderr.splitlines() if ln.strip()]
         if c.code != 128 + sig or len(lines) != 1 or "--resume" not in lines[0]:
             return False, f"exit {c.code}, stderr {lines[-2:]}"
-        ok, why = self.resume_and_compare(f, out, TOLERANCE)
+        ok, why = self.resume_and_compare(f, out)
         return ok, f"exit {c.code} with the resume command; resumed: {why}"
 
     def cell_truncate(self, what: str):

@@ -292,16 +292,15 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
         """The checkpoint at step k; ``cache``: with the solver's cache (a signal's checkpoint,
         where the run that goes on keeps it; at a regular one both runs drop it)."""
         obs.write(writer)
-        writer.flush()
+        writer.flush(wait=False)    # the store's thread writes the segments, the manifest, then this
         data = {"step": k, "state": state.checkpoint(cache=cache), "observers": obs.state_dict(), "stats": stats,
                 "counts": dict(writer.counts), "identity_json": json.dumps(ident)}
         for term, key in ((prep.bit, "bit"), (prep.top_drive, "top_drive")):
             if term is not None:
                 data[key] = term.state_dict()
-        # synchronous (not writer.checkpoint, which saves ~5 us/step): a kill at any instant leaves
-        # a whole checkpoint. A signal landing mid-interval once resumed 9e-4..3e-2 off the
-        # uninterrupted run (a fresh factorization there); its checkpoint now keeps the cache
-        save_checkpoint(out, data)
+        # in the store's thread, after the segments it counts (the loop goes on; ~5 us/step less):
+        # a kill at any instant leaves the previous checkpoint or this one, whole
+        writer.checkpoint(data, save=save_checkpoint)
 
     wall0 = time.perf_counter()
     cpu0 = time.process_time()    # CPU time: the observers' share without the other processes' noise
