@@ -75,10 +75,12 @@ def test_a_rejected_step_is_retried_in_substeps_then_stops_with_the_typed_error(
     from drillstring.transient import run as runmod
     from drillstring.transient import run_transient
     sim = {"run": "off_bottom", "duration": "0.015 s", "monitor": {"md": [100, 300]}}
-    ref = run_transient(short_well(sim), tmp_path / "ref.nc")
+    # the solver's own (Python) steps, where check_in_hole is called: a compiled batch checks the
+    # hole in its own kernel and hands a refused step to this path (tests/transient/test_batch_steps.py)
+    ref = run_transient(short_well(sim), tmp_path / "ref.nc", batches=False)
     # refused once (step 5): retried in substeps of dt/8 and accepted; the run completes
     monkeypatch.setattr(runmod, "check_in_hole", _fail_at(5))
-    once = run_transient(short_well(sim), tmp_path / "once.nc")
+    once = run_transient(short_well(sim), tmp_path / "once.nc", batches=False)
     with xr.open_dataset(ref) as a, xr.open_dataset(once) as b:
         assert b.attrs["complete"] == 1 and b.sizes["time"] == a.sizes["time"] == 11
         assert json.loads(b.attrs["run_summary_json"])["rejected_substeps"] >= 1
@@ -88,5 +90,5 @@ def test_a_rejected_step_is_retried_in_substeps_then_stops_with_the_typed_error(
     # refused again after the retry: the run stops with the typed error naming the limit
     monkeypatch.setattr(runmod, "check_in_hole", _fail_at(5, always=True))
     with pytest.raises(StateLimitError) as exc:
-        run_transient(short_well(sim), tmp_path / "stop.nc")
+        run_transient(short_well(sim), tmp_path / "stop.nc", batches=False)
     assert exc.value.limit == "penetration" and "test refusal" in str(exc.value)
