@@ -49,7 +49,7 @@ from ..errors import CaseError, UnitError
 from ..files import read_regular_file
 from ..units import parse_quantity
 # the survey reader's delimited-text helpers: one header-unit parser and field splitter for both
-from ..well.survey_file import _column_unit, _is_number, _norm_unit, _split
+from ..well.survey_file import _column_unit, _is_number, _norm_unit, _sniff, _split
 
 log = logging.getLogger(__name__)
 
@@ -299,29 +299,14 @@ def check_depths(lg: FieldLog, td: float, top: float = 0.0) -> None:
 
 
 # ---------------------------------------------------------------- delimited text
-def _sniff(lines: list[str], where: str) -> str | None:
-    """The delimiter giving the same number (>= 2: a log may be just depth and hook load) of
-    fields on the header and the first samples: tab, semicolon, comma, then whitespace (None).
-    (The survey reader's sniffer asks for 3 columns: md, inc, azi.)"""
-    sample = lines[: min(len(lines), 6)]
-    for delim in ("\t", ";", ","):
-        counts = {len(_split(ln, delim)) for ln in sample}
-        if len(counts) == 1 and counts.pop() >= 2:
-            return delim
-    counts = {len(ln.split()) for ln in sample[1:]}
-    if len(counts) == 1 and counts.pop() >= 2:
-        return None
-    raise CaseError(FIELD, where, "cannot tell the delimiter (comma, semicolon, tab or whitespace) from the header "
-                                  "and the first samples")
-
-
 def _read_delimited(path: Path, text: str) -> FieldLog:
     raw_lines = text.splitlines()
     numbered = [(k + 1, ln) for k, ln in enumerate(raw_lines) if ln.strip() and not ln.lstrip().startswith("#")]
     if len(numbered) < 3:
         raise CaseError(FIELD, str(path), "needs a header line and at least two samples")
     lines = [ln for _, ln in numbered]
-    delim = _sniff(lines, str(path))
+    # 2 fields: a log may be just depth and hook load (a survey needs md, inc, azi)
+    delim = _sniff(lines, 2, FIELD, str(path), "samples")
     headers = [h.strip() for h in _split(lines[0], delim)]
     units: list[str | None] = [_column_unit(h) if re.search(r"[\(\[]", h) else _token_unit(h) for h in headers]
     body = numbered[1:]

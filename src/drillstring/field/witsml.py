@@ -36,13 +36,13 @@ from __future__ import annotations
 import csv
 import datetime as _dt
 import re
-import xml.etree.ElementTree as ET
 from pathlib import Path
 from xml.sax.saxutils import escape
 
 import numpy as np
 
 from ..errors import CaseError
+from ..well.survey_file import parse_witsml
 from .log import CHANNELS, FIELD, FieldLog, _build, _unit_scale
 
 __all__ = ["read_witsml_log", "write_witsml_log", "NAMESPACE", "MNEMONICS"]
@@ -101,12 +101,7 @@ def read_witsml_log(path: Path, text: str) -> FieldLog:
     """The log of a WITSML 1.4.1 ``<logs>`` document (see the module docstring), in SI."""
     path = Path(path)
     fname = path.name
-    if re.search(r"<!(DOCTYPE|ENTITY)", text, re.IGNORECASE):
-        raise CaseError(FIELD, str(path), "WITSML with a DOCTYPE or ENTITY declaration is not read")
-    try:
-        root = ET.fromstring(text)
-    except ET.ParseError as exc:
-        raise CaseError(FIELD, str(path), f"is not well-formed XML ({exc})") from None
+    root = parse_witsml(path, text, FIELD)
     logs = [e for e in root.iter() if _local(e.tag) == "log"]
     if not logs:
         what = "a WITSML trajectory (a survey: well.survey_file)" if any(

@@ -130,19 +130,22 @@ def _split(line: str, delim: str | None) -> list[str]:
     return next(csv.reader([line], delimiter=delim))
 
 
-def _sniff(lines: list[str]) -> str | None:
-    """The delimiter giving the same number (≥ 3) of fields on the header and the first data
-    lines: tab, semicolon, comma, then runs of whitespace (None)."""
+def _sniff(lines: list[str], min_fields: int = 3, field: str = FIELD, where: str | None = None,
+           rows: str = "stations") -> str | None:
+    """The delimiter giving the same number (≥ ``min_fields``: md, inc, azi for a survey) of
+    fields on the header and the first data lines: tab, semicolon, comma, then runs of whitespace
+    (None). Also the rig-log reader's (``drillstring.field.log``, 2 fields)."""
     sample = lines[: min(len(lines), 6)]
     for delim in ("\t", ";", ","):
         counts = {len(_split(ln, delim)) for ln in sample}
-        if len(counts) == 1 and counts.pop() >= 3:
+        if len(counts) == 1 and counts.pop() >= min_fields:
             return delim
     counts = {len(ln.split()) for ln in sample[1:]}
-    if len(counts) == 1 and counts.pop() >= 3:
+    if len(counts) == 1 and counts.pop() >= min_fields:
         return None
-    raise CaseError(FIELD, lines[0][:80], "cannot tell the delimiter (comma, semicolon, tab or whitespace) from "
-                                          "the header and the first stations")
+    raise CaseError(field, lines[0][:80] if where is None else where,
+                    "cannot tell the delimiter (comma, semicolon, tab or whitespace) from the header and the "
+                    f"first {rows}")
 
 
 def _read_delimited(path: Path, text: str, given: dict[str, str], strict: bool = True):
@@ -241,14 +244,19 @@ def _local(tag: str) -> str:
     return tag.rsplit("}", 1)[-1]
 
 
-def _read_witsml(path: Path, text: str, given: dict[str, str]):
+def parse_witsml(path: Path, text: str, field: str = FIELD):
+    """The root element of a WITSML document (trajectory here, log in ``drillstring.field``)."""
     # no document type declarations: entity expansion ("billion laughs") is refused outright
     if re.search(r"<!(DOCTYPE|ENTITY)", text, re.IGNORECASE):
-        raise CaseError(FIELD, str(path), "WITSML with a DOCTYPE or ENTITY declaration is not read")
+        raise CaseError(field, str(path), "WITSML with a DOCTYPE or ENTITY declaration is not read")
     try:
-        root = ET.fromstring(text)
+        return ET.fromstring(text)
     except ET.ParseError as exc:
-        raise CaseError(FIELD, str(path), f"is not well-formed XML ({exc})") from None
+        raise CaseError(field, str(path), f"is not well-formed XML ({exc})") from None
+
+
+def _read_witsml(path: Path, text: str, given: dict[str, str]):
+    root = parse_witsml(path, text)
     trajs = [e for e in root.iter() if _local(e.tag) == "trajectory"]
     if not trajs:
         raise CaseError(FIELD, str(path), "has no WITSML <trajectory> element")
