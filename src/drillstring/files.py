@@ -8,7 +8,7 @@ from pathlib import Path
 
 from .errors import CaseError
 
-__all__ = ["read_regular_file", "fsync_dir", "commit_file"]
+__all__ = ["read_regular_file", "read_text_file", "fsync_dir", "commit_file"]
 
 
 def read_regular_file(path: Path, what: str, max_bytes: int) -> bytes:
@@ -48,6 +48,16 @@ def read_regular_file(path: Path, what: str, max_bytes: int) -> bytes:
     finally:
         os.close(fd)
 
+
+
+def read_text_file(path: Path, what: str, max_bytes: int) -> str:
+    """The text of ``path`` (:func:`read_regular_file`), decoded as UTF-8 with or without a BOM;
+    bytes that are not UTF-8 are refused with a :class:`CaseError` naming ``what``."""
+    raw = read_regular_file(path, what, max_bytes)   # no FIFO, device or directory
+    try:
+        return raw.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise CaseError(what, str(path), f"is not UTF-8 text ({exc.reason} at byte {exc.start})") from None
 
 def fsync_dir(folder: Path) -> None:
     """fsync a directory so a rename inside it survives a power cut (best effort: some file

@@ -46,10 +46,10 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import CaseError, UnitError
-from ..files import read_regular_file
+from ..files import read_text_file
 from ..units import parse_quantity
 # the survey reader's delimited-text helpers: one header-unit parser and field splitter for both
-from ..well.survey_file import _column_unit, _is_number, _norm_unit, _sniff, _split
+from ..well.survey_file import _column_unit, _is_number, _norm_unit, _sniff, _split, data_format
 
 log = logging.getLogger(__name__)
 
@@ -357,15 +357,11 @@ def read_log(path: str | Path) -> FieldLog:
     Raises :class:`CaseError` (a :class:`UnitError` for units) naming the file, column and line.
     """
     path = Path(path)
-    raw = read_regular_file(path, FIELD, MAX_LOG_BYTES)   # no FIFO, device or directory
-    try:
-        text = raw.decode("utf-8-sig")
-    except UnicodeDecodeError as exc:
-        raise CaseError(FIELD, str(path), f"is not UTF-8 text ({exc.reason} at byte {exc.start})") from None
-    head = text.lstrip()[:400]
-    if head.startswith("<"):
+    text = read_text_file(path, FIELD, MAX_LOG_BYTES)
+    kind = data_format(path, text)
+    if kind == "witsml":
         from .witsml import read_witsml_log
         return read_witsml_log(path, text)
-    if re.match(r"~v", head, re.IGNORECASE) or path.suffix.lower() == ".las":
+    if kind == "las":
         return _read_las(path, text)
     return _read_delimited(path, text)

@@ -30,7 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import CaseError
-from ..files import read_regular_file
+from ..files import read_text_file
 from ..units import parse_quantity
 
 #: Largest survey file read (bytes): 100 000 stations are about 3 MB.
@@ -299,17 +299,24 @@ def read_survey(path: str | Path, survey_units=None) -> tuple[np.ndarray, np.nda
     """
     path = Path(path)
     given = survey_units_of(survey_units)
-    raw = read_regular_file(path, FIELD, MAX_SURVEY_BYTES)   # no FIFO, device or directory
-    try:
-        text = raw.decode("utf-8-sig")
-    except UnicodeDecodeError as exc:
-        raise CaseError(FIELD, str(path), f"is not UTF-8 text ({exc.reason} at byte {exc.start})") from None
-    head = text.lstrip()[:400]
-    if head.startswith("<"):
+    text = read_text_file(path, FIELD, MAX_SURVEY_BYTES)
+    kind = data_format(path, text)
+    if kind == "witsml":
         return _read_witsml(path, text, given)
-    if re.match(r"~v", head, re.IGNORECASE) or path.suffix.lower() == ".las":
+    if kind == "las":
         return _read_las(path, text, given)
     return _read_delimited(path, text, given)
+
+
+def data_format(path: Path, text: str) -> str:
+    """"witsml" (XML), "las" (a ``~V`` section first, or a .las file) or "delimited": how a
+    survey or a rig log (``drillstring.field.log``) is read."""
+    head = text.lstrip()[:400]
+    if head.startswith("<"):
+        return "witsml"
+    if re.match(r"~v", head, re.IGNORECASE) or Path(path).suffix.lower() == ".las":
+        return "las"
+    return "delimited"
 
 
 def read_survey_csv(path: str | Path, md_unit: str | None = "m", angle_unit: str = "deg"
@@ -321,9 +328,4 @@ def read_survey_csv(path: str | Path, md_unit: str | None = "m", angle_unit: str
     if md_unit is not None:
         units["md"] = md_unit
     path = Path(path)
-    raw = read_regular_file(path, FIELD, MAX_SURVEY_BYTES)
-    try:
-        text = raw.decode("utf-8-sig")
-    except UnicodeDecodeError as exc:
-        raise CaseError(FIELD, str(path), f"is not UTF-8 text ({exc.reason} at byte {exc.start})") from None
-    return _read_delimited(path, text, units, strict=False)
+    return _read_delimited(path, read_text_file(path, FIELD, MAX_SURVEY_BYTES), units, strict=False)
