@@ -257,8 +257,7 @@ def _ptc(model, q, v_kin, tol, opt, rn_ref=None):
     as hard as the first) or the start's. Returns (ok, q, iterations, ‖r‖∞)."""
     D = np.zeros(model.n)
     D[_all_lateral(model)] = 1.0
-    lat, clr = _lateral_index(model)
-    cap = 0.5 * np.maximum(clr, 1e-3)        # the same half-clearance cap as Newton's
+    lat, cap = _step_cap(model)
     r = model.static_residual(q, v_kin, 1.0)
     rn = float(np.linalg.norm(r))
     rn0 = rn if rn_ref is None else max(rn_ref, rn)
@@ -272,9 +271,7 @@ def _ptc(model, q, v_kin, tol, opt, rn_ref=None):
         except RuntimeError:   # singular even with the shift (no lateral DOF carries it): stiffer
             s *= 4.0
             continue
-        a = 1.0
-        if lat.size:
-            a = min(1.0, float(np.min(cap / np.maximum(np.abs(dq[lat]), 1e-300))))
+        a = _capped(dq, lat, cap)
         qt = q + a * dq
         rt = model.static_residual(qt, v_kin, 1.0)
         nt = float(np.linalg.norm(rt))
@@ -289,8 +286,7 @@ def _ptc(model, q, v_kin, tol, opt, rn_ref=None):
 def _newton_full(model, q, v_kin, tol, opt, max_iter=30):
     """Newton without line search (half-clearance cap only), from a state close to equilibrium.
     Returns (ok, q, iterations, ‖r‖∞); q is the start again when it does not converge."""
-    lat, clr = _lateral_index(model)
-    cap = 0.5 * np.maximum(clr, 1e-3)
+    lat, cap = _step_cap(model)
     qt = q.copy()
     r = model.static_residual(qt, v_kin, 1.0)
     for it in range(1, max_iter + 1):
@@ -300,9 +296,7 @@ def _newton_full(model, q, v_kin, tol, opt, max_iter=30):
             dq = spla.splu(model.static_tangent(qt, v_kin, 1.0).tocsc()).solve(-r)
         except RuntimeError:
             break
-        a = 1.0
-        if lat.size:
-            a = min(1.0, float(np.min(cap / np.maximum(np.abs(dq[lat]), 1e-300))))
+        a = _capped(dq, lat, cap)
         qt = qt + a * dq
         r = model.static_residual(qt, v_kin, 1.0)
         if not np.all(np.isfinite(r)):
@@ -400,16 +394,28 @@ def _lateral_index(model):
     return np.concatenate(idx), np.concatenate(c)
 
 
+def _step_cap(model):
+    """(lateral DOFs of the contact nodes, their step cap m): a Newton step may not move a node
+    across more than half its clearance: the contact is a stiff penalty and a linear prediction
+    far beyond the next contact state is meaningless."""
+    lat, clr = _lateral_index(model)
+    return lat, 0.5 * np.maximum(clr, 1e-3)
+
+
+def _capped(dq, lat, cap) -> float:
+    """The fraction (≤ 1) of the step ``dq`` that keeps every lateral move within its cap."""
+    if not lat.size:
+        return 1.0
+    return min(1.0, float(np.min(cap / np.maximum(np.abs(dq[lat]), 1e-300))))
+
+
 STALL = 40   # Newton iterations without a halving of ‖r‖ that count as a stall
 
 
 def _newton(model, q, v_kin, lam, tol, opt):
     r = model.static_residual(q, v_kin, lam)
     rn = _norm(r)
-    lat, clr = _lateral_index(model)
-    # a Newton step may not move a node across more than half its clearance: the contact is a
-    # stiff penalty and a linear prediction far beyond the next contact state is meaningless
-    cap = 0.5 * np.maximum(clr, 1e-3)
+    lat, cap = _step_cap(model)
     window = rn
     for it in range(1, opt.max_iter + 1):
         if rn <= tol:
@@ -425,9 +431,7 @@ def _newton(model, q, v_kin, lam, tol, opt):
         except RuntimeError:   # singular tangent: an unsupported string (buckled, lost contact)
             return False, q, it, rn
         # backtracking line search on ‖r‖₂ (Armijo-like decrease), from the capped step
-        a = 1.0
-        if lat.size:
-            a = min(1.0, float(np.min(cap / np.maximum(np.abs(dq[lat]), 1e-300))))
+        a = _capped(dq, lat, cap)
         r2 = float(r @ r)
         for _ in range(opt.line_search):
             qt = q + a * dq
