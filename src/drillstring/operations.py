@@ -49,7 +49,9 @@ import numpy as np
 from .errors import CaseError
 
 __all__ = ["LoadCase", "standard_load_cases", "combined", "LOAD_CASE_NAMES", "DEFAULT_TRIP_SPEED",
-           "DEFAULT_RPM", "G_STANDARD", "axial_speed", "gravity", "case_load_cases", "rotating_case"]
+           "DEFAULT_RPM", "G_STANDARD", "axial_speed", "gravity", "case_load_cases", "rotating_case",
+           "case_wob", "case_tob", "case_rpm", "rotating_rpm", "case_hook_speed", "case_mode", "BitLoad", "bit_load",
+           "TransientOperation", "transient_operation"]
 
 LOAD_CASE_NAMES = ("pick_up", "slack_off", "rotating_off_bottom", "rotary_drilling", "sliding", "back_reaming")
 
@@ -147,12 +149,43 @@ def standard_load_cases(wob: float = 0.0, tob: float = 0.0, rpm: float = DEFAULT
     )
 
 
+# ---- the case's [operation], read in one place -------------------------------------------------
+def case_wob(case) -> float:
+    """The case's weight on bit (N, compression at the bit, >= 0; 0 without one)."""
+    return float(getattr(case.operation, "wob", 0.0) or 0.0)
+
+
+def case_tob(case) -> float:
+    """The case's torque on bit (N*m, resisting the rotation, >= 0; 0 without one)."""
+    return float(getattr(case.operation, "torque_on_bit", 0.0) or 0.0)
+
+
+def case_rpm(case) -> float:
+    """The case's rotary speed (rad/s, >= 0): 0 when the case gives none (the string does not
+    turn: the transient, the torsional and the lumped models then start and stay at rest)."""
+    return float(getattr(case.operation, "rpm", 0.0) or 0.0)
+
+
+def rotating_rpm(case) -> float:
+    """The rotary speed of a *rotating* state (rad/s, > 0): the case's, 60 rpm (:data:`DEFAULT_RPM`)
+    when it gives none (rotating load cases, the modal analysis, the steering sweep)."""
+    rpm = case_rpm(case)
+    return rpm if rpm > 0 else DEFAULT_RPM
+
+
+def case_mode(case) -> str:
+    """The case's ``operation.mode`` (how the string is run; the transient's default run kind)."""
+    return str(getattr(case.operation, "mode", "drilling") or "drilling")
+
+
+def case_hook_speed(case) -> float:
+    """The case's hook speed (m/s, **+ up**, as the case file writes it; 0 without one)."""
+    return float(getattr(case.operation, "hook_speed", 0.0) or 0.0)
+
+
 def _operation(case):
-    op = case.operation
-    rpm = float(getattr(op, "rpm", 0.0) or 0.0)
-    speed = abs(float(getattr(op, "hook_speed", 0.0) or 0.0))
-    return (float(getattr(op, "wob", 0.0) or 0.0), float(getattr(op, "torque_on_bit", 0.0) or 0.0),
-            rpm if rpm > 0 else DEFAULT_RPM, speed if speed > 0 else DEFAULT_TRIP_SPEED)
+    speed = abs(case_hook_speed(case))
+    return case_wob(case), case_tob(case), rotating_rpm(case), speed if speed > 0 else DEFAULT_TRIP_SPEED
 
 
 def case_load_cases(case) -> tuple[LoadCase, ...]:
@@ -169,3 +202,72 @@ def rotating_case(case) -> LoadCase:
     if wob > 0:
         return LoadCase("rotary_drilling", wob=wob, tob=tob, rpm=rpm)
     return LoadCase("rotating_off_bottom", tob=tob, rpm=rpm)
+
+
+# ---- the steering model's and the transient's loads -------------------------------------------
+@dataclass(frozen=True)
+class BitLoad:
+    """The load a static bit-force model (``post.steering``, ``post.build_tendency``) puts on the
+    string: ``wob`` (N, >= 0), ``tob`` (N*m), ``spin`` (rad/s, > 0: the string's speed, which
+    only sets the friction direction when rotating)."""
+
+    wob: float
+    tob: float
+    spin: float
+
+
+def bit_load(case, wob: float | None = None, rpm: float | None = None) -> BitLoad:
+    """The case's WOB, TOB and rotating speed (:func:`rotating_rpm`), each replaced where given."""
+    w = case_wob(case) if wob is None else float(wob)
+    if not (np.isfinite(w) and w >= 0):
+        raise CaseError("operation.wob", w, "a weight on bit >= 0 N (compression at the bit)")
+    spin = rotating_rpm(case) if rpm is None else float(rpm)
+    if not (np.isfinite(spin) and spin > 0):
+        raise CaseError("operation.rpm", spin, "a rotary speed > 0 rad/s for a rotating state")
+    return BitLoad(w, case_tob(case), spin)
+
+
+@dataclass(frozen=True)
+class TransientOperation:
+    """What a transient run does with the string (SI; axial velocities **+ down-hole**, the
+    model's axis: :func:`axial_speed` turns the case's + up hook speeds).
+
+    ``drilling``: the bit on the rock (run ``drilling`` with a bit law); ``wob`` (N): the WOB the
+    static state carries (0 off bottom); ``omega`` / ``omega0`` (rad/s): the top's steady speed
+    and its speed at t = 0; ``v_hook`` / ``v_hook0`` (m/s): the hook's steady axial velocity and
+    the string's axial velocity at t = 0, which also sets the direction of the static state's wall
+    friction.
+    """
+
+    drilling: bool
+    wob: float
+    omega: float
+    omega0: float
+    v_hook: float
+    v_hook0: float
+
+
+def transient_operation(case, spec) -> TransientOperation:
+    """The operation of a transient run from the case and its validated ``[simulation]`` table
+    (``drillstring.transient.spec.SimulationSpec``): the table's values where it gives them, the
+    case's ``[operation]`` (:func:`case_wob`, :func:`case_rpm`) otherwise.
+
+    * rotation: ``top_drive.rpm`` or the case's rpm; at t = 0 that speed when
+      ``top_drive.start_rotating``, else at rest;
+    * WOB: ``simulation.wob`` or the case's, when drilling; 0 off bottom and tripping;
+    * axial: the hook velocity of the run kind (``SimulationSpec.hook_velocity``, + down-hole),
+      at t = 0 too unless it is ramped (``axial.speed_ramp_time``). Drilling at a constant hook
+      load with ``axial.start_sliding``: the string starts sliding down at the rock's ROP (the
+      steady state of drilling without rotation: the static state then carries the sliding wall
+      friction, as the static FE's ``sliding`` load case), otherwise at rest (no axial friction).
+    """
+    td = spec.top_drive
+    omega = case_rpm(case) if td.rpm is None else float(td.rpm)
+    omega0 = omega if td.start_rotating else 0.0
+    v_hook = spec.hook_velocity
+    v_hook0 = v_hook if spec.axial.speed_ramp_time == 0 else 0.0
+    drilling = spec.run == "drilling" and spec.bit.law != "none"
+    wob = (case_wob(case) if spec.wob is None else float(spec.wob)) if drilling else 0.0
+    if drilling and getattr(spec.axial, "start_sliding", False):
+        v_hook0 = float(spec.bit.rop)      # + down-hole: the rock face's advance
+    return TransientOperation(drilling, wob, omega, omega0, v_hook, v_hook0)

@@ -18,7 +18,7 @@ import time
 import numpy as np
 
 from ..errors import CaseError
-from ..operations import LoadCase, case_load_cases, rotating_case
+from ..operations import LoadCase, case_load_cases, rotating_case, rotating_rpm
 from .build import FEOptions, bit_loads, fe_model
 from .buckling import contact_springs
 from ..plots.bha import bha_window
@@ -122,8 +122,7 @@ def modal_analysis(case, n_modes: int = 20, rpm=None, orders=(1.0,), about: str 
     for k in orders:
         if not k > 0:
             raise CaseError("modal.orders", k, "> 0 (multiples of the spin speed)")
-    op = case.operation
-    rpm_case = op.rpm / RPM if op.rpm > 0 else 60.0
+    rpm_case = rotating_rpm(case) / RPM     # the case's, 60 rpm without one (operations)
     rpms = np.linspace(0.0, 2 * rpm_case, 9) if rpm is None else np.asarray(rpm, float)
     if np.any(rpms < 0):
         raise CaseError("modal.rpm", float(rpms.min()), ">= 0 rev/min")

@@ -19,6 +19,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import CaseError
+from ..operations import case_rpm, case_wob, gravity
 from .params import LumpedParameters
 
 __all__ = ["lumped_from_case", "string_fields_from_case"]
@@ -60,15 +61,15 @@ def lumped_from_case(case, use_case_string: bool = False) -> LumpedParameters:
     bit_md = float(case.bit_depth)
     pts = case.trajectory().at(np.array([bit_md]))
     fields: dict[str, object] = {
-        "wob": float(case.operation.wob),
-        "top_drive_speed": float(case.operation.rpm),
+        "wob": case_wob(case),
+        "top_drive_speed": case_rpm(case),
         "bit_depth": bit_md,
         "inclination": float(pts.inc[0]),
         "bit_radius": float(case.hole().at(np.array([bit_md])).diameter[0]) / 2.0,
         "mud_density": float(case.mud.density),
         "added_mass_coefficient": float(case.mud.added_mass_coefficient),
         "drag_coefficient": float(case.mud.drag_coefficient),
-        "gravity": float(case.g),
+        "gravity": gravity(case),
     }
     fields.update(case.lumped or {})
     if use_case_string:  # the bodies come from the string, even where the table gives them

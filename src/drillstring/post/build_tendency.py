@@ -27,6 +27,7 @@ from ..errors import CaseError, ConvergenceError
 from ..fem.analysis import bit_reaction
 from ..fem.build import FEOptions, bit_loads, fe_model
 from ..fem.static import StaticOptions, kinematic_velocity, solve_static
+from ..operations import bit_load
 from ..well.trajectory import RAD_PER_M_TO_DEG_PER_30M
 from .steering import static_sweep, summarize
 
@@ -74,7 +75,8 @@ def build_force(case, curvature: float, mode: str = "sliding", toolface: float =
     if mode != "sliding":
         raise CaseError("build_tendency.mode", mode, "'sliding' or 'rotating'")
     model, _, _ = fe_model(c, options=FEOptions(**{**options.__dict__, "toolface": float(toolface)}))
-    model.set_loads(bit_loads(model, c.operation.wob, c.operation.torque_on_bit))
+    load = bit_load(c)
+    model.set_loads(bit_loads(model, load.wob, load.tob))
     st = solve_static(model, kinematic_velocity(model, 1e-3, 0.0), options=static_options)
     f = -bit_reaction(model, st)              # the bit on the formation
     return float(f[1] * math.cos(toolface) + f[2] * math.sin(toolface))

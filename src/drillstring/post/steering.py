@@ -31,6 +31,7 @@ from ..errors import CaseError
 from ..fem.analysis import bit_reaction
 from ..fem.build import FEOptions, bit_loads, fe_model
 from ..fem.static import StaticOptions, kinematic_velocity, solve_static
+from ..operations import bit_load
 
 log = logging.getLogger(__name__)
 
@@ -133,14 +134,12 @@ def static_sweep(case, n: int | np.ndarray = 36, rpm: float | None = None, wob: 
     starts the next one.
     """
     tf = toolfaces(n) if np.ndim(n) == 0 else np.asarray(n, float)
-    op = case.operation
-    wob = op.wob if wob is None else float(wob)
-    spin = (op.rpm if op.rpm > 0 else 2 * np.pi) if rpm is None else float(rpm)
+    load = bit_load(case, wob, rpm)      # operations: the case's WOB, TOB and rotating speed
     if model is None:
         model, _, _ = fe_model(case, options=options)
-    model.set_loads(bit_loads(model, wob, op.torque_on_bit))
+    model.set_loads(bit_loads(model, load.wob, load.tob))
     # sliding: friction along the hole (a slow slide down-hole, 1 mm/s; only its direction counts)
-    v = kinematic_velocity(model, 1e-3, 0.0) if sliding else kinematic_velocity(model, 0.0, spin)
+    v = kinematic_velocity(model, 1e-3, 0.0) if sliding else kinematic_velocity(model, 0.0, load.spin)
     out = np.zeros((tf.size, 3))
     face = np.zeros((tf.size, 3))
     q = None

@@ -6,6 +6,7 @@ import logging
 import numpy as np
 
 from drillstring.errors import CaseError
+from drillstring.operations import case_rpm, gravity
 from drillstring.torsion.friction import SoftStringFriction
 from drillstring.torsion.model import TorsionModel, segment_nodes, string_from_arrays
 from drillstring.torsion.topdrive import ImposedSpeed, PITopDrive, SpeedRamp
@@ -72,10 +73,10 @@ def model_from_case(case, friction: SoftStringFriction | None = None,
     mu = case.hole().at(mid).friction
     friction = SoftStringFriction() if friction is None else friction
     if top is None:
-        top = ImposedSpeed(SpeedRamp(case.operation.rpm, 1.0))
+        top = ImposedSpeed(SpeedRamp(case_rpm(case), 1.0))
     if not (viscous_rate >= 0.0 and np.isfinite(viscous_rate)):
         raise CaseError("torsion.viscous_rate", viscous_rate, "a finite rate >= 0 1/s")
-    string = string_from_arrays(md - md[0], p.od, p.id, p.G, p.rho, inc, mu, g=case.g,
+    string = string_from_arrays(md - md[0], p.od, p.id, p.G, p.rho, inc, mu, g=gravity(case),
                                 viscous_damping=p.rho * p.polar * viscous_rate)
     log.info("torsion model of %s: %d elements over %.1f m", case.name, md.size - 1, md[-1] - md[0])
     return TorsionModel(string, friction, top, mass=mass)

@@ -14,6 +14,7 @@ import numpy as np
 import xarray as xr
 
 from .. import __version__
+from ..operations import case_rpm
 from ..cf import global_attrs, var
 from .analysis import (breakoff_torque_estimate, first_breakoff, minimum_torque_estimate,
                        stick_slip_period)
@@ -67,7 +68,7 @@ def run_case(case, out: Path, duration: float | None = None) -> Path:
     """Simulate ``case`` (its ``[torsion]`` table) and write the results to ``out`` (netCDF)."""
     spec = torsion_spec(case)
     mu = float(np.max(case.hole().at(np.array([case.bit_depth])).friction))
-    model = model_from_case(case, friction=spec.friction(mu), top=spec.top(case.operation.rpm),
+    model = model_from_case(case, friction=spec.friction(mu), top=spec.top(case_rpm(case)),
                             max_element=spec.max_element, viscous_rate=spec.viscous_rate, mass=spec.mass)
     t_end = spec.duration if duration is None else float(duration)
     every = max(1, int(round(spec.profile_interval / spec.dt)))

@@ -108,12 +108,9 @@ def prepare(case, spec: SimulationSpec | None = None, duration: float | None = N
     mesh = mesh_of(case)
     nn = mesh.n_nodes
     td = spec.top_drive
-    omega = case.operation.rpm if td.rpm is None else td.rpm
-    omega0 = omega if td.start_rotating else 0.0
-    v_hook = spec.hook_velocity
-    v_hook0 = v_hook if spec.axial.speed_ramp_time == 0 else 0.0
-    drilling = spec.run == "drilling" and spec.bit.law != "none"
-    wob = (case.operation.wob if spec.wob is None else spec.wob) if drilling else 0.0
+    from ..operations import transient_operation   # WOB, rpm, hook speeds and their signs: one module
+    op = transient_operation(case, spec)
+    omega, omega0, v_hook, v_hook0, drilling, wob = op.omega, op.omega0, op.v_hook, op.v_hook0, op.drilling, op.wob
     bitc = case.drillstring().bit
     radius = 0.5 * (bitc.od if bitc is not None else case.hole().sections[-1].diameter)
 

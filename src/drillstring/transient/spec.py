@@ -27,7 +27,7 @@ from pydantic import Field, ValidationError, model_validator
 from ..quantities import (AngularVelocity, Damping, Force, FrozenModel, Inertia, Length,
                                Number, Stiffness, Time, Torque, Velocity)
 from ..errors import CaseError
-from ..operations import DEFAULT_TRIP_SPEED, axial_speed
+from ..operations import DEFAULT_TRIP_SPEED, axial_speed, case_mode
 
 __all__ = ["SimulationSpec", "TopDriveSpec", "AxialSpec", "BitSpec", "MonitorSpec", "OutputSpec",
            "DampingSpec", "simulation_spec", "INTEGRATORS"]
@@ -80,12 +80,22 @@ class AxialSpec(FrozenModel):
     top node and moves it at ``hook_speed`` (+ up / pulling out, − down / running in); the hook
     load is the first element's stretch times EA/l₀ (seed 000 eq. 9). A hook speed with a
     constant hook load is contradictory and refused.
+
+    ``start_sliding`` (drilling at a constant hook load, rate-independent bit): start in steady
+    sliding, the static state with the wall friction of the string sliding down at the rock's
+    ``bit.rop`` and every node moving at that speed; the default hook load is then that state's
+    (the static FE's ``sliding`` load case for the WOB). Default False: the static state at rest,
+    without axial wall friction, as a rotating string is (its friction is almost all
+    tangential); a sliding run started there must first mobilize the friction dynamically, and a
+    hook load held below that state's drops the string at t = 0 (issue 17: at 12 °/30 m the
+    vertical pipe falls onto the kick-off and buckles into the wall).
     """
 
     top: Optional[Literal["hook_load", "position"]] = None   # default from the run kind
     hook_load: Optional[Force] = None
     hook_speed: Optional[Velocity] = None
     speed_ramp_time: Time = 0.0
+    start_sliding: bool = False
 
     @model_validator(mode="after")
     def _check(self):
@@ -264,6 +274,11 @@ class SimulationSpec(FrozenModel):
             raise CaseError("axial.top", "hook_load", "tripping runs move the hook: use 'position'")
         if self.wob is not None and self.wob < 0:
             raise CaseError("wob", self.wob, ">= 0 N")
+        if self.axial.start_sliding and not (self.run == "drilling" and self.top_axial == "hook_load"
+                                             and self.bit.law == "rate_independent"):
+            raise CaseError("axial.start_sliding", True,
+                            "only for run = 'drilling' at a constant hook load (axial.top = 'hook_load') with "
+                            "bit.law = 'rate_independent' (its rop is the steady sliding speed)")
         return self
 
     # derived choices -----------------------------------------------------------------------
@@ -303,7 +318,7 @@ def simulation_spec(case) -> SimulationSpec:
     """
     data = dict(case.simulation or {})
     # operation.mode is the run's default: one statement of how the string is run
-    mode = getattr(case.operation, "mode", "drilling")
+    mode = case_mode(case)
     runs = ("drilling", "off_bottom", "tripping_out", "tripping_in")
     if "run" not in data:
         if mode not in runs:
