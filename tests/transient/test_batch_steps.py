@@ -43,7 +43,9 @@ def test_batches_take_the_same_steps_as_the_python_path(tmp_path):
     batched = _run(tmp_path / "batched.nc")
     with xr.open_dataset(tmp_path / "batched.nc") as ds:
         summ = json.loads(ds.attrs["run_summary_json"])
-    assert summ["compiled_steps"] >= 0.8 * summ["steps"]      # the batches did the work
+    # the batches did the work, refactorizations included: Python takes only the steps after a
+    # checkpoint (the cache dropped: 5 here) and the first
+    assert summ["compiled_steps"] >= summ["steps"] - 6
     python = _run(tmp_path / "python.nc", batches=False)
     assert batched.t == python.t and batched.n_iter == python.n_iter
     # the same arithmetic in the same order (the compiled iteration calls the same kernels):
@@ -126,3 +128,55 @@ def test_batches_with_a_pi_top_drive_and_a_ramped_hook_equal_the_python_path(tmp
     with xr.open_dataset(tmp_path / "bTrue.nc") as x, xr.open_dataset(tmp_path / "bFalse.nc") as y:
         np.testing.assert_allclose(x["top_drive_torque"].values, y["top_drive_torque"].values, rtol=1e-13)
         assert np.ptp(x["top_drive_torque"].values) > 0     # the controller acted
+
+
+def test_batches_refactorize_as_the_python_path(tmp_path):
+    # a 50 mm unbalance at 3 ms steps: the string hits the wall, modified Newton contracts slowly
+    # or a stale tangent raises ‖R‖, and the batches refactorize themselves (no Python step)
+    sim = {**SIM, "unbalance": "50 mm", "dt": "3 ms"}
+    runs, summ = [], []
+    for batches in (True, False):
+        rec = _Record()
+        run_transient(short_well(sim), tmp_path / f"r{batches}.nc", observers=[rec], batches=batches)
+        runs.append(rec)
+        with xr.open_dataset(tmp_path / f"r{batches}.nc") as ds:
+            summ.append(json.loads(ds.attrs["run_summary_json"]))
+    assert summ[0]["compiled_factorizations"] >= 5 and summ[0]["compiled_steps"] >= summ[0]["steps"] - 6
+    assert summ[0]["factorizations"] == summ[1]["factorizations"]
+    a, b = runs
+    assert a.t == b.t and a.n_iter == b.n_iter
+    np.testing.assert_allclose(np.array(a.q), np.array(b.q), rtol=1e-13, atol=1e-18)   # as above
+    np.testing.assert_allclose(np.array(a.v), np.array(b.v), rtol=1e-13, atol=1e-16)
+    with xr.open_dataset(tmp_path / "rTrue.nc") as x, xr.open_dataset(tmp_path / "rFalse.nc") as y:
+        for name in ("wob", "tob", "newton_iterations"):
+            if name in x:
+                np.testing.assert_array_equal(x[name].values, y[name].values, err_msg=name)
+
+
+def test_compiled_refactorization_is_the_solvers_bit_for_bit():
+    # run_steps refactorizes itself where _attempt calls factorize: the same iteration matrix
+    # (constant blocks, tangent kernel, the bit's and top drive's Jacobians) and block LU
+    from drillstring.integrators.linalg import Factorization
+    from drillstring.transient.fused import _refactor
+    sim = {**SIM, "top_drive": {"model": "pi", "ramp_time": "0.5 s", "start_rotating": False}}
+    prep = prepare(short_well(sim))
+    dt = prep.spec.dt
+    state = prep.solver.init(prep.problem, 0.0, prep.q0, prep.v0)
+    for _ in range(3):
+        state = prep.solver.step(prep.problem, state, dt)[0]
+    stepper = batch_stepper(prep, dt)
+    sv = prep.solver
+    t = state.t + dt
+    qf, vf, _ = prep.model.expand(state.q + 1e-7, t, state.v + 1e-4)
+    q, v = qf[prep.model.free], vf[prep.model.free]
+    cM = (1.0 - sv.alpha_m) / (sv.beta * dt * dt)
+    py = Factorization(prep.problem.iteration_matrix(t, q, v, cM, stepper._cC, stepper._cK), tag=dt)
+    kind, dofs, par = stepper.kind, stepper.dofs, np.zeros_like(stepper._PAR[0])
+    for i, term in enumerate(stepper.hook.terms):
+        p = term.compiled_law(t)[2]
+        par[i, :len(p)] = p
+    assert sorted(kind) == [1, 2]             # both point laws' Jacobians enter
+    G, H, Pinv, ok = _refactor(qf, vf, stepper._tan, kind, dofs, par, stepper.red, stepper._cK, stepper._cC)
+    assert ok and py._kind == "block"
+    for x, y in zip((G, H, Pinv), py._lu[:3]):
+        np.testing.assert_array_equal(x, y)   # same operations in the same order

@@ -300,6 +300,14 @@ class Factorization:
             self._lu = sla.lu_factor(np.asarray(A, dtype=float), check_finite=True)
             self._kind = "dense"
 
+    @classmethod
+    def block(cls, G, H, Pinv, index, tag=None) -> "Factorization":
+        """The block LU (G, H, P⁻¹ of :func:`_bt_factor6` / :func:`_bt_factor`, ``index``) computed
+        elsewhere (a compiled caller that refactorized itself), as ``Factorization(A)`` keeps it."""
+        self = cls.__new__(cls)
+        self.tag, self._kind, self._lu = tag, "block", (G, H, Pinv, np.asarray(index, np.int64))
+        return self
+
     def to_arrays(self) -> dict:
         """The factorization as plain arrays and scalars (a checkpoint; :meth:`from_arrays`
         rebuilds one whose solves are the same to the last bit). ``tag`` must be a number or None."""

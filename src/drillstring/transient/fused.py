@@ -30,9 +30,9 @@ import numpy as np
 from numba import njit
 
 from ..controls import pi_torque
-from ..fem.kernels import dynamic_forces, expand_free, reduce_forces
+from ..fem.kernels import dynamic_forces, expand_free, reduce_forces, tangent_kernel
 from ..integrators.generalized_alpha import _predict, _update, balance_into, kinematics_into
-from ..integrators.linalg import _bt_solve6
+from ..integrators.linalg import _MAX_GROWTH, Factorization, _bt_factor6, _bt_solve6
 from .bitrock import LAW_PI_TOP_DRIVE, LAW_RATE_INDEPENDENT_BIT, rate_independent_law
 from .resume import _worst_excess
 
@@ -163,26 +163,123 @@ def _dot(x):
 
 
 @njit(cache=True)
-def run_steps(q, v, a, g, Ma, a_prev, G, H, Pinv, index, ts, PQ, PV, PA, PAR, am, af, beta, gamma, h,
+def _law_entries(kind, dofs, par, qf, vf, red_idx, cK, cC, D, L, U):
+    """The point laws' Jacobians added to the node blocks as ``FEModel.iteration_matrix`` adds an
+    extra term's (``evaluate``'s lazy K, C): −cK K_x − cC C_x on free DOFs, the entries of each
+    law in the order its ``evaluate`` lists them, zeros of the bit dropped as it drops them.
+    False where an entry couples nodes that are not neighbours (the model's sparse fallback)."""
+    e_r = np.empty(10, np.int64)
+    e_c = np.empty(10, np.int64)
+    e_v = np.empty(10)
+    n = 0
+    for m in range(kind.shape[0]):
+        p = par[m]
+        i, j = dofs[m, 0], dofs[m, 1]
+        if kind[m] == LAW_RATE_INDEPENDENT_BIT:     # K: (u,u) −∂W/∂u, (θ,u) −∂T/∂u; C: (u,u), (θ,u), (θ,θ)
+            _, _, dWu, dWud, dTu, dTud, dTom = rate_independent_law(p[0], p[1], p[2], p[3], p[4], p[5], p[6],
+                                                                    p[7], p[8], qf[i], vf[i], vf[j])
+            if cK != 0.0:
+                for r, c, val in ((i, i, -dWu), (j, i, -dTu)):
+                    if val != 0.0 and red_idx[r] >= 0 and red_idx[c] >= 0:
+                        e_r[n], e_c[n], e_v[n] = r, c, -cK * val
+                        n += 1
+            if cC != 0.0:
+                for r, c, val in ((i, i, -dWud), (j, i, -dTud), (j, j, -dTom)):
+                    if val != 0.0 and red_idx[r] >= 0 and red_idx[c] >= 0:
+                        e_r[n], e_c[n], e_v[n] = r, c, -cC * val
+                        n += 1
+        elif kind[m] == LAW_PI_TOP_DRIVE:           # K: (θ,θ) ∂τ/∂φ, C: (θ,θ) ∂τ/∂ω (kept when zero)
+            _, dth, dom = pi_torque(p[0], p[1], vf[i], qf[i], p[2], p[3], p[4], p[5])
+            if red_idx[i] >= 0:
+                if cK != 0.0:
+                    e_r[n], e_c[n], e_v[n] = i, i, -cK * dth
+                    n += 1
+                if cC != 0.0:
+                    e_r[n], e_c[n], e_v[n] = i, i, -cC * dom
+                    n += 1
+    for k in range(n):
+        if abs(e_r[k] // 6 - e_c[k] // 6) > 1:
+            return False
+    for k in range(n):                 # np.add.at on D, then U, then L: one entry after the other
+        if e_r[k] // 6 == e_c[k] // 6:
+            D[e_r[k] // 6, e_r[k] % 6, e_c[k] % 6] += e_v[k]
+    for k in range(n):
+        if e_c[k] // 6 == e_r[k] // 6 + 1:
+            U[e_r[k] // 6, e_r[k] % 6, e_c[k] % 6] += e_v[k]
+    for k in range(n):
+        if e_r[k] // 6 == e_c[k] // 6 + 1:
+            L[e_c[k] // 6, e_r[k] % 6, e_c[k] % 6] += e_v[k]
+    return True
+
+
+@njit(cache=True)
+def _all_finite(X):
+    for v in X.ravel():
+        if not np.isfinite(v):
+            return False
+    return True
+
+
+@njit(cache=True)
+def _refactor(qf, vf, tan, kind, dofs, par, red_idx, cK, cC):
+    """The block factorization of the iteration matrix at (qf, vf), as the solver's ``factorize``
+    builds it (``FEModel.iteration_matrix`` → ``linalg.Factorization``): the constant blocks
+    cM M + cC C₀ + cK K₀, the state-dependent ones by ``tangent_kernel``, the point laws' entries,
+    the 6×6 block LU. ok False where the Python path takes another way (non-finite blocks: its
+    error; a pivot growth beyond ``_MAX_GROWTH`` or non-neighbour entries: a sparse LU)."""
+    targs, nargs, fr, D0, L0, U0 = tan
+    D, L, U = D0.copy(), L0.copy(), U0.copy()
+    none = np.zeros(0)
+    tangent_kernel(qf, vf, *targs, none, none, *nargs, True, fr, D, L, U, cK, cC)
+    ok = _law_entries(kind, dofs, par, qf, vf, red_idx, cK, cC, D, L, U)
+    if not (ok and _all_finite(D) and _all_finite(L) and _all_finite(U)):
+        return D, L, U, False
+    G, H, Pinv, growth = _bt_factor6(D, L, U)
+    return G, H, Pinv, growth <= _MAX_GROWTH
+
+
+@njit(cache=True)
+def _terms_row(kind, dofs, par, qf, vf, out):
+    """(top-drive torque, WOB, TOB) of the point laws at an accepted state: what the terms'
+    ``force_entries`` leave in ``last`` there (``Observers.terms_now``; 0 without the term)."""
+    out[0] = out[1] = out[2] = 0.0
+    for m in range(kind.shape[0]):
+        p = par[m]
+        i, j = dofs[m, 0], dofs[m, 1]
+        if kind[m] == LAW_RATE_INDEPENDENT_BIT:
+            W, T, _, _, _, _, _ = rate_independent_law(p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8],
+                                                       qf[i], vf[i], vf[j])
+            out[1], out[2] = W, T
+        elif kind[m] == LAW_PI_TOP_DRIVE:
+            out[0] = pi_torque(p[0], p[1], vf[i], qf[i], p[2], p[3], p[4], p[5])[0]
+
+
+@njit(cache=True)
+def run_steps(q, v, a, g, Ma, a_prev, G, H, Pinv, index, ts, PQ, PV, PA, PAR, am, af, beta, gamma, h, cK, cC,
               max_iter, rtol_q, atol_q, rtol_r, atol_r, refactor_ratio, hole_idx, clearance, lim,
-              free, pdof, red_idx, kind, dofs, md, Q, V, A, Gs, Ms, QF, VF, AF, FC, FN, NIT):
-    """Up to ``ts.size`` full steps of size h of the generalized-α solver's modified Newton, with the
-    factorization (G, H, Pinv, index) of its iteration matrix kept throughout.
+              free, pdof, red_idx, kind, dofs, md, tan, Q, V, A, Gs, Ms, QF, VF, AF, FC, FN, NIT, NFAC, TERMS):
+    """Up to ``ts.size`` full steps of size h of the generalized-α solver's modified Newton, starting
+    with the factorization (G, H, Pinv, index) of its iteration matrix and refactorizing where
+    the solver does.
 
     The same iteration as :meth:`~drillstring.integrators.generalized_alpha.GeneralizedAlpha._attempt`
-    with a reused factorization and the extrapolated predictor, evaluated by :func:`balance_kernel`,
-    and the run's acceptance tests (finite state, :func:`~.resume._worst_excess` in the hole), step
-    by step: where ``_attempt`` would refactorize (a stale tangent that raised ‖R‖, a slow
-    contraction) or give up, or the state is not accepted, it stops before that step and returns,
-    and the caller takes that step in Python, which repeats the same iterations up to there.
+    with a cached factorization and the extrapolated predictor, evaluated by :func:`balance_kernel`,
+    refactorized by :func:`_refactor` where ``_attempt`` calls its ``factorize`` (a stale tangent
+    that raised ‖R‖: at the iterate, then the iteration again; a slow contraction: at the new
+    iterate), and the run's acceptance tests (finite state, :func:`~.resume._worst_excess` in the
+    hole), step by step. Where ``_attempt`` would do what is not here (a line search after a fresh
+    tangent, give up, a sparse factorization) or the state is not accepted, it stops before that
+    step and returns, and the caller takes that step in Python from the last accepted state.
 
     State of the last accepted step in: q, v, a, g (its force), Ma (its M a), a_prev (the
     acceleration before it). The model: ``md`` (its :class:`~drillstring.fem.kernels.ResidualData`),
-    its DOF maps and point laws as :func:`balance_kernel` takes them. Per step m of the batch: ts[m] its end time, PQ/PV/PA[m] the
-    prescribed motions, PAR[m] the point laws' parameters at ts[m]. Accepted steps go to rows m
-    of Q, V, A, Gs, Ms (free DOFs: q, v, a, g, M a), QF, VF, AF (full q, v, a), FC, FN (contact
-    forces at the contact nodes), NIT (Newton iterations). Returns (accepted steps, reason:
-    BATCH_FULL or BATCH_NEEDS_PYTHON).
+    its DOF maps and point laws as :func:`balance_kernel` takes them, ``tan`` what :func:`_refactor`
+    takes. cK, cC: the iteration matrix's coefficients for h (cM is in ``tan``'s constant blocks).
+    Per step m of the batch: ts[m] its end time, PQ/PV/PA[m] the prescribed motions, PAR[m] the
+    point laws' parameters at ts[m]. Accepted steps go to rows m of Q, V, A, Gs, Ms (free DOFs: q, v,
+    a, g, M a), QF, VF, AF (full q, v, a), FC, FN (contact forces at the contact nodes), NIT (Newton
+    iterations), NFAC (factorizations), TERMS (:func:`_terms_row`). Returns (accepted steps, reason:
+    BATCH_FULL or BATCH_NEEDS_PYTHON, and G, H, Pinv: the factorization after the last accepted step).
     """
     cm, cf = 1.0 - am, 1.0 - af
     bh2, gh = beta * h * h, gamma * h
@@ -195,21 +292,33 @@ def run_steps(q, v, a, g, Ma, a_prev, G, H, Pinv, index, ts, PQ, PV, PA, PAR, am
             x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, free, pdof, PQ[m], PV[m], PA[m], red_idx, kind, dofs,
             PAR[m], md)
         if not np.isfinite(nR):
-            return m, BATCH_NEEDS_PYTHON
+            return m, BATCH_NEEDS_PYTHON, G, H, Pinv
+        Gm, Hm, Pm = G, H, Pinv        # this step's factorization (the step's start: the last accepted)
+        n_fac = 0
+        fresh = False
         prev = np.inf
         it = 0
         done = False
         while it < max_iter:
             it += 1
-            d_neg = _bt_solve6(G, H, Pinv, index, red[0])
+            d_neg = _bt_solve6(Gm, Hm, Pm, index, red[0])
             x_new, nd = _update(x, d_neg, 1.0)
             if not np.isfinite(nd):
-                return m, BATCH_NEEDS_PYTHON
+                return m, BATCH_NEEDS_PYTHON, G, H, Pinv
             red2, nR2, ref2, full2, fc2, Fn2 = balance_kernel(
                 x_new, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, free, pdof, PQ[m], PV[m], PA[m], red_idx, kind,
                 dofs, PAR[m], md)
-            if nR2 > nR:               # _attempt rebuilds the stale tangent here: Python's step
-                return m, BATCH_NEEDS_PYTHON
+            if nR2 > nR:
+                if fresh:              # _attempt's line search: Python's step
+                    return m, BATCH_NEEDS_PYTHON, G, H, Pinv
+                # a stale tangent made things worse: _attempt rebuilds it at x and redoes the iteration
+                Gm, Hm, Pm, ok = _refactor(full[0], full[1], tan, kind, dofs, PAR[m], red_idx, cK, cC)
+                if not ok:
+                    return m, BATCH_NEEDS_PYTHON, G, H, Pinv
+                n_fac += 1
+                fresh = True
+                prev = np.inf
+                continue
             x = x_new
             red, nR, ref, full, fc, Fn = red2, nR2, ref2, full2, fc2, Fn2
             if nd <= rtol_q * np.sqrt(_dot(red[4])) + atol_q and nR <= rtol_r * ref + atol_r:
@@ -217,15 +326,22 @@ def run_steps(q, v, a, g, Ma, a_prev, G, H, Pinv, index, ts, PQ, PV, PA, PAR, am
                 break
             ratio = nd / prev if np.isfinite(prev) and prev > 0.0 else 0.0
             prev = nd
-            if ratio > refactor_ratio:   # slow contraction: _attempt refactorizes here
-                return m, BATCH_NEEDS_PYTHON
+            fresh = False
+            if ratio > refactor_ratio:   # slow contraction: _attempt refactorizes at the new iterate
+                Gm, Hm, Pm, ok = _refactor(full[0], full[1], tan, kind, dofs, PAR[m], red_idx, cK, cC)
+                if not ok:
+                    return m, BATCH_NEEDS_PYTHON, G, H, Pinv
+                n_fac += 1
+                fresh = True
+                prev = np.inf
         if not done:
-            return m, BATCH_NEEDS_PYTHON
+            return m, BATCH_NEEDS_PYTHON, G, H, Pinv
         qm, vm = red[4], red[3]
         if not np.isfinite(_dot(qm) + _dot(vm)):
-            return m, BATCH_NEEDS_PYTHON
+            return m, BATCH_NEEDS_PYTHON, G, H, Pinv
         if hole_idx.shape[0] > 0 and _worst_excess(full[0], hole_idx, clearance, lim) >= 0:
-            return m, BATCH_NEEDS_PYTHON
+            return m, BATCH_NEEDS_PYTHON, G, H, Pinv
+        G, H, Pinv = Gm, Hm, Pm
         Q[m] = qm
         V[m] = vm
         A[m] = red[2]
@@ -237,9 +353,11 @@ def run_steps(q, v, a, g, Ma, a_prev, G, H, Pinv, index, ts, PQ, PV, PA, PAR, am
         FC[m] = fc
         FN[m] = Fn
         NIT[m] = it
+        NFAC[m] = n_fac
+        _terms_row(kind, dofs, PAR[m], full[0], full[1], TERMS[m])
         a_p = a_n
         q_n, v_n, a_n, g_n, Ma_last = Q[m], V[m], A[m], Gs[m], Ms[m]
-    return ts.shape[0], BATCH_FULL
+    return ts.shape[0], BATCH_FULL, G, H, Pinv
 
 
 class BatchStepper:
@@ -248,12 +366,17 @@ class BatchStepper:
     ``advance(state, n)`` takes up to n steps of size dt from ``state`` (an accepted state of
     the generalized-α solver whose cache holds a block factorization for dt) and returns
     (accepted steps m, the state after them or None when m = 0); the steps' values are in the
-    buffers ``t`` (m,), ``qf``, ``vf``, ``af`` (m, 6 nn), ``fc`` (m, nc, 4), ``fn`` (m, nc) and
-    ``n_iter`` (m,), overwritten by the next batch. With m < n the next step needs the solver's
-    own ``step`` (see :func:`run_steps`). :meth:`usable` says whether a state can start a batch.
+    buffers ``last_t`` (m,), ``qf``, ``vf``, ``af`` (m, 6 nn), ``fc`` (m, nc, 4), ``fn`` (m, nc),
+    ``n_iter``, ``n_fac`` (m,) and ``terms`` (m, 3: top-drive torque, WOB, TOB), overwritten by
+    the next batch. With m < n the next step needs the solver's own ``step`` (see
+    :func:`run_steps`). :meth:`usable` says whether a state can start a batch.
+
+    The point laws (bit, top drive) are stateless (their ``commit`` does nothing; their law
+    depends on t and constants alone): the batch evaluates them itself, and the run hands the
+    terms only the batch's last state (their ``last``).
     """
 
-    def __init__(self, prep, dt, size=64):
+    def __init__(self, prep, dt, size=128):
         from ..integrators.generalized_alpha import _StepCache
         self._cache_type = _StepCache
         self.model, self.solver, self.dt, self.size = prep.model, prep.solver, float(dt), int(size)
@@ -273,6 +396,8 @@ class BatchStepper:
         self.qf, self.vf, self.af = (np.empty((B, nf)) for _ in range(3))
         self.fc, self.fn = np.empty((B, nc, 4)), np.empty((B, nc))
         self.n_iter = np.zeros(B, np.int64)
+        self.n_fac = np.zeros(B, np.int64)
+        self.terms = np.zeros((B, 3))
         self.steps = self.residuals = 0      # counts: steps taken here and their residual evaluations
         self.t = np.empty(B)
         self._base, self._filled = None, 0
@@ -290,6 +415,16 @@ class BatchStepper:
         opt = self.solver.newton
         self._newton = (int(opt.max_iter), float(opt.rtol_q), float(opt.atol_q), float(opt.rtol_r),
                         float(opt.atol_r), float(opt.refactor_ratio))
+        # the iteration matrix for dt as the solver's factorize asks the model for it (its
+        # coefficients; FEModel.iteration_matrix's pieces: constant blocks, tangent kernel's arrays)
+        sv, h = self.solver, self.dt
+        am, af, beta, gamma = sv.alpha_m, sv.alpha_f, sv.beta, sv.gamma
+        cM = (1.0 - am) / (beta * h * h)
+        self._cC, self._cK = float((1.0 - af) * gamma / (beta * h)), float(1.0 - af)
+        none = np.zeros(0)
+        self._tan = (m._tangent_args(none, none, True, 1.0)[2:], m._tangent_node_args(True), m._fr,
+                     *m._constant_blocks(cM, self._cC, self._cK))
+        self.factorizations = 0
 
     def usable(self, state) -> bool:
         """Whether ``state`` can start a batch: a full step next, its factorization cached for dt
@@ -331,20 +466,23 @@ class BatchStepper:
         c = state.cache
         G, H, Pinv, index = c.fact._lu
         sv = self.solver
-        m, why = run_steps(state.q, state.v, state.a, state.force, c.Ma, c.a_prev, G, H, Pinv, index, ts,
-                           self._PQ[sl], self._PV[sl], self._PA[sl], self._PAR[sl],
-                           sv.alpha_m, sv.alpha_f, sv.beta, sv.gamma, self.dt, *self._newton, *self._hole,
-                           self.free, self.pdof, self.red, self.kind, self.dofs, self.model.kernel_args,
-                           self._Q, self._V, self._A, self._G, self._M, self.qf, self.vf, self.af, self.fc, self.fn,
-                           self.n_iter)
+        m, why, G1, H1, P1 = run_steps(
+            state.q, state.v, state.a, state.force, c.Ma, c.a_prev, G, H, Pinv, index, ts,
+            self._PQ[sl], self._PV[sl], self._PA[sl], self._PAR[sl], sv.alpha_m, sv.alpha_f, sv.beta, sv.gamma,
+            self.dt, self._cK, self._cC, *self._newton, *self._hole, self.free, self.pdof, self.red, self.kind,
+            self.dofs, self.model.kernel_args, self._tan, self._Q, self._V, self._A, self._G, self._M, self.qf,
+            self.vf, self.af, self.fc, self.fn, self.n_iter, self.n_fac, self.terms)
         self.last_t = ts[:m]
         self.steps += m
         self.residuals += m + int(self.n_iter[:m].sum())
         if m == 0:
             return 0, None
+        n_fac = int(self.n_fac[:m].sum())
+        self.factorizations += n_fac
+        fact = c.fact if n_fac == 0 else Factorization.block(G1, H1, P1, index, c.fact.tag)
         a = self._A[m - 1].copy()
         a_prev = self._A[m - 2].copy() if m > 1 else state.a
-        cache = self._cache_type(c.fact, a, self._M[m - 1].copy(), a_prev, self.dt)
+        cache = self._cache_type(fact, a, self._M[m - 1].copy(), a_prev, self.dt)
         new = type(state)(float(ts[m - 1]), self._Q[m - 1].copy(), self._V[m - 1].copy(), a,
                           self._G[m - 1].copy(), None, state.n_ok + m, cache)
         return m, new

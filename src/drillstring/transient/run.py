@@ -327,20 +327,19 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
         stats[4] += time.process_time() - c_obs
 
     def observe_batch(k, m):
-        """The m accepted steps k+1..k+m of the stepper's batch: the terms step by step (their
-        ``last`` at each accepted state, recorded for the observers), then every observer once
-        with the whole batch (``Observers.step_batch``: equal to ``step`` on each in turn)."""
+        """The m accepted steps k+1..k+m of the stepper's batch: the terms at the last one (their
+        ``last``; stateless point laws, whose values at each step the batch recorded in
+        ``stepper.terms`` as ``obs.terms_now()`` gives them), then every observer once with the
+        whole batch (``Observers.step_batch``: equal to ``step`` on each in turn)."""
         ts, qf, vf = stepper.last_t, stepper.qf, stepper.vf
-        rec = batch_terms[:m]
-        for j in range(m):
-            t = float(ts[j])
-            for term in prep.terms:
-                term.force_entries(t, qf[j], vf[j])
-                term.commit(t, qf[j], vf[j])
-            rec[j] = obs.terms_now()
+        t = float(ts[m - 1])
+        for term in prep.terms:
+            term.force_entries(t, qf[m - 1], vf[m - 1])
+            term.commit(t, qf[m - 1], vf[m - 1])
         t_obs, c_obs = time.perf_counter(), time.process_time()
         obs.step_batch(writer, np.arange(k + 1, k + m + 1), ts, qf[:m], vf[:m], stepper.af[:m],
-                       stepper.n_iter[:m], np.ones(m, np.int64), rec, contact=(stepper.fc[:m], stepper.fn[:m]))
+                       stepper.n_iter[:m], np.ones(m, np.int64), stepper.terms[:m],
+                       contact=(stepper.fc[:m], stepper.fn[:m]))
         stats[3] += time.perf_counter() - t_obs
         stats[4] += time.process_time() - c_obs
         # the model's cached contact is the last step's, as after a step of the Python path
@@ -349,7 +348,6 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
     # steps in compiled batches (fused.run_steps) where the solver's own step is not needed:
     # a batch ends at a checkpoint, at the run's end and at max_steps
     stepper = batch_stepper(prep, dt) if batches else None
-    batch_terms = np.zeros((stepper.size if stepper is not None else 0, 3))
     stop = StopSignals().__enter__()   # SIGTERM / SIGINT: stop after the step (batch), flush, checkpoint
     try:
         while k < n_steps:
@@ -362,6 +360,7 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
             if m:
                 state = new
                 stats[0] += float(stepper.n_iter[:m].sum())
+                stats[2] += float(stepper.n_fac[:m].sum())
                 observe_batch(k, m)
                 k += m
             else:
@@ -422,7 +421,8 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
                "loop_cpu_s": time.process_time() - cpu0,
                # steps taken in compiled batches (fused.run_steps) and their residual evaluations
                "compiled_steps": stepper.steps if stepper is not None else 0,
-               "compiled_residuals": stepper.residuals if stepper is not None else 0}
+               "compiled_residuals": stepper.residuals if stepper is not None else 0,
+               "compiled_factorizations": stepper.factorizations if stepper is not None else 0}
     obs.write(writer)
     writer.set_attrs({"run_summary_json": json.dumps(summary)})
     writer.close(complete=complete)
