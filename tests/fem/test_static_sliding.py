@@ -7,6 +7,13 @@ vertical buckling load 1.94 (EI w²)^(1/3) ≈ 6 kN, so the straight pipe is a s
 string must go to the wall. Newton with the half-clearance step cap stalled here (and the load
 ramp from the soft-string guess with it: "no convergence at load factor 0.066"); the
 pseudo-transient continuation of :mod:`drillstring.fem.static` converges.
+
+Stability (:mod:`drillstring.fem.stability`): the measure is the inertia of K_lin(P, contact
+springs), which has the negative eigenvalues of the model's own (non-symmetric) tangent; the
+symmetric part of that tangent has spurious ones. Wall contact acts at nodes, so a drill-pipe
+element longer than √(12 EI/|P|) has no stable state: the test well uses 7.5 m drill-pipe
+elements (−P L²/EI ≤ 5.3 at 55 kN, a margin of 2.3 on 12), and the case's first mesh (15 m,
+up to 20.5) is kept to check that the solver flags the saddle it can only find there.
 """
 from __future__ import annotations
 
@@ -15,13 +22,15 @@ import pytest
 
 from drillstring.case import case_from_dict
 from drillstring.fem.build import bit_loads, fe_model
+from drillstring.fem.modal import negative_eigenvalues
+from drillstring.fem.stability import linearized_stiffness, overlong_elements, span_load_ratio
 from drillstring.fem.static import StaticOptions, _norm, kinematic_velocity, solve_static
 from drillstring.tnd import evaluate_case
 
 WOB = 55e3
 
 
-def _well():
+def _well(element_length="7.5 m"):
     return case_from_dict({
         "name": "sliding buckling test well",
         "well": {"plan": {"azimuth": "0 deg", "station_step": "10 m", "td": "600 m",
@@ -36,7 +45,7 @@ def _well():
             {"kind": "heavy_weight", "catalogue": "4 in HWDP", "length": "90 m"},
             {"kind": "drill_pipe", "catalogue": "4 in DP 14 ppf", "length": "fill"}]},
         "operation": {"wob": "55 kN", "rpm": "60 rpm", "friction": 0.3},
-        "mesh": {"element_length": "15 m", "bha_element_length": "3 m"},
+        "mesh": {"element_length": element_length, "bha_element_length": "3 m"},
     })
 
 
@@ -69,6 +78,41 @@ def test_sliding_past_buckling_converges(solved):
     assert P[np.searchsorted(model.node_md, 280.0)] < -15e3
 
 
+def test_buckled_state_is_stable(solved):
+    """The converged buckled string is a minimum, not a saddle: K_lin has no negative eigenvalue
+    (counted exactly by Sylvester's law), and no element carries its span's Euler load."""
+    case, model, ref, st, v = solved
+    assert st.unstable_modes == 0
+    assert negative_eigenvalues(linearized_stiffness(model, st.q_full).tocsc()) == 0
+    assert np.max(span_load_ratio(model, st.q_full)) < 0.5      # the mesh's margin of 2 (docstring)
+
+
+def test_too_coarse_mesh_gives_a_flagged_saddle():
+    """15 m drill-pipe elements: the compression exceeds 12 EI/L² in the lower vertical pipe and the
+    build, no stable state exists on that mesh, and the equilibrium the solver finds is reported as a
+    saddle. Its negative eigenvalues are the real negative eigenvalues of the model's own tangent J
+    (the linearized dynamics M q̈ + J q = 0 about it diverge), with friction and without; the
+    symmetric part ½(J + Jᵀ) has more negative pivots (its lateral Schur complement loses
+    ¼ k g gᵀ, see fem.stability), which is why it is not the measure."""
+    import scipy.linalg as sla
+
+    model, _, _ = fe_model(_well("15 m"))
+    model.set_loads(bit_loads(model, WOB, 0.0))
+    v = kinematic_velocity(model, 1.0, 0.0)
+    st = solve_static(model, v)
+    scale = _norm(model.gravity_full + model.loads_full) + _norm(model.f0) + 1.0
+    assert st.residual_norm <= StaticOptions().tol * scale
+    assert st.unstable_modes > 0
+    assert overlong_elements(model, st.q_full) is not None
+    M = model.mass().toarray()
+    for vk in (np.zeros_like(v), v):                  # frictionless, and sliding (μ ∂N/∂q in the axial rows)
+        J = model.static_tangent(st.q, vk, 1.0).toarray()
+        w = sla.eigvals(J, M)
+        # real parts below −1e-6 s⁻²: the smallest stable ω² is 0.07 s⁻², the unstable ones −35 … −4 s⁻²
+        assert np.sum(w.real < -1e-6) == st.unstable_modes
+        assert negative_eigenvalues(0.5 * (J + J.T)) > st.unstable_modes
+
+
 def test_sliding_drag_is_the_wall_friction(solved):
     """Reading 2 of seed 000's lowering friction, H_ref − H − WOB, equals Σ of the wall friction."""
     case, model, ref, st, v = solved
@@ -79,7 +123,7 @@ def test_sliding_drag_is_the_wall_friction(solved):
     # much of the axial balance (the soft string's identity is exact)
     assert h_ref - h - WOB == pytest.approx(friction, rel=0.03)
     # the soft string lacks the buckled pipe's wall force: the FE slides with more drag, by
-    # less than 10 % of the hook load here (3.4 kN of 37 kN measured)
+    # less than 10 % of the hook load here (3.3 kN of 37.4 kN measured)
     ss = evaluate_case(case)["sliding"].hook_load
     assert h < ss
     assert h == pytest.approx(ss, rel=0.10)

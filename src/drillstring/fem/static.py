@@ -20,25 +20,33 @@ straight state is a saddle, and the tangent has near-zero and negative lateral p
 step there is metres long in a few nodes, the half-clearance cap shrinks the whole step to
 ~1e-4 of itself and the iteration stalls (the Jinqian case sliding at 50 kN stalled at
 ‖r‖ = 7e4 N; load stepping from λ → 0 does not help, the unloaded string floats off the wall).
-Two additions handle it:
+Three additions handle it:
 
 * pseudo-transient continuation (Kelley & Keyes 1998, "switched evolution relaxation"): solve
   (K + s D) Δq = −r with D the lateral (v, w) DOFs and a pseudo-stiffness s (N/m per DOF) that
   falls with the residual, s = s₀ ‖r‖/‖r₀‖ (≤ s₀, ×4 after a rejected step). Every shifted
-  tangent is regular; as r → 0, s → 0 and the step becomes Newton's (quadratic at the end). It
-  follows a damped path, so it drifts towards a stable state instead of jumping to a saddle;
-* stability past buckling: when the converged string has compression somewhere, the inertia of
-  the symmetric linearization K_lin(P, frictionless contact springs) — the modal analysis's
-  matrix, :func:`~drillstring.fem.modal.negative_eigenvalues` — tells whether the state is a
-  saddle. If it is, the state is displaced along its most unstable mode (of K_lin φ = ω² M φ,
+  tangent is regular; as r → 0, s → 0 and the step becomes Newton's (quadratic at the end).
+  It is implicit Euler on the pseudo-time flow q̇ = −D⁻¹ r: a mode of eigenvalue λ < 0 (a
+  saddle's) is amplified by s/(s + λ) per step, which is > 1 only while s > |λ| and falls
+  below 1 in magnitude once s < |λ|/2 — a continuation whose s falls freely converges onto
+  saddles like Newton. Hence **inertia control** (``StaticOptions.inertia_control``): s is
+  kept where K_lin + s D has no negative pivot (Sylvester's law on one banded factorization;
+  raised ×4 until it has none, allowed to fall ×4 per step), so the pseudo-time descent leaves a
+  saddle along its unstable modes and s → 0 (Newton's finish) only about a stable state;
+* stability past buckling: the measure is the inertia of the symmetric linearization
+  K_lin(P, frictionless contact springs) — the modal analysis's matrix; why it and not the
+  symmetric part of the (non-symmetric) tangent: :mod:`.stability`. When the continuation
+  creeps at a saddle the state is displaced along its most unstable mode (of K_lin φ = ω² M φ,
   scaled so the largest lateral motion is the local radial clearance: the pipe is put on the
-  wall) and the continuation is run again. This is done whenever the continuation creeps
-  (what makes the sliding cases converge), and for a state Newton converged to only with
-  ``StaticOptions(stabilize=True)``, until no negative pivot is left (or ``max_perturb``
-  tries). ``StaticState.unstable_modes`` counts the negative pivots of the state returned.
-  The symmetric part of the frictional tangent itself is not used for this: the friction's
-  ∂(axial)/∂(radial) coupling μk makes it indefinite on the wall whether the string is stable
-  or not.
+  wall) and the continuation is run again; a state Newton converged to is pushed that way
+  only with ``StaticOptions(stabilize=True)``, until no negative pivot is left (or
+  ``max_perturb`` tries). ``StaticState.unstable_modes`` counts the negative pivots of the
+  state returned.
+* a buckled string needs a fine enough mesh: contact acts at the nodes, so an element whose
+  compression exceeds 12 EI/L² (its span's Euler load with both nodes on the wall) has no
+  stable state at all (:mod:`.stability`; the Jinqian well's 8.5 m vertical elements carry at
+  most 92.7 kN). The solver then returns the saddle it found with its negative pivots and a
+  warning naming those elements and the element length that would do.
 """
 from __future__ import annotations
 
@@ -80,6 +88,9 @@ class StaticOptions:
     # a 600 m well sliding at 50 kN; the negative pivots left are counted either way)
     stabilize: bool = False
     max_perturb: int = 8
+    # inertia control of the continuation (module docstring): the shift s is kept where
+    # K_lin + s D has no negative pivot, so the pseudo-time step cannot settle on a saddle
+    inertia_control: bool = True
 
     def __post_init__(self):
         if not self.tol > 0:
@@ -262,9 +273,12 @@ def _ptc(model, q, v_kin, tol, opt, rn_ref=None):
     rn = float(np.linalg.norm(r))
     rn0 = rn if rn_ref is None else max(rn_ref, rn)
     s = opt.ptc_shift * min(1.0, rn / max(rn0, 1e-300))
+    s_pd = 0.0
     for it in range(1, opt.ptc_iter + 1):
         if _norm(r) <= tol:
             return True, q, it - 1, _norm(r)
+        if opt.inertia_control:
+            s = s_pd = _definite_shift(model, q, D, max(s, 0.25 * s_pd), 1e3 * opt.ptc_shift)
         A = (model.static_tangent(q, v_kin, 1.0) + sp.diags(s * D)).tocsc()
         try:
             dq = spla.splu(A).solve(-r)
@@ -281,6 +295,27 @@ def _ptc(model, q, v_kin, tol, opt, rn_ref=None):
         q, r, rn = qt, rt, nt
         s = opt.ptc_shift * min(1.0, rn / max(rn0, 1e-300))
     return _norm(r) <= tol, q, opt.ptc_iter, _norm(r)
+
+
+def _definite_shift(model, q, D, s, s_max):
+    """The smallest s' = 4ᵏ s (k ≥ 0; at least 1 N/m once raised) up to ``s_max`` for which
+    K_lin(q) + s' D has no negative pivot (Sylvester: the shifted linearization is positive
+    definite), so that the step (K + s' D) Δq = −r cannot converge onto a saddle; s itself for a
+    string in tension, or when no lateral shift up to s_max makes it definite (a mode of the
+    rotations: an element longer than its span's Euler length, :mod:`.stability`)."""
+    from .modal import negative_eigenvalues
+    from .stability import linearized_stiffness
+
+    qf, _, _ = model.expand(q, 0.0)
+    if model.contact is None or not np.any(model.axial_forces(qf) < 0):
+        return s
+    K = linearized_stiffness(model, qf)
+    t = s
+    while t <= s_max:
+        if negative_eigenvalues((K + sp.diags(t * D)).tocsc()) == 0:
+            return t
+        t = max(4.0 * t, 1.0)
+    return s
 
 
 def _newton_full(model, q, v_kin, tol, opt, max_iter=30):
@@ -308,19 +343,17 @@ def _newton_full(model, q, v_kin, tol, opt, max_iter=30):
 
 def _unstable_count(model, q):
     """Negative pivots of the linearization at q (0 for a string in tension everywhere)."""
-    from .buckling import contact_springs   # fem.buckling imports this module
-    from .modal import negative_eigenvalues
+    from .stability import overlong_elements, unstable_modes
 
-    if model.contact is None:
-        return 0
     qf, _, _ = model.expand(q, 0.0)
-    P = model.axial_forces(qf)
-    if not np.any(P < 0):
-        return 0
-    n_neg = negative_eigenvalues(model.linear_stiffness(P, contact_springs(model, qf)).tocsc())
+    n_neg = unstable_modes(model, qf)
     if n_neg > 0:
+        over = overlong_elements(model, qf)
         log.warning("static: the equilibrium found is past buckling (%d negative pivot(s) of the "
-                    "linearized stiffness; StaticOptions(stabilize=True) pushes it to a stable state)", n_neg)
+                    "linearized stiffness)%s", n_neg, "" if over is None else
+                    (": the elements between %.0f and %.0f m MD carry more compression than 12 EI/L², "
+                     "the Euler load of a span held at both nodes, and have no stable state on this "
+                     "mesh; elements of %.2f m or less there would (a margin of 2)" % over))
     return n_neg
 
 
