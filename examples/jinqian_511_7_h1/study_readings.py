@@ -16,16 +16,21 @@ Models: the soft string (``drillstring.tnd``, 1 m stations), the static stiff st
 (``drillstring.fem.analysis.static_analysis``, the pick-up / slack-off / sliding load cases)
 and the transient FE (``run_transient``): tripping out / in at 0.3 m/s from the off-bottom
 state (reading 1, the runs of ``study_transient.py``), and for reading 2 a drilling run
-without rotation, the rock face moving down at 0.05 m/s, with the hook load held at the soft
-string's sliding hook load for that WOB; the mean WOB from the second half of the run is
+without rotation at a constant hook load, the rock face moving down at 0.05 m/s, started in
+steady sliding (``simulation.axial.start_sliding``: the static state of the transient model with
+the wall friction of the string sliding at that speed, every node moving at it; the hook load
+held is that state's, so the WOB is the target); the means over the second half of the run are
 measured, and the friction is H_ref − H − WOB(mean), beside Σ of the wall friction. Friction
-regularization 1e-4 m/s in these runs (the case's 0.01 m/s mobilizes only 27 % of μN at the
-case's ROP of 2.8 mm/s), rock dashpot 1e6 N·s/m (≈ critical for the string on the rock spring;
-50× the case's; at steady sliding it carries no force). Started from a static state without
-axial friction, the string oscillates axially on the rock spring while it slides (the bit never
-stops, and a Coulomb friction that does not change sign does not damp it): with the case's
-dashpot the mean of a 3 s run is no equilibrium (README.md); with 1e6 N·s/m it decays over
-~5 s, so these runs need ``--duration 8`` (mean over the second half).
+regularization 1e-4 m/s in these runs (the case's 0.01 m/s would mobilize only 27 % of μN at the
+case's ROP of 2.8 mm/s), the case's rock dashpot (2e4 N·s/m). The rock dashpot's mean force over
+the window, c (mean bit speed − ROP), is printed: steady sliding loads only the rock spring.
+
+Before issue 17's fix these runs started from the static state at rest (no axial wall friction)
+with the soft string's sliding hook load held: a step of 121–148 kN on the hook at t = 0. The
+string fell until the friction was mobilized, the bit left the receding rock and hit it again
+(WOB up to 257 kN), and at 12 °/30 m the vertical pipe, compressed to 230 kN (2.5× its steady
+80 kN), buckled into the wall at the kick-off and the run stopped at 0.96 s; at 3.97 °/30 m a
+1e6 N·s/m rock dashpot (50× the case's) was needed to settle it within 8 s (README.md).
 
 Writes ``transient_study/readings.csv`` (``--csv``) and prints the table README.md quotes.
 """
@@ -33,6 +38,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import json
 import logging
 import sys
 import time
@@ -48,6 +54,8 @@ sys.path.insert(0, str(HERE))
 from drillstring.case import load_case  # noqa: E402
 from drillstring.errors import DrillstringError  # noqa: E402
 from drillstring.fem.analysis import static_analysis  # noqa: E402
+from drillstring.fem.build import fe_model  # noqa: E402
+from drillstring.fem.stability import SPAN_EULER, element_length_limit  # noqa: E402
 from drillstring.tnd import evaluate_case  # noqa: E402
 from drillstring.tnd.loadcases import LoadCase  # noqa: E402
 from drillstring.transient import postprocess as pp  # noqa: E402
@@ -59,7 +67,6 @@ RUNS = HERE.parents[1] / "out" / "jinqian_readings"
 PAPER = {"lifting_12": 225.0, "lowering_12": 283.0}   # seed 000 section 4.2, kN
 V_REG = 1e-4   # m/s: the friction regularization speed of the on-bottom runs (see the docstring)
 ROP = 0.05     # m/s: the rock face speed of the on-bottom runs (see the docstring)
-ROCK_C = 1e6   # N·s/m: rock dashpot of the on-bottom runs, ≈ critical for the string on the rock spring
 
 
 def soft(case, wobs):
@@ -73,35 +80,74 @@ def soft(case, wobs):
     return out
 
 
-def static(case, wobs):
-    lcs = [LoadCase("rotating_off_bottom", rpm=2 * np.pi), LoadCase("pick_up", hook_speed=1.0),
-           LoadCase("slack_off", hook_speed=-1.0)] + [LoadCase(f"sliding{w}", wob=w * 1e3, hook_speed=-1.0)
-                                                       for w in wobs]
+def buckling_mesh(case, wob):
+    """The case with its compressed pipe meshed finer where sliding at ``wob`` (N) would put more
+    compression on an element than 12 EI/L², the Euler load of a span held at both nodes (wall
+    contact acts at nodes: no stable state exists on such a mesh, ``drillstring.fem.stability``),
+    or None when no element does. Compression from the soft string; the zone runs from its
+    neutral point to the bottom of the last such element, with the case's length there halved
+    until the span load is twice the compression (the margin of ``element_length_limit``)."""
+    model, _, _ = fe_model(case)
+    res = evaluate_case(case.replace(**{"operation.wob": f"{wob / 1e3:g} kN"}))
+    force = np.asarray(res["sliding"].force)
+    T = np.interp(0.5 * (model.node_md[:-1] + model.node_md[1:]), res.md, force)
+    EI = model.sec.E * model.sec.I
+    over = np.flatnonzero(-T * model.L**2 > SPAN_EULER * EI)
+    if not over.size:
+        return None
+    L = float(model.L[over].max())
+    while np.any(L > element_length_limit(EI[over], -T[over])):
+        L /= 2.0
+    top = float(np.floor(np.asarray(res.md)[force < 0].min()))
+    bottom = float(np.ceil(model.node_md[over[-1] + 1]))
+    zones = [{"md_top": f"{z.md_top} m", "md_bottom": f"{z.md_bottom} m", "element_length": f"{z.element_length} m"}
+             for z in case.mesh.zone] + [{"md_top": f"{top} m", "md_bottom": f"{bottom} m", "element_length": f"{L:.4g} m"}]
+    logging.info("static: sliding at %.0f kN needs elements of %.4g m between %.0f and %.0f m MD (the case's "
+                 "%.4g m carry up to %.3g × their span Euler load)", wob / 1e3, L, top, bottom,
+                 float(model.L[over].max()), float(np.max(-T[over] * model.L[over]**2 / (SPAN_EULER * EI[over]))))
+    return case.replace(**{"mesh.zone": zones})
+
+
+def _static_hooks(case, lcs):
     out = {}
     for lc in lcs:    # one at a time: a case that does not converge leaves the others
         t0 = time.perf_counter()
         try:
             st = static_analysis(case, load_cases=[lc])
             out[lc.name] = float(st.hook_load[0])
-            logging.info("static %s: %.1f kN (%d iterations, %.0f s)", lc.name, out[lc.name] / 1e3,
-                         int(st.iterations[0]), time.perf_counter() - t0)
+            logging.info("static %s: %.2f kN (%d iterations, %.0f s, %d unknowns)", lc.name, out[lc.name] / 1e3,
+                         int(st.iterations[0]), time.perf_counter() - t0, st.attrs["unknowns"])
         except DrillstringError as exc:
             logging.warning("static %s did not converge: %s", lc.name, exc)
+    return out
+
+
+def static(case, wobs):
+    ref_lc = LoadCase("rotating_off_bottom", rpm=2 * np.pi)
+    slide = {w: LoadCase(f"sliding{w}", wob=w * 1e3, hook_speed=-1.0) for w in wobs}
+    fine = {w: buckling_mesh(case, w * 1e3) for w in wobs}
+    out = _static_hooks(case, [ref_lc, LoadCase("pick_up", hook_speed=1.0), LoadCase("slack_off", hook_speed=-1.0)]
+                        + [slide[w] for w in wobs if fine[w] is None])
     res = {}
-    if "rotating_off_bottom" in out:
-        ref = out["rotating_off_bottom"]
+    ref = out.get("rotating_off_bottom")
+    if ref is not None:
         res["ref"] = ref
         if "pick_up" in out:
             res["lift"] = out["pick_up"] - ref
         if "slack_off" in out:
             res["low1"] = ref - out["slack_off"]
-        for w in wobs:
-            if f"sliding{w}" in out:
+    for w in wobs:
+        if fine[w] is None:
+            if ref is not None and f"sliding{w}" in out:
                 res[f"low2_{w}"] = ref - out[f"sliding{w}"] - w * 1e3
+        else:      # on the refined mesh, with that mesh's H_ref
+            o = _static_hooks(fine[w], [ref_lc, slide[w]])
+            if len(o) == 2:
+                res[f"low2_{w}"] = o["rotating_off_bottom"] - o[f"sliding{w}"] - w * 1e3
     return res
 
 
-def transient(case, tag, wobs, hooks, duration):
+def transient(case, tag, wobs, duration):
     RUNS.mkdir(parents=True, exist_ok=True)
     base = {"duration": duration, "monitor": MON, "unbalance": None, "top_drive": {"rpm": 0.0},
             "output": {"profile_start": duration / 2, "snapshot_interval": "0.5 s"}}
@@ -113,21 +159,28 @@ def transient(case, tag, wobs, hooks, duration):
     ref = hl["off_bottom"]
     res = {"ref": ref, "lift": hl["tripping_out"] - ref, "low1": ref - hl["tripping_in"]}
     for w in wobs:
-        sim = dict(base, run="drilling", wob=f"{w} kN", axial={"top": "hook_load", "hook_load": float(hooks[w])},
-                   bit={"rock_damping": f"{ROCK_C} N*s/m", "rop": f"{ROP} m/s"}, friction_v_reg=f"{V_REG} m/s")
+        sim = dict(base, run="drilling", wob=f"{w} kN", axial={"top": "hook_load", "start_sliding": True},
+                   bit={"rop": f"{ROP} m/s"}, friction_v_reg=f"{V_REG} m/s")
+        t0 = time.perf_counter()
         try:
             p = run_transient(case.replace(simulation=sim), RUNS / f"{tag}_slide{w}.nc")
-        except DrillstringError as exc:   # e.g. 12 deg/30 m: the kick-off node beyond the contact limit
+        except DrillstringError as exc:   # e.g. a static sliding state that does not converge
             logging.warning("transient %s sliding %d kN stopped: %s", tag, w, exc)
             continue
         with xr.open_dataset(p) as ds:
-            wob = float(ds["wob"].sel(time=slice(duration / 2, None)).mean())
+            late = ds.sel(time=slice(duration / 2, None))
+            wob = float(late["wob"].mean())
             h = pp.mean_hook_load(ds, duration / 2)
+            c = json.loads(ds.attrs["simulation_json"])["bit"]["rock_damping"]
             res[f"low2_{w}"] = ref - h - wob
             res[f"wob_{w}"] = wob
+            res[f"wob_range_{w}"] = float(late["wob"].max() - late["wob"].min())
+            res[f"dashpot_{w}"] = c * float(late["bit_axial_velocity"].mean() - ROP)
             res[f"sumf_{w}"] = pp.whole_well_friction(ds)
-        logging.info("transient %s sliding %d kN: WOB settles to %.1f kN, friction %.1f kN (Σ wall %.1f kN)",
-                     tag, w, wob / 1e3, res[f"low2_{w}"] / 1e3, res[f"sumf_{w}"] / 1e3)
+        logging.info("transient %s sliding %d kN (%.0f s): WOB %.2f kN (range %.2f, rock dashpot mean %.3f kN), "
+                     "friction %.1f kN (Σ wall %.1f kN)", tag, w, time.perf_counter() - t0, wob / 1e3,
+                     res[f"wob_range_{w}"] / 1e3, res[f"dashpot_{w}"] / 1e3, res[f"low2_{w}"] / 1e3,
+                     res[f"sumf_{w}"] / 1e3)
     return res
 
 
@@ -152,8 +205,7 @@ def main(argv=None) -> None:
         if not args.no_static:
             models["static FE"] = static(case, args.wob)
         if not args.no_transient:
-            hooks = {w: models["soft string"][f"hook_slide{w}"] for w in args.wob}
-            models["transient FE"] = transient(case, tag, args.wob, hooks, args.duration)
+            models["transient FE"] = transient(case, tag, args.wob, args.duration)
         for model, r in models.items():
             row = {"build_deg_per_30m": round(rate, 3), "model": model,
                    "lifting_kN": r.get("lift", np.nan) / 1e3, "lowering_free_end_kN": r.get("low1", np.nan) / 1e3}
@@ -164,6 +216,9 @@ def main(argv=None) -> None:
                                                        if f"low2_{w}" in r else np.nan)
                 if f"wob_{w}" in r:
                     row[f"wob_settled_{w}kN_kN"] = r[f"wob_{w}"] / 1e3
+                    row[f"wob_range_{w}kN_kN"] = r[f"wob_range_{w}"] / 1e3          # max − min over the window
+                    row[f"rock_dashpot_mean_{w}kN_kN"] = r[f"dashpot_{w}"] / 1e3    # c (mean bit speed − ROP)
+                    row[f"sum_wall_friction_{w}kN_kN"] = r[f"sumf_{w}"] / 1e3
             rows.append(row)
     OUT.mkdir(parents=True, exist_ok=True)
     keys = list(dict.fromkeys(k for r in rows for k in r))

@@ -49,16 +49,23 @@ def runs(tmp_path_factory):
     r = {"ref": _run(tmp, "ref", {"run": "off_bottom"}),
          "out": _run(tmp, "out", {"run": "tripping_out"}),
          "in": _run(tmp, "in", {"run": "tripping_in"}),
-         # bit on bottom, 20 kN, constant hook load, fed at the ROP: the friction the sliding
-         # string picks up is taken from the WOB (the hook load does not change). The static
-         # start has no axial friction (the string is at rest), so the string-on-rock
-         # oscillation (≈ 1.8 Hz) starts with the friction's amplitude; a rock dashpot 10× the
-         # case's (ζ ≈ 0.3) settles it within the 1 s run, and the mean is taken over the last 0.4 s
-         "slide": _run(tmp, "slide", {"run": "drilling", "wob": "20 kN", "duration": "1 s",
-                                      "bit": {"rock_damping": "2e5 N*s/m"},
-                                      "output": {"snapshot_interval": "0.1 s", "profile_start": "0.6 s"}},
-                       t_from=0.6)}
+         # bit on bottom, 20 kN, constant hook load, the string sliding down at the rock's ROP
+         # from the start (axial.start_sliding: the static state carries the sliding friction),
+         # with the case's rock dashpot
+         "slide": _run(tmp, "slide", SLIDE)}
     return r
+
+
+# reading 2: 0.05 m/s rock face, friction regularized at 1e-4 m/s (fully mobilized: 0.05/√(0.05² + 1e-8))
+SLIDE = {"run": "drilling", "wob": "20 kN", "axial": {"start_sliding": True}, "bit": {"rop": "0.05 m/s"},
+         "friction_v_reg": "1e-4 m/s"}
+
+
+def _history(tmp_path, name, sim):
+    path = run_transient(short_well(dict(BASE, **sim)), tmp_path / f"{name}.nc")
+    with xr.open_dataset(path) as ds:
+        return {k: ds[k].values for k in ("time", "wob", "hook_load", "hook_position", "bit_axial_velocity")} | {
+            "prepare": ds.attrs["prepare_json"]}
 
 
 def test_drag_equals_wall_friction_in_both_readings(runs):
@@ -72,7 +79,29 @@ def test_drag_equals_wall_friction_in_both_readings(runs):
     assert lifting == pytest.approx(out["friction"], rel=0.03)
     assert lowering_free == pytest.approx(inn["friction"], rel=0.03)
     assert lowering_on_bottom == pytest.approx(sl["friction"], rel=0.03, abs=300.0)
-    assert sl["friction"] > 0.0 and sl["wob"] < 20e3     # the sliding string's friction comes off the WOB
+    assert sl["friction"] > 0.0
+    assert sl["wob"] == pytest.approx(20e3, rel=0.01)    # started in steady sliding: the WOB stays (below)
+
+
+def test_sliding_start_is_steady_and_a_start_at_rest_is_not(tmp_path):
+    """Reading 2 started in steady sliding stays there; started at rest (no axial wall friction in
+    the static state) with the same hook load held, the string first has to mobilize its friction:
+    the bit leaves the receding rock, the string falls and hits it (issue 17: at 12 °/30 m on the
+    whole Jinqian well the fall buckles the vertical pipe into the wall at the kick-off)."""
+    import json
+    steady = _history(tmp_path, "steady", SLIDE)
+    hook = json.loads(steady["prepare"])["hook_load_static"]
+    t, w = steady["time"], steady["wob"]
+    # 1 %: what moves is the regularized friction's small slope and the Newmark start; a rest start
+    # swings the WOB by its own size (below)
+    assert np.abs(w / 20e3 - 1.0).max() < 0.01
+    # every node slides at the ROP: the hook (+ down-hole) and the bit move 0.05 m/s
+    assert (steady["hook_position"][-1] - steady["hook_position"][0]) / (t[-1] - t[0]) == pytest.approx(0.05, rel=0.01)
+    assert steady["bit_axial_velocity"][t > 0.1].mean() == pytest.approx(0.05, rel=0.01)
+    # the same hook load held from the state at rest: the WOB leaves the target by more than itself
+    rest = _history(tmp_path, "rest", {**SLIDE, "axial": {"hook_load": hook}})
+    assert json.loads(rest["prepare"])["hook_load_static"] > hook + 1e3    # at rest: no friction to carry
+    assert np.ptp(rest["wob"]) > 20e3
 
 
 def test_off_bottom_drag_matches_soft_string(runs):

@@ -186,5 +186,24 @@ def check_in_hole(model, qf: np.ndarray, t: float, node_md: np.ndarray) -> None:
         raise StateLimitError(
             f"the step to t = {t:.6g} s left the hole: node {n} (MD {node_md[n]:.1f} m) is {pen * 1e3:.4g} mm "
             f"into the wall, beyond the limit of the contact law ({lim[k] * 1e3:.3g} mm = {PENETRATION_LIMIT:g} x "
-            f"the contact radius); the step is rejected. Reduce simulation.dt or check the operating values",
+            f"the contact radius); the step is rejected. {_why_outside(model, qf)}",
             "penetration", n, float(node_md[n]))
+
+
+def _why_outside(model, qf) -> str:
+    """The likely cause of a state outside the hole, for its error message. A string compressed
+    beyond the span Euler load 12 EI/L² of its elements has no stable shape on that mesh: it snaps
+    across the hole between the nodes' contacts and hits the wall (issue 17: Jinqian at 12 °/30 m,
+    230 kN in 8.5 m elements, 92 kN allowed); a smaller dt does not change that, a finer mesh does."""
+    from ..fem.stability import overlong_elements
+    try:
+        over = overlong_elements(model, qf)
+    except (AttributeError, ValueError):     # a model without the beam data the measure needs
+        over = None
+    if over is None:
+        return "Reduce simulation.dt or check the operating values"
+    top, bottom, length = over
+    return (f"The string is compressed beyond the Euler load 12 EI/L^2 of its elements' spans between "
+            f"MD {top:.0f} and {bottom:.0f} m: the mesh cannot hold the buckled string there (a smaller dt "
+            f"does not help); use elements of at most {length:.2g} m there ([[mesh.zone]]) or check the "
+            f"operating values")
