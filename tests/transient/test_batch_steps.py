@@ -43,9 +43,9 @@ def test_batches_take_the_same_steps_as_the_python_path(tmp_path):
     batched = _run(tmp_path / "batched.nc")
     with xr.open_dataset(tmp_path / "batched.nc") as ds:
         summ = json.loads(ds.attrs["run_summary_json"])
-    # the batches did the work, refactorizations included: Python takes only the steps after a
-    # checkpoint (the cache dropped: 5 here) and the first
-    assert summ["compiled_steps"] >= summ["steps"] - 6
+    # the batches did all the work (refactorizations, the first step and those after a checkpoint,
+    # where the cache is dropped, included): the Python step is left for rejections
+    assert summ["compiled_steps"] == summ["steps"]
     python = _run(tmp_path / "python.nc", batches=False)
     assert batched.t == python.t and batched.n_iter == python.n_iter
     # the same arithmetic in the same order (the compiled iteration calls the same kernels):
@@ -90,9 +90,19 @@ def test_batch_stops_before_a_state_it_does_not_accept():
     idx, clearance, lim = stepper._hole
     stepper._hole = (idx, clearance, np.full_like(lim, -1.0))
     assert stepper.advance(new, 10) == (0, None)
-    # a state without a factorization for dt (after a checkpoint) is not started in a batch
+    stepper._hole = (idx, clearance, lim)
+    # a pending substep is left to the solver's step
     from dataclasses import replace
-    assert not stepper.usable(replace(new, cache=None))
+    assert not stepper.usable(replace(new, h=dt / 8))
+    # a state without a cache (the run's start, after a checkpoint): the batch factorizes at the
+    # predictor first, as the solver's step does; the same step to the last bit
+    fresh = replace(new, cache=None)
+    assert stepper.usable(fresh)
+    m, b = stepper.advance(fresh, 3)
+    py = prep.solver.step(prep.problem, fresh, dt)[0]
+    assert m == 3 and stepper.n_fac[0] == 1
+    np.testing.assert_array_equal(stepper.qf[0][prep.model.free], py.q)
+    np.testing.assert_array_equal(stepper.vf[0][prep.model.free], py.v)
 
 
 def test_six_by_six_block_factor_is_the_general_one_bit_for_bit():
@@ -141,7 +151,9 @@ def test_batches_refactorize_as_the_python_path(tmp_path):
         runs.append(rec)
         with xr.open_dataset(tmp_path / f"r{batches}.nc") as ds:
             summ.append(json.loads(ds.attrs["run_summary_json"]))
-    assert summ[0]["compiled_factorizations"] >= 5 and summ[0]["compiled_steps"] >= summ[0]["steps"] - 6
+    # one step (t = 0.126 s) has a fresh tangent that raises ‖R‖: _attempt's line search, left to Python
+    assert summ[0]["compiled_factorizations"] >= 5 and summ[0]["compiled_steps"] >= summ[0]["steps"] - 2
+    assert summ[0]["rejected_substeps"] == 0
     assert summ[0]["factorizations"] == summ[1]["factorizations"]
     a, b = runs
     assert a.t == b.t and a.n_iter == b.n_iter

@@ -255,7 +255,7 @@ def _terms_row(kind, dofs, par, qf, vf, out):
 
 
 @njit(cache=True)
-def run_steps(q, v, a, g, Ma, a_prev, G, H, Pinv, index, ts, PQ, PV, PA, PAR, am, af, beta, gamma, h, cK, cC,
+def run_steps(q, v, a, g, Ma, a_prev, G, H, Pinv, index, fresh_start, ts, PQ, PV, PA, PAR, am, af, beta, gamma, h, cK, cC,
               max_iter, rtol_q, atol_q, rtol_r, atol_r, refactor_ratio, hole_idx, clearance, lim,
               free, pdof, red_idx, kind, dofs, md, tan, Q, V, A, Gs, Ms, QF, VF, AF, FC, FN, NIT, NFAC, TERMS):
     """Up to ``ts.size`` full steps of size h of the generalized-α solver's modified Newton, starting
@@ -272,7 +272,9 @@ def run_steps(q, v, a, g, Ma, a_prev, G, H, Pinv, index, ts, PQ, PV, PA, PAR, am
     step and returns, and the caller takes that step in Python from the last accepted state.
 
     State of the last accepted step in: q, v, a, g (its force), Ma (its M a), a_prev (the
-    acceleration before it). The model: ``md`` (its :class:`~drillstring.fem.kernels.ResidualData`),
+    acceleration before it). ``fresh_start``: the state has no cached factorization (the run's
+    start, after a checkpoint; G, H, Pinv empty, a_prev empty: the constant predictor): the
+    first step factorizes at its predictor, as ``_attempt`` does without a cache. The model: ``md`` (its :class:`~drillstring.fem.kernels.ResidualData`),
     its DOF maps and point laws as :func:`balance_kernel` takes them, ``tan`` what :func:`_refactor`
     takes. cK, cC: the iteration matrix's coefficients for h (cM is in ``tan``'s constant blocks).
     Per step m of the batch: ts[m] its end time, PQ/PV/PA[m] the prescribed motions, PAR[m] the
@@ -296,6 +298,12 @@ def run_steps(q, v, a, g, Ma, a_prev, G, H, Pinv, index, ts, PQ, PV, PA, PAR, am
         Gm, Hm, Pm = G, H, Pinv        # this step's factorization (the step's start: the last accepted)
         n_fac = 0
         fresh = False
+        if m == 0 and fresh_start:     # no factorization cached: _attempt's factorize at the predictor
+            Gm, Hm, Pm, ok = _refactor(full[0], full[1], tan, kind, dofs, PAR[m], red_idx, cK, cC)
+            if not ok:
+                return m, BATCH_NEEDS_PYTHON, G, H, Pinv
+            n_fac = 1
+            fresh = True
         prev = np.inf
         it = 0
         done = False
@@ -425,16 +433,22 @@ class BatchStepper:
         self._tan = (m._tangent_args(none, none, True, 1.0)[2:], m._tangent_node_args(True), m._fr,
                      *m._constant_blocks(cM, self._cC, self._cK))
         self.factorizations = 0
+        self._none3, self._none1 = np.zeros((0, 6, 6)), np.zeros(0)
+        self._index = np.ascontiguousarray(m._free_idx, np.int64)     # the block matrix's (iteration_matrix)
 
     def usable(self, state) -> bool:
-        """Whether ``state`` can start a batch: a full step next, its factorization cached for dt
-        in block form, the extrapolated predictor's previous acceleration at hand."""
+        """Whether ``state`` can start a batch: a full step next, and either no cache (the run's
+        start, after a checkpoint: the batch factorizes first) or its factorization cached for dt
+        in block form with the extrapolated predictor's previous acceleration."""
         c = state.cache
         s = self.solver
-        return (state.h is None and isinstance(c, self._cache_type) and c.fact is not None and c.a is state.a
+        if not (state.h is None and s.newton.reuse_factorization and s.predictor == "extrapolated"):
+            return False
+        if c is None:
+            return True
+        return (isinstance(c, self._cache_type) and c.fact is not None and c.a is state.a
                 and c.h == self.dt and getattr(c.fact, "_kind", None) == "block"
-                and abs(c.fact.tag - self.dt) <= 1e-12 * self.dt and s.newton.reuse_factorization
-                and s.predictor == "extrapolated" and c.a_prev.shape == state.a.shape)
+                and abs(c.fact.tag - self.dt) <= 1e-12 * self.dt and c.a_prev.shape == state.a.shape)
 
     def _rows(self, t0, n):
         """Offset j0 of the precomputed rows (times, prescribed motions, law parameters) of the
@@ -464,10 +478,16 @@ class BatchStepper:
         sl = slice(j0, j0 + n)
         ts = self.t[sl]
         c = state.cache
-        G, H, Pinv, index = c.fact._lu
+        fresh = c is None
+        if fresh:    # as _attempt without a cache: M a by the model's mass matrix, constant predictor
+            G = H = Pinv = self._none3
+            index, Ma, a_prev, tag = self._index, np.asarray(self.model.mass() @ state.a, dtype=float), self._none1, self.dt
+        else:
+            G, H, Pinv, index = c.fact._lu
+            Ma, a_prev, tag = c.Ma, c.a_prev, c.fact.tag
         sv = self.solver
         m, why, G1, H1, P1 = run_steps(
-            state.q, state.v, state.a, state.force, c.Ma, c.a_prev, G, H, Pinv, index, ts,
+            state.q, state.v, state.a, state.force, Ma, a_prev, G, H, Pinv, index, fresh, ts,
             self._PQ[sl], self._PV[sl], self._PA[sl], self._PAR[sl], sv.alpha_m, sv.alpha_f, sv.beta, sv.gamma,
             self.dt, self._cK, self._cC, *self._newton, *self._hole, self.free, self.pdof, self.red, self.kind,
             self.dofs, self.model.kernel_args, self._tan, self._Q, self._V, self._A, self._G, self._M, self.qf,
@@ -479,7 +499,7 @@ class BatchStepper:
             return 0, None
         n_fac = int(self.n_fac[:m].sum())
         self.factorizations += n_fac
-        fact = c.fact if n_fac == 0 else Factorization.block(G1, H1, P1, index, c.fact.tag)
+        fact = c.fact if n_fac == 0 else Factorization.block(G1, H1, P1, index, tag)
         a = self._A[m - 1].copy()
         a_prev = self._A[m - 2].copy() if m > 1 else state.a
         cache = self._cache_type(fact, a, self._M[m - 1].copy(), a_prev, self.dt)
