@@ -195,28 +195,31 @@ def solve_static(model: FEModel, v_kin=None, q0=None, options: StaticOptions = S
                 break
             # the continuation creeps: a string that is buckling slowly; push it along its mode
             n_neg, step = _unstable_step(model, q_new)
+            push = step is not None and perturbed < options.max_perturb
             log.info("static: continuation at ‖r‖ = %.3g N with %d negative pivot(s)%s", rn, n_neg,
-                     ": displaced along the most unstable mode" if step is not None else "")
-            if step is not None:
-                if perturbed == options.max_perturb:
-                    break
+                     ": displaced along the most unstable mode" if push else "")
+            if push:
                 perturbed += 1
                 q_new = q_new + step
                 continue
-            # stable, and close: full Newton steps (the monotone test of the continuation
-            # rejects the first one, which presses a node into the wall and raises ‖r‖ ×100),
-            # then Newton with its line search; else more continuation (a stable state that
-            # creeps, towards the wall or round a vertical hole)
-            ok, q_pol, it, rn = _newton_full(model, q_new, v_kin, tol, options)
-            total += it
-            if not ok:
-                ok, q_pol, it, rn = _newton(model, q_new.copy(), v_kin, 1.0, tol, options)
-                total += it
-            if ok:
-                q_new = q_pol
-                log.info("static: converged by pseudo-transient continuation and Newton (%d iterations "
-                         "in all, ‖r‖ = %.3g N)", total, rn)
+            if step is not None and not options.inertia_control:
                 break
+            if step is None:
+                # stable, and close: full Newton steps (the monotone test of the continuation
+                # rejects the first one, which presses a node into the wall and raises ‖r‖ ×100),
+                # then Newton with its line search; else more continuation (a stable state that
+                # creeps, towards the wall or round a vertical hole)
+                ok, q_pol, it, rn = _newton_full(model, q_new, v_kin, tol, options)
+                total += it
+                if not ok:
+                    ok, q_pol, it, rn = _newton(model, q_new.copy(), v_kin, 1.0, tol, options)
+                    total += it
+                if ok:
+                    q_new = q_pol
+                    log.info("static: converged by pseudo-transient continuation and Newton (%d iterations "
+                             "in all, ‖r‖ = %.3g N)", total, rn)
+                    break
+            # (a saddle with the pushes spent: the inertia-controlled continuation leaves it by itself)
             stable_rounds += 1
             if stable_rounds > options.ptc_rounds:
                 break
