@@ -555,9 +555,9 @@ def _last_puts(store: Path, segments: list, m: dict) -> dict:
     return {k: np.asarray(data[k], float) for k in seg["puts"] if k in data}
 
 
-def store_dataset(store: Path):
-    """The store's content as an :class:`xarray.Dataset` (every segment checked)."""
-    import xarray as xr
+def _store_content(store: Path):
+    """(dimension sizes, variables [(name, dims, values, attributes)], global attributes) of the
+    store, every segment checked: the content of :func:`store_dataset` without xarray."""
     store = Path(store)
     m = read_manifest(store)
     if _sha256(store / "header.nc") != m["header_sha256"]:
@@ -581,6 +581,7 @@ def store_dataset(store: Path):
         with h5netcdf.File(store / "header.nc", "r") as f:
             header = {n: v[...] for n, v in f.variables.items()}
             const_meta = {n: (tuple(v.dimensions), dict(v.attrs)) for n, v in f.variables.items()}
+            header_dims = {n: len(d) for n, d in f.dimensions.items()}
     except Exception as exc:   # noqa: BLE001 (checked by its SHA-256 above; anything else is damage too)
         raise StoreError("results", str(store / "header.nc"), f"cannot be read ({type(exc).__name__})") from None
     counts = {d: sum(s["rows"].get(d, 0) for s in m["segments"]) for d in unlimited}
@@ -593,24 +594,132 @@ def store_dataset(store: Path):
             values = np.concatenate(parts[v["name"]]) if v["name"] in parts else np.full(shape, np.nan)
         else:
             values = puts.get(v["name"], np.zeros(shape))
-        variables[v["name"]] = xr.Variable(dims, values, {"units": v["units"], "long_name": v["long_name"]})
+        variables[v["name"]] = (dims, np.asarray(values), {"units": v["units"], "long_name": v["long_name"]})
     for name, (dims, attrs) in const_meta.items():
-        variables[name] = xr.Variable(dims, header[name], attrs)
+        variables[name] = (dims, np.asarray(header[name]), attrs)
     attrs = dict(m["attrs"])
     attrs = {k: (json.dumps(v) if isinstance(v, (list, dict)) else ("" if v is None else v)) for k, v in attrs.items()}
+    sizes = {**header_dims, **shapes}
+    return sizes, [(n, d, v, a) for n, (d, v, a) in variables.items()], attrs
+
+
+def store_dataset(store: Path):
+    """The store's content as an :class:`xarray.Dataset` (every segment checked)."""
+    import xarray as xr
+    _, variables, attrs = _store_content(store)
     from ..cf import labels_coordinate   # monitor names as a coordinate, not a JSON attribute (CF)
-    return labels_coordinate(xr.Dataset(variables, attrs=attrs))
+    return labels_coordinate(xr.Dataset({n: xr.Variable(d, v, a) for n, d, v, a in variables}, attrs=attrs))
+
+
+_NOT_A_VARIABLE = b"This is a netCDF dimension but not a netCDF variable."
+
+
+def _labels(sizes, attrs, attr="monitor_labels", name="monitor_label", dim="monitor",
+            long_name="name of the monitor node"):
+    """The monitor names (JSON attribute ``attr``) as the text coordinate variable ``name`` along
+    ``dim``, as :func:`drillstring.cf.labels_coordinate` makes it of a dataset (None where absent
+    or not fitting; then the attribute stays)."""
+    text = attrs.get(attr)
+    if text is None:
+        return None
+    try:
+        labels = [str(x) for x in (json.loads(text) if isinstance(text, str) else list(text))]
+    except ValueError:
+        return None
+    if sizes.get(dim, -1) != len(labels):
+        return None
+    attrs.pop(attr)
+    from ..cf import var
+    return (name, (dim,), np.array(labels, dtype=str), var(None, long_name))
+
+
+def write_netcdf4(path: Path, sizes: dict, variables: list, attrs: dict, coords=()) -> None:
+    """Write a netCDF-4 file with h5py alone, as xarray's ``to_netcdf(engine="h5netcdf")`` writes
+    these variables: dimension scales (a variable named as its one dimension is that dimension's
+    coordinate, every other dimension a bare scale), ``_Netcdf4Dimid`` / ``_Netcdf4Coordinates``,
+    ``_FillValue`` NaN on floating-point variables, text as CF character arrays (``S1`` along
+    ``string<N>``, ``_Encoding`` utf-8), the ``coordinates`` attribute naming ``coords`` (text
+    coordinates along a variable's dimensions), Fletcher-32 checksums on every non-empty array.
+
+    ``variables``: (name, dims, values, attributes) in order. Writing the 61 variables of a
+    transient run takes a few tens of ms this way; through xarray and h5netcdf it took 0.35–0.6 s
+    (h5netcdf looks every dimension and variable up by name again for each variable it creates).
+    """
+    enc = []
+    for name, dims, values, a in variables:
+        a = dict(a)
+        values = np.asarray(values)
+        if values.dtype.kind in "UO":    # text: CF character array
+            b = np.char.encode(values.astype(str), "utf-8")
+            n = max(1, int(b.dtype.itemsize))
+            values = np.asarray(b, dtype=f"S{n}").reshape(values.shape + (1,)).view("S1")
+            dims = tuple(dims) + (f"string{n}",)
+            a["_Encoding"] = "utf-8"
+            sizes = {**sizes, f"string{n}": n}
+        enc.append((name, tuple(dims), values, a))
+    dimid = {}
+    for _, dims, _, _ in enc:            # ids in order of first use (as xarray sets the dimensions)
+        for d in dims:
+            dimid.setdefault(d, len(dimid))
+    own = {name for name, dims, _, _ in enc if dims == (name,)}
+    coord_dims = {name: set(dims[:1]) for name, dims, _, _ in enc if name in coords}
+    with h5py.File(path, "w") as f:
+        scales = {}
+        for d, i in dimid.items():
+            if d in own:
+                continue
+            ds = f.create_dataset(d, shape=(sizes[d],), dtype=">f4", track_order=True,
+                                  **({"maxshape": (None,)} if sizes[d] == 0 else {}))
+            ds.attrs["_Netcdf4Dimid"] = np.int32(i)
+            ds.make_scale(_NOT_A_VARIABLE + bytes(f"{sizes[d]:10}", "ascii"))
+            scales[d] = ds
+        for name, dims, values, a in enc:
+            floating = values.dtype.kind == "f"
+            kw = {"fletcher32": True} if values.ndim and values.size else {}
+            if floating:
+                kw["fillvalue"] = np.nan
+            ds = f.create_dataset(name, data=values, track_order=True, **kw)
+            ids = np.array([dimid[d] for d in dims], np.int32)
+            if name in own:
+                ds.make_scale(name)
+                scales[name] = ds
+            else:
+                for k, d in enumerate(dims):
+                    ds.dims[k].attach_scale(scales[d])
+            if len(ids):
+                ds.attrs["_Netcdf4Coordinates"] = ids
+                ds.attrs["_Netcdf4Dimid"] = ids[0]
+            if floating:
+                ds.attrs["_FillValue"] = np.array([np.nan])
+            for k, v in a.items():
+                ds.attrs[k] = v
+            names = [c for c, cd in coord_dims.items() if c != name and cd <= set(dims)]
+            if names:
+                ds.attrs["coordinates"] = " ".join(names)
+        for k, v in attrs.items():
+            if isinstance(v, str):
+                f.attrs[k] = v
+            else:
+                f.attrs[k] = np.atleast_1d(np.asarray(int(v) if isinstance(v, bool) else v))
+        props = (f"version=2,drillstring={_version()},hdf5={h5py.version.hdf5_version},"
+                 f"h5py={h5py.__version__}")
+        f.attrs["_NCProperties"] = np.array(props, dtype=h5py.string_dtype("ascii", len(props)))
+
+
+def _version():
+    from .. import __version__
+    return __version__
 
 
 def consolidate(store: Path, out: Path) -> Path:
     """Write the store as one netCDF-4 file ``out`` (temporary name, fsync, rename), every
-    variable with Fletcher-32 checksums so a damaged chunk raises instead of reading zeros."""
-    ds = store_dataset(store)
+    variable with Fletcher-32 checksums so a damaged chunk raises instead of reading zeros
+    (:func:`write_netcdf4`: the file xarray writes of :func:`store_dataset`, without xarray)."""
+    sizes, variables, attrs = _store_content(store)
+    label = _labels(sizes, attrs)
     out = Path(out)
     tmp = out.with_name(out.name + ".tmp")
-    from ..cf import netcdf_encoding     # text (monitor_label) as CF char arrays: HDF5 filters refuse vlen strings
-    enc = netcdf_encoding(ds, fletcher32=True)
-    ds.to_netcdf(tmp, engine="h5netcdf", encoding=enc)
+    write_netcdf4(tmp, sizes, variables + ([label] if label else []), attrs, coords=[label[0]] if label else [])
     commit_file(tmp, out)
     return out
 
