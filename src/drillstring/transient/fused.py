@@ -257,7 +257,7 @@ def _terms_row(kind, dofs, par, qf, vf, out):
 @njit(cache=True)
 def run_steps(q, v, a, g, Ma, a_prev, G, H, Pinv, index, fresh_start, ts, PQ, PV, PA, PAR, am, af, beta, gamma, h, cK, cC,
               max_iter, rtol_q, atol_q, rtol_r, atol_r, refactor_ratio, hole_idx, clearance, lim,
-              free, pdof, red_idx, kind, dofs, md, tan, Q, V, A, Gs, Ms, QF, VF, AF, FC, FN, NIT, NFAC, TERMS):
+              free, pdof, red_idx, kind, dofs, md, tan, QF, VF, AF, FC, FN, NIT, NFAC, TERMS):
     """Up to ``ts.size`` full steps of size h of the generalized-α solver's modified Newton, starting
     with the factorization (G, H, Pinv, index) of its iteration matrix and refactorizing where
     the solver does.
@@ -278,14 +278,16 @@ def run_steps(q, v, a, g, Ma, a_prev, G, H, Pinv, index, fresh_start, ts, PQ, PV
     its DOF maps and point laws as :func:`balance_kernel` takes them, ``tan`` what :func:`_refactor`
     takes. cK, cC: the iteration matrix's coefficients for h (cM is in ``tan``'s constant blocks).
     Per step m of the batch: ts[m] its end time, PQ/PV/PA[m] the prescribed motions, PAR[m] the
-    point laws' parameters at ts[m]. Accepted steps go to rows m of Q, V, A, Gs, Ms (free DOFs: q, v,
-    a, g, M a), QF, VF, AF (full q, v, a), FC, FN (contact forces at the contact nodes), NIT (Newton
-    iterations), NFAC (factorizations), TERMS (:func:`_terms_row`). Returns (accepted steps, reason:
-    BATCH_FULL or BATCH_NEEDS_PYTHON, and G, H, Pinv: the factorization after the last accepted step).
+    point laws' parameters at ts[m]. Accepted steps go to rows m of QF, VF, AF (full q, v, a), FC,
+    FN (contact forces at the contact nodes), NIT (Newton iterations), NFAC (factorizations), TERMS
+    (:func:`_terms_row`). Returns (accepted steps, reason: BATCH_FULL or BATCH_NEEDS_PYTHON; the
+    factorization G, H, Pinv, the rows (6, n) R, g, a, v, q, M a of :func:`balance_kernel` and the
+    acceleration before, all of the last accepted step: the state the batch leaves).
     """
     cm, cf = 1.0 - am, 1.0 - af
     bh2, gh = beta * h * h, gamma * h
     q_n, v_n, a_n, g_n, Ma_last, a_p = q, v, a, g, Ma, a_prev
+    last, a_before = np.empty((6, 0)), a     # the last accepted step's rows, its a_n (none yet)
     for m in range(ts.shape[0]):
         c0, v_tilde, x = _predict(v_n, a_n, h, beta, gamma, a_p)
         Ma_n = am * Ma_last
@@ -294,14 +296,14 @@ def run_steps(q, v, a, g, Ma, a_prev, G, H, Pinv, index, fresh_start, ts, PQ, PV
             x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, free, pdof, PQ[m], PV[m], PA[m], red_idx, kind, dofs,
             PAR[m], md)
         if not np.isfinite(nR):
-            return m, BATCH_NEEDS_PYTHON, G, H, Pinv
+            return m, BATCH_NEEDS_PYTHON, G, H, Pinv, last, a_before
         Gm, Hm, Pm = G, H, Pinv        # this step's factorization (the step's start: the last accepted)
         n_fac = 0
         fresh = False
         if m == 0 and fresh_start:     # no factorization cached: _attempt's factorize at the predictor
             Gm, Hm, Pm, ok = _refactor(full[0], full[1], tan, kind, dofs, PAR[m], red_idx, cK, cC)
             if not ok:
-                return m, BATCH_NEEDS_PYTHON, G, H, Pinv
+                return m, BATCH_NEEDS_PYTHON, G, H, Pinv, last, a_before
             n_fac = 1
             fresh = True
         prev = np.inf
@@ -312,17 +314,17 @@ def run_steps(q, v, a, g, Ma, a_prev, G, H, Pinv, index, fresh_start, ts, PQ, PV
             d_neg = _bt_solve6(Gm, Hm, Pm, index, red[0])
             x_new, nd = _update(x, d_neg, 1.0)
             if not np.isfinite(nd):
-                return m, BATCH_NEEDS_PYTHON, G, H, Pinv
+                return m, BATCH_NEEDS_PYTHON, G, H, Pinv, last, a_before
             red2, nR2, ref2, full2, fc2, Fn2 = balance_kernel(
                 x_new, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, free, pdof, PQ[m], PV[m], PA[m], red_idx, kind,
                 dofs, PAR[m], md)
             if nR2 > nR:
                 if fresh:              # _attempt's line search: Python's step
-                    return m, BATCH_NEEDS_PYTHON, G, H, Pinv
+                    return m, BATCH_NEEDS_PYTHON, G, H, Pinv, last, a_before
                 # a stale tangent made things worse: _attempt rebuilds it at x and redoes the iteration
                 Gm, Hm, Pm, ok = _refactor(full[0], full[1], tan, kind, dofs, PAR[m], red_idx, cK, cC)
                 if not ok:
-                    return m, BATCH_NEEDS_PYTHON, G, H, Pinv
+                    return m, BATCH_NEEDS_PYTHON, G, H, Pinv, last, a_before
                 n_fac += 1
                 fresh = True
                 prev = np.inf
@@ -338,23 +340,18 @@ def run_steps(q, v, a, g, Ma, a_prev, G, H, Pinv, index, fresh_start, ts, PQ, PV
             if ratio > refactor_ratio:   # slow contraction: _attempt refactorizes at the new iterate
                 Gm, Hm, Pm, ok = _refactor(full[0], full[1], tan, kind, dofs, PAR[m], red_idx, cK, cC)
                 if not ok:
-                    return m, BATCH_NEEDS_PYTHON, G, H, Pinv
+                    return m, BATCH_NEEDS_PYTHON, G, H, Pinv, last, a_before
                 n_fac += 1
                 fresh = True
                 prev = np.inf
         if not done:
-            return m, BATCH_NEEDS_PYTHON, G, H, Pinv
+            return m, BATCH_NEEDS_PYTHON, G, H, Pinv, last, a_before
         qm, vm = red[4], red[3]
         if not np.isfinite(_dot(qm) + _dot(vm)):
-            return m, BATCH_NEEDS_PYTHON, G, H, Pinv
+            return m, BATCH_NEEDS_PYTHON, G, H, Pinv, last, a_before
         if hole_idx.shape[0] > 0 and _worst_excess(full[0], hole_idx, clearance, lim) >= 0:
-            return m, BATCH_NEEDS_PYTHON, G, H, Pinv
+            return m, BATCH_NEEDS_PYTHON, G, H, Pinv, last, a_before
         G, H, Pinv = Gm, Hm, Pm
-        Q[m] = qm
-        V[m] = vm
-        A[m] = red[2]
-        Gs[m] = red[1]
-        Ms[m] = red[5]
         QF[m] = full[0]
         VF[m] = full[1]
         AF[m] = full[2]
@@ -363,9 +360,10 @@ def run_steps(q, v, a, g, Ma, a_prev, G, H, Pinv, index, fresh_start, ts, PQ, PV
         NIT[m] = it
         NFAC[m] = n_fac
         _terms_row(kind, dofs, PAR[m], full[0], full[1], TERMS[m])
-        a_p = a_n
-        q_n, v_n, a_n, g_n, Ma_last = Q[m], V[m], A[m], Gs[m], Ms[m]
-    return ts.shape[0], BATCH_FULL, G, H, Pinv
+        a_p = a_before = a_n
+        last = red                     # a fresh array per evaluation: kept, not copied
+        q_n, v_n, a_n, g_n, Ma_last = red[4], red[3], red[2], red[1], red[5]
+    return ts.shape[0], BATCH_FULL, G, H, Pinv, last, a_before
 
 
 class BatchStepper:
@@ -400,7 +398,6 @@ class BatchStepper:
             self.kind[i] = kind
             self.dofs[i, :len(dofs)] = dofs
         B = self.size
-        self._Q, self._V, self._A, self._G, self._M = (np.empty((B, n)) for _ in range(5))
         self.qf, self.vf, self.af = (np.empty((B, nf)) for _ in range(3))
         self.fc, self.fn = np.empty((B, nc, 4)), np.empty((B, nc))
         self.n_iter = np.zeros(B, np.int64)
@@ -486,11 +483,11 @@ class BatchStepper:
             G, H, Pinv, index = c.fact._lu
             Ma, a_prev, tag = c.Ma, c.a_prev, c.fact.tag
         sv = self.solver
-        m, why, G1, H1, P1 = run_steps(
+        m, why, G1, H1, P1, last, a_before = run_steps(
             state.q, state.v, state.a, state.force, Ma, a_prev, G, H, Pinv, index, fresh, ts,
             self._PQ[sl], self._PV[sl], self._PA[sl], self._PAR[sl], sv.alpha_m, sv.alpha_f, sv.beta, sv.gamma,
             self.dt, self._cK, self._cC, *self._newton, *self._hole, self.free, self.pdof, self.red, self.kind,
-            self.dofs, self.model.kernel_args, self._tan, self._Q, self._V, self._A, self._G, self._M, self.qf,
+            self.dofs, self.model.kernel_args, self._tan, self.qf,
             self.vf, self.af, self.fc, self.fn, self.n_iter, self.n_fac, self.terms)
         self.last_t = ts[:m]
         self.steps += m
@@ -500,11 +497,9 @@ class BatchStepper:
         n_fac = int(self.n_fac[:m].sum())
         self.factorizations += n_fac
         fact = c.fact if n_fac == 0 else Factorization.block(G1, H1, P1, index, tag)
-        a = self._A[m - 1].copy()
-        a_prev = self._A[m - 2].copy() if m > 1 else state.a
-        cache = self._cache_type(fact, a, self._M[m - 1].copy(), a_prev, self.dt)
-        new = type(state)(float(ts[m - 1]), self._Q[m - 1].copy(), self._V[m - 1].copy(), a,
-                          self._G[m - 1].copy(), None, state.n_ok + m, cache)
+        _, g, a, v, q, Ma = last        # rows of the last step's own array (as the Python step's state)
+        cache = self._cache_type(fact, a, Ma, a_before if m > 1 else state.a, self.dt)
+        new = type(state)(float(ts[m - 1]), q, v, a, g, None, state.n_ok + m, cache)
         return m, new
 
 
