@@ -225,28 +225,44 @@ def test_extrapolated_predictor_same_solution_fewer_iterations():
 
 
 @pytest.mark.parametrize("lumped", [False, True])
-def test_compact_element_pass_matches_the_pattern_pass(lumped):
-    """The compact kernel of the dynamic residual gives the sparse-pattern kernel's forces (same
-    matrices, other summation order: round-off only)."""
+@pytest.mark.parametrize("geometric", ["state", "fixed", "none"])
+def test_lane_element_pass_matches_the_pattern_pass(lumped, geometric):
+    """The dynamic element pass over lanes (fem._lanes, from the compact data) gives the
+    sparse-pattern kernel's forces (same matrices, other summation order: round-off only), with
+    and without inertia, for an element count that leaves the last chunk of lanes partial."""
     from drillstring.fem import kernels as K
-    m = build(bends=False, lumped=lumped)
-    plane, bars, G = m._compact
-    assert plane.shape == (3, 10, m.n_elements)
+    m = build(bends=False, lumped=lumped, geometric=geometric)
+    assert m.n_elements % K.LANES != 0                    # a partial last chunk is exercised
+    md = m.kernel_args
+    assert md.lanes.size == -(-m.n_elements // K.LANES) * K.NROW * K.LANES
     q, v = state(m, 11)
     a = np.random.default_rng(12).normal(size=m.n)
     qf, vf, af = m.expand(q, 0.3, v, a)
-    out = []
-    for compact in (False, True):
-        f, fm, P = np.zeros(qf.size), np.zeros(qf.size), np.empty(m.n_elements)
-        args = (m._geo, m._Pfix, m._Tb, m._dmis, m._EAL)
-        if compact:
-            K.element_pass_compact(qf, vf, af, *args, plane, bars, G, 0.3, 2e-4, f, fm, P)
-        else:
-            K.element_pass(qf, vf, af, True, 1.0, *args, m._rp, m._col, m._ev, m._grp, m._gcol, m._gv,
-                           0.3, 2e-4, f, fm, P)
-        out.append((f, fm, P))
-    for x, y in zip(*out):
-        assert np.abs(x - y).max() <= 1e-13 * _scale(x)
+    for acc in (af, np.zeros(0)):
+        out = []
+        for lanes in (True, False):
+            f, fm, P = np.zeros(qf.size), np.zeros(qf.size), np.empty(m.n_elements)
+            if lanes:
+                K.element_pass_lanes(qf, vf, acc, m._geo, md.lanes, 0.3, 2e-4, f, fm, P)
+            else:
+                K.element_pass(qf, vf, acc, True, 1.0, m._geo, m._Pfix, m._Tb, m._dmis, m._EAL, m._rp, m._col,
+                               m._ev, m._grp, m._gcol, m._gv, 0.3, 2e-4, f, fm, P)
+            out.append((f, fm if acc.size else np.zeros(0), P))
+        for x, y in zip(*out):
+            assert x.size == 0 or np.abs(x - y).max() <= 1e-13 * _scale(x)
+
+
+def test_lane_kernel_is_the_generators_output():
+    """fem/_lanes.py is generated (python -m drillstring.fem.lanes_gen): the committed file is the
+    generator's output, and the generator's copy of the compact layout is the kernels' one."""
+    from pathlib import Path
+    from drillstring.fem import kernels as K
+    from drillstring.fem import lanes_gen as G
+    assert Path(G.TARGET).read_text(encoding="utf-8") == G.source()
+    assert (G.PLANE_Y, G.PLANE_Z, G.SIGN_Z, G.UPPER, G.BARS) == (K.PLANE_Y, K.PLANE_Z, K._SIGN_Z, K._UPPER, K._BARS)
+    rows = sorted(G.ROWS.values())
+    assert rows[0][0] == 0 and all(a + n == b for (a, n), (b, _) in zip(rows, rows[1:]))
+    assert sum(n for _, n in rows) == G.NROW
 
 
 def test_compact_element_data_only_for_its_structure():
@@ -341,6 +357,38 @@ def test_contact_pass_is_the_contact_law():
     assert np.abs(Fn - Fn_ref).max() <= 1e-12 * Fn_ref.max()
     assert np.abs(fc - f_ref).max() <= 1e-12 * np.abs(f_ref).max()
     assert np.array_equal(f.reshape(-1, 6)[:, :4], -fc) and not f.reshape(-1, 6)[:, 4:].any()
+
+
+def test_contact_pass_skips_only_nodes_off_the_wall():
+    """contact_pass leaves out of its sweeps the nodes with max(v² + w², 1e-300) ≤ c² (exactly zero
+    force there); at and next to the wall (ρ² = c² exactly, one ulp beyond, ρ = c in floating point
+    with ρ² just above c²) and for a tiny clearance it gives the per-node law's result, pressing
+    or pulling away, with friction."""
+    from drillstring.fem.contact import contact_kernel, contact_pass
+    c0 = 0.02
+    pts = [(c0, 0.0), (np.nextafter(c0, 1.0), 0.0), (0.0, -c0), (c0 * np.cos(0.7), c0 * np.sin(0.7)),
+           (np.nextafter(c0 * np.cos(0.7), 1.0), c0 * np.sin(0.7)), (0.6 * c0, 0.8 * c0), (0.0, 0.0),
+           (1e-9, 0.0), (c0 + 1e-6, 0.0), (0.0, c0 + 3e-3)]
+    n = 2 * len(pts)
+    x = np.zeros((n, 4))
+    x[:, 1:3] = pts + pts
+    c = np.r_[np.full(len(pts), c0), np.full(len(pts), 1e-160)]        # second half: a tiny clearance
+    xd = np.random.default_rng(4).normal(scale=[0.2, 5.0, 5.0, 6.0], size=(n, 4))
+    par = (c, np.full(n, 0.06), np.full(n, 1e7), np.full(n, 2e4), np.full(n, 0.35), np.full(n, 0.01),
+           np.full(n, 1e-3), np.full(n, 0.45), np.full(n, 0.2), np.zeros(n))
+    f_ref, _, _, Fn_ref = contact_kernel(x, xd, *par)
+    qf, vf = np.zeros(6 * n), np.zeros(6 * n)
+    qf.reshape(-1, 6)[:, :4], vf.reshape(-1, 6)[:, :4] = x, xd
+    fc, Fn, f = np.full((n, 4), 7.0), np.full(n, 7.0), np.zeros(6 * n)   # stale values must be overwritten
+    contact_pass(qf, vf, np.arange(n), np.ascontiguousarray(np.stack(par, axis=1)), fc, Fn, f)
+    off = np.maximum((x[:, 1:3] ** 2).sum(axis=1), 1e-300) <= c * c
+    assert off.sum() >= 6 and (~off).sum() >= 6
+    assert np.all(Fn[off] == 0) and np.all(fc[off] == 0) and np.all(Fn_ref[off] == 0)
+    on = ~off & (c > 1e-100)            # the tiny clearance: the sweep's ρ floor gives it a 1e-150 m gap
+    assert np.any(Fn_ref[on] > 0)
+    assert np.abs(Fn - Fn_ref)[on].max() <= 1e-12 * Fn_ref.max()     # round-off: the same arithmetic
+    assert np.abs(fc - f_ref)[on].max() <= 1e-12 * np.abs(f_ref).max()
+    assert np.array_equal(f.reshape(-1, 6)[:, :4], -fc)
 
 
 def test_fused_and_general_paths_take_the_same_steps():

@@ -79,30 +79,43 @@ def contact_pass(qf, vf, cidx, cpar, fc, Fn, f):
     pull (the arguments of :func:`contact_node`).
 
     Written without branches per node (selects instead), in structure-of-arrays sweeps and with
-    numpy's error model (no division checks: every denominator is kept positive), so the
-    compiler vectorizes it: whether a node touches the wall changes from step to step, and the
-    branchy per-node form spent most of its time on mispredicted branches (3–4× slower).
+    numpy's error model (no division checks: every denominator is kept positive): whether a
+    node touches the wall changes from step to step, and the branchy per-node form spent most
+    of its time on mispredicted branches (3–4× slower). Nodes clearly off the wall are left
+    out of the law's sweeps by a branch-free compaction: where max(v² + w², 1e-300) ≤ c², the
+    sweep's own ρ = √max(v² + w², 1e-300) ≤ √fl(c²) = c (correctly rounded square root), so
+    δ ≤ 0 and the law's force is zero: those nodes get exactly 0 (the full sweep gave ±0).
     """
     nc = cidx.shape[0]
     has_pull = cpar.shape[1] > 9     # a 9-column cpar: the wall cannot pull
-    x = np.empty((6, nc))          # v, w, u̇, v̇, ẇ, θ̇x of the contact nodes
+    act = np.empty(nc, np.int64)     # the nodes that may touch the wall, in order
+    na = 0
     for m in range(nc):
         o = 6 * cidx[m]
-        x[0, m] = qf[o + 1]
-        x[1, m] = qf[o + 2]
-        x[2, m] = vf[o]
-        x[3, m] = vf[o + 1]
-        x[4, m] = vf[o + 2]
-        x[5, m] = vf[o + 3]
-    y = np.empty((6, nc))          # F_n, n1, n2, circumferential speed, −F_n/S, friction coefficient
-    for m in range(nc):
-        p1, p2, va, v1, v2, om = x[0, m], x[1, m], x[2, m], x[3, m], x[4, m], x[5, m]
-        c, R, k, cd, mu, vreg, ds = cpar[m, 0], cpar[m, 1], cpar[m, 2], cpar[m, 3], cpar[m, 4], cpar[m, 5], cpar[m, 6]
+        p1, p2, c = qf[o + 1], qf[o + 2], cpar[m, 0]
+        act[na] = m
+        na += max(p1 * p1 + p2 * p2, 1e-300) > c * c     # no branch: a store and a conditional count
+        Fn[m] = 0.0
+        fc[m, 0], fc[m, 1], fc[m, 2], fc[m, 3] = 0.0, 0.0, 0.0, 0.0
+    x = np.empty((6, na))          # v, w, u̇, v̇, ẇ, θ̇x of the nodes that may touch the wall
+    for k in range(na):
+        o = 6 * cidx[act[k]]
+        x[0, k] = qf[o + 1]
+        x[1, k] = qf[o + 2]
+        x[2, k] = vf[o]
+        x[3, k] = vf[o + 1]
+        x[4, k] = vf[o + 2]
+        x[5, k] = vf[o + 3]
+    y = np.empty((6, na))          # F_n, n1, n2, circumferential speed, −F_n/S, friction coefficient
+    for k in range(na):
+        m = act[k]
+        p1, p2, va, v1, v2, om = x[0, k], x[1, k], x[2, k], x[3, k], x[4, k], x[5, k]
+        c, R, ks, cd, mu, vreg, ds = cpar[m, 0], cpar[m, 1], cpar[m, 2], cpar[m, 3], cpar[m, 4], cpar[m, 5], cpar[m, 6]
         rho = np.sqrt(max(p1 * p1 + p2 * p2, 1e-300))
         delta = rho - c
         dl = max(delta, 0.0)
         lin = dl >= ds
-        Fe = k * (dl - 0.5 * ds) if lin else k * dl * dl / (2.0 * ds)
+        Fe = ks * (dl - 0.5 * ds) if lin else ks * dl * dl / (2.0 * ds)
         s = 1.0 if lin else dl / ds          # ds > 0 (WallContact checks it)
         n1 = p1 / rho
         n2 = p2 / rho
@@ -112,22 +125,24 @@ def contact_pass(qf, vf, cidx, cpar, fc, Fn, f):
         Fp = max(F, 0.0)            # friction from the pressing part only
         Vp = -n2 * v1 + n1 * v2 + R * om          # circumferential sliding speed, e = (−n2, n1)
         S = max(np.sqrt(va * va + Vp * Vp + vreg * vreg), 1e-300)   # > 0 off the wall at rest too
-        y[0, m], y[1, m], y[2, m], y[3, m], y[4, m], y[5, m] = F, n1, n2, Vp, -Fp / S, mu
-        x[1, m] = S                 # row 1 (w) is read for this node: it keeps S for the Stribeck sweep
+        y[0, k], y[1, k], y[2, k], y[3, k], y[4, k], y[5, k] = F, n1, n2, Vp, -Fp / S, mu
+        x[1, k] = S                 # row 1 (w) is read for this node: it keeps S for the Stribeck sweep
     stribeck = False
     for m in range(nc):
         stribeck |= cpar[m, 7] != cpar[m, 4]
     if stribeck:    # μ(S) = μ + (μ_s − μ) exp(−(S/v_s)²): exp in a sweep of its own
-        for m in range(nc):
-            z = x[1, m] / cpar[m, 8]
-            y[5, m] += (cpar[m, 7] - cpar[m, 4]) * np.exp(-z * z)
-    for m in range(nc):
-        F, n1, n2, Vp, b, mu = y[0, m], y[1, m], y[2, m], y[3, m], y[4, m], y[5, m]
+        for k in range(na):
+            m = act[k]
+            z = x[1, k] / cpar[m, 8]
+            y[5, k] += (cpar[m, 7] - cpar[m, 4]) * np.exp(-z * z)
+    for k in range(na):
+        m = act[k]
+        F, n1, n2, Vp, b, mu = y[0, k], y[1, k], y[2, k], y[3, k], y[4, k], y[5, k]
         a = mu * b
         fp = a * Vp
         Fn[m] = F
         o = 6 * cidx[m]
-        f0, f1, f2, f3 = a * x[2, m], -F * n1 - fp * n2, -F * n2 + fp * n1, cpar[m, 1] * fp
+        f0, f1, f2, f3 = a * x[2, k], -F * n1 - fp * n2, -F * n2 + fp * n1, cpar[m, 1] * fp
         fc[m, 0], fc[m, 1], fc[m, 2], fc[m, 3] = f0, f1, f2, f3
         f[o] -= f0
         f[o + 1] -= f1

@@ -25,6 +25,8 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
+from . import lanes_gen
+from ._lanes import LANES, NOUT, NROW, element_lanes
 from .contact import contact_node, contact_pass
 from .loads import drag_node, unbalance_node
 
@@ -41,8 +43,9 @@ class ResidualData(NamedTuple):
     ray_a, ray_b: Rayleigh α, β; Tb, dmis, EAL, rp, col, ev, grp, gcol, gv: the chord-frame element
     data (module docstring); cidx, cpar: contact nodes and parameters; me, ub: unbalance m·e and
     phase per node (me empty: none); dcoef: drag per node (empty: none); sdof, sk: grounded
-    springs; bnode, bM, bG: point masses (mass and gyroscopic blocks); cplane, cbars, cG: the
-    compact element data (:func:`compact_element_data`; no elements: the pattern pass).
+    springs; bnode, bM, bG: point masses (mass and gyroscopic blocks); lanes: the element data
+    of the dynamic element pass in chunks of lanes (:func:`lanes_data`; no chunks: the pattern
+    pass).
     """
 
     Mfp: np.ndarray
@@ -71,9 +74,7 @@ class ResidualData(NamedTuple):
     bnode: np.ndarray
     bM: np.ndarray
     bG: np.ndarray
-    cplane: np.ndarray
-    cbars: np.ndarray
-    cG: np.ndarray
+    lanes: np.ndarray
 
 
 @njit(cache=True)
@@ -229,8 +230,8 @@ _BARS = ((0, 6), (3, 9))                                             # axial, to
 
 
 def compact_element_data(K0e, KGe, Me, Ge):
-    """The chord-frame element matrices (ne,12,12) in the compact form of
-    :func:`element_pass_compact`, or None where they do not have its structure (checked by
+    """The chord-frame element matrices (ne,12,12) in the compact form of the dynamic element
+    pass (:func:`lanes_data`, :func:`element_pass_lanes`), or None where they do not have its structure (checked by
     rebuilding them exactly): plane (3,10,ne) for K₀, K_G, M of the x–y plane, bars (2,2,3,ne)
     for K₀ and M of the axial and torsion bars ((0,0), (0,1), (1,1)), G (16,ne) the block
     G[PLANE_Z, PLANE_Y] (G[PLANE_Y, PLANE_Z] is minus its transpose, the rest zero)."""
@@ -263,86 +264,61 @@ def compact_element_data(K0e, KGe, Me, Ge):
     return np.ascontiguousarray(plane), np.ascontiguousarray(bars), G
 
 
-@njit(cache=True, fastmath={"contract"})
-def element_pass_compact(qf, vf, af, geo, Pfix, Tb, dmis, EAL, plane, bars, G, ray_a, ray_b, f, fm, P):
-    """:func:`element_pass` with dyn (and inertia if af is not empty), from the compact element data of
-    :func:`compact_element_data`: the same forces from a sixth of the element data and half
-    the arithmetic (each plane's symmetric 4×4 read once, K₀ + P K_G and βK₀ + αM formed per
-    entry). f += Σ Tᵀ[(K₀ + P K_G) d + (αM + βK₀) ḋ + Ω G ḋ], fm += Σ Tᵀ M T a."""
+def lanes_data(Tb, dmis, EAL, Pfix, plane, bars, G):
+    """The element data of :func:`element_pass_lanes`, (nch, NROW, LANES) flattened: the elements
+    in chunks of LANES (the last padded with zeros), rows as in :data:`.lanes_gen.ROWS`: Tb
+    (36,ne), dmis (12,ne), EA/L, the fixed axial force Pfix (ne,; empty: 0) and the compact data
+    plane, bars, G of :func:`compact_element_data`."""
     ne = Tb.shape[1]
-    xe = np.empty((12, ne))
-    d = np.empty((12, ne))
-    dd = np.empty((12, ne))
-    da = np.empty((12, ne))
-    fc = np.zeros((12, ne))
-    fa = np.zeros((12, ne))
-    spin = np.empty(ne)
-    _chord_state(qf, Tb, EAL, Pfix, geo, xe, d, P)
-    for i in range(12):
-        for e in range(ne):
-            d[i, e] += dmis[i, e]
-    _gather(vf, xe)
-    _rotate(Tb, xe, dd, False)
-    for e in range(ne):
-        spin[e] = 0.5 * (xe[3, e] + xe[9, e])
-    inertia = af.shape[0] > 0
-    if inertia:
-        _gather(af, xe)
-        _rotate(Tb, xe, da, False)
-    else:
-        da[:, :] = 0.0
-    K, KG, M = plane[0], plane[1], plane[2]
-    for bi in range(2):                        # axial and torsion bars (no K_G)
-        i0, i1 = _BARS[bi]
-        Kb, Mb = bars[0, bi], bars[1, bi]
-        for e in range(ne):
-            k00, k01, k11 = Kb[0, e], Kb[1, e], Kb[2, e]
-            m00, m01, m11 = Mb[0, e], Mb[1, e], Mb[2, e]
-            x0, x1, y0, y1, a0, a1 = d[i0, e], d[i1, e], dd[i0, e], dd[i1, e], da[i0, e], da[i1, e]
-            fc[i0, e] += k00 * x0 + k01 * x1 + (ray_b * k00 + ray_a * m00) * y0 + (ray_b * k01 + ray_a * m01) * y1
-            fc[i1, e] += k01 * x0 + k11 * x1 + (ray_b * k01 + ray_a * m01) * y0 + (ray_b * k11 + ray_a * m11) * y1
-            fa[i0, e] += m00 * a0 + m01 * a1
-            fa[i1, e] += m01 * a0 + m11 * a1
-    for pl in range(2):                        # bending planes x–y, then x–z through S
-        for i in range(4):
-            ri = PLANE_Y[i] if pl == 0 else PLANE_Z[i]
-            si = 1.0 if pl == 0 else _SIGN_Z[i]
-            r = fc[ri]
-            ra = fa[ri]
-            for j in range(4):
-                cj = PLANE_Y[j] if pl == 0 else PLANE_Z[j]
-                sij = si * (1.0 if pl == 0 else _SIGN_Z[j])
-                u = _UPPER[i][j]
-                k0, kg, mk = K[u], KG[u], M[u]
-                dj, ddj, daj = d[cj], dd[cj], da[cj]
-                for e in range(ne):
-                    r[e] += sij * ((k0[e] + P[e] * kg[e]) * dj[e] + (ray_b * k0[e] + ray_a * mk[e]) * ddj[e])
-                    ra[e] += sij * mk[e] * daj[e]
-    for i in range(4):                         # gyroscopic: G[PZ, PY] = blk, G[PY, PZ] = −blkᵀ
-        zi = PLANE_Z[i]
-        for j in range(4):
-            yj = PLANE_Y[j]
-            g = G[4 * i + j]
-            rz, ry = fc[zi], fc[yj]
-            vy, vz = dd[yj], dd[zi]
-            for e in range(ne):
-                c = spin[e] * g[e]
-                rz[e] += c * vy[e]
-                ry[e] -= c * vz[e]
-    _rotate(Tb, fc, xe, True)
-    _scatter_add(xe, f)
-    if inertia:
-        _rotate(Tb, fa, xe, True)
-        _scatter_add(xe, fm)
+    nch = (ne + LANES - 1) // LANES
+    rows = np.zeros((NROW, nch * LANES))
+    R = lanes_gen.ROWS
+    parts = {"T": Tb, "dmis": dmis, "EAL": EAL[None], "K": plane[0], "KG": plane[1], "M": plane[2],
+             "BK": bars[0].reshape(6, ne), "BM": bars[1].reshape(6, ne), "G": G}
+    if Pfix.shape[0] == ne:
+        parts["Pfix"] = Pfix[None]
+    for name, x in parts.items():
+        r0, nr = R[name]
+        rows[r0:r0 + nr, :ne] = x
+    return np.ascontiguousarray(rows.reshape(NROW, nch, LANES).transpose(1, 0, 2)).reshape(-1)
 
 
 @njit(cache=True)
-def dynamic_element_pass(qf, vf, af, geo, Pfix, Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, cplane, cbars, cG,
+def _scatter_lanes(out, row0, ne, f):
+    """f[6 e + c] += out[e // LANES, row0 + c, e % LANES] (out flat), element after element (the
+    order of :func:`_scatter_add`)."""
+    for e in range(ne):
+        w = NOUT * LANES * (e // LANES) + e % LANES + LANES * row0
+        o = 6 * e
+        for c in range(12):
+            f[o + c] += out[w + LANES * c]
+
+
+@njit(cache=True)
+def element_pass_lanes(qf, vf, af, geo, lanes, ray_a, ray_b, f, fm, P):
+    """:func:`element_pass` with dyn (and inertia if af is not empty) from the element data
+    ``lanes`` of :func:`lanes_data`: f += Σ Tᵀ[(K₀ + P K_G) d + (αM + βK₀) ḋ + Ω G ḋ],
+    fm += Σ Tᵀ M T a, P (ne,) the axial force. The law written out over lanes (module
+    :mod:`.lanes_gen`); the same operations as the sweeps of :func:`element_pass`'s compact
+    predecessor, bit for bit."""
+    ne = P.shape[0]
+    out = np.empty(lanes.shape[0] // NROW * NOUT)
+    element_lanes(np.ascontiguousarray(qf), np.ascontiguousarray(vf), np.ascontiguousarray(af), geo, lanes, ne,
+                  ray_a, ray_b, out)
+    _scatter_lanes(out, 0, ne, f)
+    if af.shape[0] > 0:
+        _scatter_lanes(out, 12, ne, fm)
+    for e in range(ne):
+        P[e] = out[NOUT * LANES * (e // LANES) + e % LANES + LANES * (NOUT - 1)]
+
+
+@njit(cache=True)
+def dynamic_element_pass(qf, vf, af, geo, Pfix, Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, lanes,
                          ray_a, ray_b, f, fm, P):
-    """The element forces of a dynamic residual: :func:`element_pass_compact` when the model
-    has compact data (cplane with elements), else :func:`element_pass`."""
-    if cplane.shape[2] > 0:
-        element_pass_compact(qf, vf, af, geo, Pfix, Tb, dmis, EAL, cplane, cbars, cG, ray_a, ray_b, f, fm, P)
+    """The element forces of a dynamic residual: :func:`element_pass_lanes` when the model
+    has lane data (lanes with chunks), else :func:`element_pass`."""
+    if lanes.shape[0] > 0:
+        element_pass_lanes(qf, vf, af, geo, lanes, ray_a, ray_b, f, fm, P)
     else:
         element_pass(qf, vf, af, True, 1.0, geo, Pfix, Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, ray_a, ray_b,
                      f, fm, P)
@@ -358,7 +334,7 @@ def dynamic_forces(qf, vf, af, md):
     fm = np.zeros(nf if af.shape[0] > 0 else 0)
     P = np.empty(md.Tb.shape[1])
     dynamic_element_pass(qf, vf, af, md.geo, md.Pfix, md.Tb, md.dmis, md.EAL, md.rp, md.col, md.ev, md.grp, md.gcol,
-                         md.gv, md.cplane, md.cbars, md.cG, md.ray_a, md.ray_b, f, fm, P)
+                         md.gv, md.lanes, md.ray_a, md.ray_b, f, fm, P)
     fc = np.zeros((md.cidx.shape[0], 4))
     Fn = np.zeros(md.cidx.shape[0])
     node_pass(qf, vf, af, True, f, fm, md.cidx, md.cpar, md.me, md.ub, md.dcoef, md.sdof, md.sk, md.bnode, md.bM,

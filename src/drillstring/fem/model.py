@@ -55,7 +55,8 @@ from .assembly import NDOF, Assembler
 from .boundary import Supports
 from .contact import contact_kernel, damping_ratio
 from .geometry import chord_frames, geometric_offsets, transformation_matrix, transformations
-from .kernels import ResidualData, compact_element_data, contact_forces, element_pass, residual_kernel, tangent_kernel
+from .kernels import (ResidualData, compact_element_data, contact_forces, element_pass, lanes_data,
+                      residual_kernel, tangent_kernel)
 from .loads import G_ACC, added_mass_per_length, gravity_element_loads
 from .section import area, polar_moment, poisson, second_moment, shear_coefficient
 
@@ -536,13 +537,16 @@ class FEModel:
         (``drillstring.transient.fused``). Bends and extra terms are not in it."""
         args = self._kernel_args
         if args is None:
+            plane = self._compact[0]
+            lanes = (np.zeros(0) if plane.shape[2] == 0 else     # not of the compact structure
+                     lanes_data(self._Tb, self._dmis, self._EAL, self._Pfix, *self._compact))
             args = self._kernel_args = ResidualData(
                 self._Mfp, self.gravity_full, self.loads_full, self._Pfix, self._geo, float(self._rayleigh[0]),
                 float(self._rayleigh[1]), self._Tb, self._dmis, self._EAL, self._rp, self._col, self._ev,
                 self._grp, self._gcol, self._gv, self._cidx, self._cpar,
                 self.me if self._has_unbalance else np.zeros(0), self.beta,
                 self.drag if self._has_drag else np.zeros(0), self._sdof, self._sk, self._bnode, self._bM, self._bG,
-                *self._compact)
+                lanes)
         return args
 
     def note_contact(self, qf, vf, fc, Fn):
