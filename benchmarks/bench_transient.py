@@ -209,6 +209,24 @@ def unit_costs(prep, q, v):
     return t_solve, t_res, t_fac, c_solve
 
 
+def unit_cpu_costs(prep, q, v):
+    """CPU time (s) of one residual (the compiled evaluation through its Python hook) and one
+    tangent + factorization at the state (q, v), as :func:`unit_costs` times them in wall time."""
+    pb, solver = prep.problem, prep.solver
+    h = prep.spec.dt
+    am, af, beta, gamma = solver.alpha_m, solver.alpha_f, solver.beta, solver.gamma
+    cM, cC, cK = (1 - am) / (beta * h * h), (1 - af) * gamma / (beta * h), 1 - af
+    z = np.zeros(q.size)
+    x = 1e-6 * np.random.default_rng(0).standard_normal(q.size)
+    bal = pb._balance
+    if bal is not None:
+        c_res = _cpu_time(lambda: bal(0.5, x, z, q, v, beta * h * h, gamma * h, z, z, 1 - am, 1 - af), 100)
+    else:
+        c_res = _cpu_time(lambda: prep.model.residual_inertia(0.5, q, v, z), 100)
+    c_fac = _cpu_time(lambda: Factorization(pb.iteration_matrix(0.5, q, v, cM, cC, cK)), 20, 3)
+    return c_res, c_fac
+
+
 class _Final(Observer):
     """Keeps the last accepted state (free DOFs) for the unit costs."""
 
@@ -256,14 +274,14 @@ def run_once(args, profile, verbose, elements=None):
         kw = {"batches": False} if args.no_batches else {}   # (the code before the batches has no such argument)
         if args.memory:
             tracemalloc.start()
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         if not profile:
             run_transient(case, out, prepared=prep, progress=progress, observers=[final], **kw)
         else:
             prof.enable()
             run_transient(case, out, prepared=prep, progress=progress, observers=[final], **kw)
             prof.disable()
-        wall = time.perf_counter() - t0
+        wall, call_cpu = time.perf_counter() - t0, time.process_time() - c0
         traced = tracemalloc.get_traced_memory() if args.memory else None
         if args.memory:
             tracemalloc.stop()
@@ -296,6 +314,22 @@ def run_once(args, profile, verbose, elements=None):
           f"({wall / steps / t_solve:.2f} for the whole call); real-time factor {summ['real_time_factor']:.2f}x")
     print(f"COST PER STEP in CPU time: {summ['loop_cpu_s'] / steps / c_solve:.2f} banded solves "
           f"(loop {summ['loop_cpu_s'] / steps * 1e6:.0f} µs CPU per step, one solve {c_solve * 1e6:.1f} µs CPU)")
+    if "python_step_cpu_s" in summ:    # CPU pieces of the loop (run_transient's summary) and the call
+        c_res, c_fac = unit_cpu_costs(prep, *final.state())
+        cpu = [("residuals", n_res * c_res), ("solves", nit / steps * c_solve),
+               ("tangent + factorization", nfac / steps * c_fac)]
+        loop_cpu = summ["loop_cpu_s"] / steps
+        measured = [("observers", summ["observer_cpu_s"] / steps),
+                    (f"Python steps ({summ['python_steps']})", summ["python_step_cpu_s"] / steps)]
+        rest_cpu = loop_cpu - sum(v for _, v in cpu) - sum(v for _, v in measured)
+        print("CPU breakdown per step (µs | solves; units timed alone: residual "
+              f"{c_res * 1e6:.1f} µs, tangent + factorization {c_fac * 1e6:.0f} µs): "
+              + ", ".join(f"{k} {v * 1e6:.0f} | {v / c_solve:.2f}" for k, v in cpu + measured)
+              + f", rest {rest_cpu * 1e6:.0f} | {rest_cpu / c_solve:.2f}; the batches "
+              f"{summ['batch_cpu_s'] / steps * 1e6:.0f} µs per step in all")
+        print(f"whole call in CPU time: {call_cpu / steps * 1e6:.0f} µs per step, {call_cpu - summ['loop_cpu_s']:.3f} s "
+              f"outside the loop (results file, writer, start); real-time factor by CPU time: loop "
+              f"{args.duration / summ['loop_cpu_s']:.2f}x, whole call {args.duration / call_cpu:.2f}x")
     obs = summ.get("observer_wall_s") or 0.0
     parts = [("residuals", n_res * t_res), ("solves", nit / steps * t_solve), ("tangent + factorization", nfac / steps * t_fac),
              ("observers", obs / steps)]

@@ -348,6 +348,8 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
     # steps in compiled batches (fused.run_steps) where the solver's own step is not needed:
     # a batch ends at a checkpoint, at the run's end and at max_steps
     stepper = batch_stepper(prep, dt) if batches else None
+    # this call's CPU time in the batches and in the solver's Python steps, and those steps (bench)
+    cpu_parts = {"batch_cpu_s": 0.0, "python_step_cpu_s": 0.0, "python_steps": 0}
     stop = StopSignals().__enter__()   # SIGTERM / SIGINT: stop after the step (batch), flush, checkpoint
     try:
         while k < n_steps:
@@ -356,7 +358,9 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
             m = 0
             if stepper is not None and stepper.usable(state):
                 k_next = min(n_steps, (k // k_ck + 1) * k_ck, n_steps if max_steps is None else k0 + max_steps)
+                c_b = time.process_time()
                 m, new = stepper.advance(state, k_next - k)
+                cpu_parts["batch_cpu_s"] += time.process_time() - c_b
             if m:
                 state = new
                 stats[0] += float(stepper.n_iter[:m].sum())
@@ -365,7 +369,10 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
                 k += m
             else:
                 prev = state
+                c_p = time.process_time()
                 state, status = solver.step(problem, state, dt)
+                cpu_parts["python_step_cpu_s"] += time.process_time() - c_p
+                cpu_parts["python_steps"] += 1
                 qf, vf, af = problem.full_state(state.t, state.q, state.v, state.a)
                 bad = _not_accepted(state, qf)
                 if bad is not None and not isinstance(solver, CentralDifference):
@@ -422,7 +429,7 @@ def run_transient(case, out, *, resume: bool = False, duration: float | None = N
                # steps taken in compiled batches (fused.run_steps) and their residual evaluations
                "compiled_steps": stepper.steps if stepper is not None else 0,
                "compiled_residuals": stepper.residuals if stepper is not None else 0,
-               "compiled_factorizations": stepper.factorizations if stepper is not None else 0}
+               "compiled_factorizations": stepper.factorizations if stepper is not None else 0, **cpu_parts}
     obs.write(writer)
     writer.set_attrs({"run_summary_json": json.dumps(summary)})
     writer.close(complete=complete)
