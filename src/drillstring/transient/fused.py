@@ -16,10 +16,12 @@ with the same equations; the tests check that both paths give the same iterates 
 steps (tests/fem/test_fast_kernels.py).
 
 :func:`run_steps` goes one level up (issue 16): up to a batch of whole steps in one compiled
-call — predictor, the modified-Newton iterations with the kept factorization, the convergence
-and acceptance tests, the accepted states written into preallocated buffers — and returns to
-Python only where the solver's own step must act (a fresh tangent, a rejection or substep, a
-state the run does not accept) or at the batch's end (checkpoint, run end). It repeats the
+call — predictor, the modified-Newton iterations with the kept factorization, the
+refactorizations where the solver refactorizes (and the first factorization of a state without
+one), the convergence and acceptance tests, the terms' values, the accepted states written into
+preallocated buffers — and returns to Python only where the solver's own step must act (a line
+search after a fresh tangent, a rejection or substep, a sparse factorization, a state the run
+does not accept) or at the batch's end (checkpoint, run end, max_steps). It repeats the
 Python step's arithmetic operation for operation (the same compiled helpers in the same order),
 so a batched run equals the unbatched one bit for bit (tests/transient/test_batch_steps.py).
 :class:`BatchStepper` drives it for :func:`~drillstring.transient.run.run_transient`.
@@ -151,8 +153,8 @@ def fused_balance(model):
 
 
 # ---- many steps in one compiled call ----------------------------------------------------------
-#: why :func:`run_steps` returned: the batch is full, or the next step needs Python (a fresh
-#: tangent, a rejection, a substep, a state the run does not accept)
+#: why :func:`run_steps` returned: the batch is full, or the next step needs Python (a line
+#: search, a rejection, a substep, a sparse factorization, a state the run does not accept)
 BATCH_FULL, BATCH_NEEDS_PYTHON = 0, 1
 
 
