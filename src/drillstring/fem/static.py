@@ -182,10 +182,12 @@ def solve_static(model: FEModel, v_kin=None, q0=None, options: StaticOptions = S
         if ok:
             log.info("static: converged in %d iterations (‖r‖ = %.3g N)", it, rn)
             break
+    q_stall = None
     if not ok:   # a buckled or barely supported string: pseudo-transient continuation from the guess
         q_new = qg.copy()
         rn_ref = float(np.linalg.norm(model.static_residual(q_new, v_kin, 1.0)))
         perturbed = stable_rounds = 0
+        rn_last = np.inf
         while True:
             ok, q_new, it, rn = _ptc(model, q_new, v_kin, tol, options, rn_ref)
             total += it
@@ -219,10 +221,13 @@ def solve_static(model: FEModel, v_kin=None, q0=None, options: StaticOptions = S
                     log.info("static: converged by pseudo-transient continuation and Newton (%d iterations "
                              "in all, ‖r‖ = %.3g N)", total, rn)
                     break
-            # (a saddle with the pushes spent: the inertia-controlled continuation leaves it by itself)
+            # (a saddle with the pushes spent: the inertia-controlled continuation leaves it by itself,
+            # unless it no longer moves: no stable state within its reach, e.g. over-long elements)
             stable_rounds += 1
-            if stable_rounds > options.ptc_rounds:
+            if stable_rounds > options.ptc_rounds or (step is not None and rn >= (1.0 - 1e-6) * rn_last):
                 break
+            rn_last = rn
+        q_stall = q_new
     q_conv = q_new if ok else qg.copy()
     lam = 1.0 if ok else 0.0
     dlam = 0.5
@@ -241,7 +246,7 @@ def solve_static(model: FEModel, v_kin=None, q0=None, options: StaticOptions = S
             if cuts > options.max_cuts:
                 raise ConvergenceError(
                     f"static equilibrium: no convergence at load factor {target:.4f} after {cuts} cuts "
-                    f"(‖r‖ = {rn:.3g} N, tolerance {tol:.3g} N)")
+                    f"(‖r‖ = {rn:.3g} N, tolerance {tol:.3g} N)" + _mesh_hint(model, q_stall))
             dlam /= 2.0
             log.info("static: cutting the load step to %.4f", dlam)
     q = q_conv
@@ -358,6 +363,21 @@ def _unstable_count(model, q):
                      "the Euler load of a span held at both nodes, and have no stable state on this "
                      "mesh; elements of %.2f m or less there would (a margin of 2)" % over))
     return n_neg
+
+
+def _mesh_hint(model, q) -> str:
+    """'' or, when the continuation's last state has elements beyond their span Euler load, why no
+    stable state exists on this mesh (:mod:`.stability`) and the element length that would do."""
+    from .stability import overlong_elements
+
+    if q is None or model.contact is None:
+        return ""
+    over = overlong_elements(model, model.expand(q, 0.0)[0])
+    if over is None:
+        return ""
+    return ("; the elements between %.0f and %.0f m MD carry more compression than 12 EI/L², the Euler "
+            "load of a span held at both nodes: no stable state exists on this mesh (mesh.zone elements "
+            "of %.2f m or less there would do)" % over)
 
 
 def _unstable_step(model, q):
