@@ -24,7 +24,7 @@ from drillstring.case import case_from_dict
 from drillstring.fem.build import bit_loads, fe_model
 from drillstring.fem.modal import negative_eigenvalues
 from drillstring.fem.stability import linearized_stiffness, overlong_elements, span_load_ratio
-from drillstring.fem.static import StaticOptions, _norm, kinematic_velocity, solve_static
+from drillstring.fem.static import StaticOptions, _mesh_hint, _norm, kinematic_velocity, solve_static
 from drillstring.tnd import evaluate_case
 
 WOB = 55e3
@@ -103,7 +103,10 @@ def test_too_coarse_mesh_gives_a_flagged_saddle():
     scale = _norm(model.gravity_full + model.loads_full) + _norm(model.f0) + 1.0
     assert st.residual_norm <= StaticOptions().tol * scale
     assert st.unstable_modes > 0
-    assert overlong_elements(model, st.q_full) is not None
+    top, bottom, length = overlong_elements(model, st.q_full)
+    # from the lower vertical drill pipe into the build (measured: 293–573 m MD), where 12 EI/L² < |P|
+    assert top < 300.0 < bottom and length < 12.0
+    assert "no stable state exists on this mesh" in _mesh_hint(model, st.q)    # what a ConvergenceError adds
     M = model.mass().toarray()
     for vk in (np.zeros_like(v), v):                  # frictionless, and sliding (μ ∂N/∂q in the axial rows)
         J = model.static_tangent(st.q, vk, 1.0).toarray()
