@@ -56,8 +56,6 @@ from drillstring.errors import DrillstringError  # noqa: E402
 from drillstring.fem.analysis import static_analysis  # noqa: E402
 from drillstring.fem.build import fe_model  # noqa: E402
 from drillstring.fem.stability import SPAN_EULER, element_length_limit  # noqa: E402
-from drillstring.fem.build import fe_model  # noqa: E402
-from drillstring.fem.stability import SPAN_EULER, element_length_limit  # noqa: E402
 from drillstring.tnd import evaluate_case  # noqa: E402
 from drillstring.tnd.loadcases import LoadCase  # noqa: E402
 from drillstring.transient import postprocess as pp  # noqa: E402
@@ -79,48 +77,6 @@ def soft(case, wobs):
         h = evaluate_case(case.replace(**{"operation.wob": f"{w} kN"}))["sliding"].hook_load
         out[f"hook_slide{w}"] = h
         out[f"low2_{w}"] = ref - h - w * 1e3
-    return out
-
-
-def buckling_mesh(case, wob):
-    """The case with its compressed pipe meshed finer where sliding at ``wob`` (N) would put more
-    compression on an element than 12 EI/L², the Euler load of a span held at both nodes (wall
-    contact acts at nodes: no stable state exists on such a mesh, ``drillstring.fem.stability``),
-    or None when no element does. Compression from the soft string; the zone runs from its
-    neutral point to the bottom of the last such element, with the case's length there halved
-    until the span load is twice the compression (the margin of ``element_length_limit``)."""
-    model, _, _ = fe_model(case)
-    res = evaluate_case(case.replace(**{"operation.wob": f"{wob / 1e3:g} kN"}))
-    force = np.asarray(res["sliding"].force)
-    T = np.interp(0.5 * (model.node_md[:-1] + model.node_md[1:]), res.md, force)
-    EI = model.sec.E * model.sec.I
-    over = np.flatnonzero(-T * model.L**2 > SPAN_EULER * EI)
-    if not over.size:
-        return None
-    L = float(model.L[over].max())
-    while np.any(L > element_length_limit(EI[over], -T[over])):
-        L /= 2.0
-    top = float(np.floor(np.asarray(res.md)[force < 0].min()))
-    bottom = float(np.ceil(model.node_md[over[-1] + 1]))
-    zones = [{"md_top": f"{z.md_top} m", "md_bottom": f"{z.md_bottom} m", "element_length": f"{z.element_length} m"}
-             for z in case.mesh.zone] + [{"md_top": f"{top} m", "md_bottom": f"{bottom} m", "element_length": f"{L:.4g} m"}]
-    logging.info("static: sliding at %.0f kN needs elements of %.4g m between %.0f and %.0f m MD (the case's "
-                 "%.4g m carry up to %.3g × their span Euler load)", wob / 1e3, L, top, bottom,
-                 float(model.L[over].max()), float(np.max(-T[over] * model.L[over]**2 / (SPAN_EULER * EI[over]))))
-    return case.replace(**{"mesh.zone": zones})
-
-
-def _static_hooks(case, lcs):
-    out = {}
-    for lc in lcs:    # one at a time: a case that does not converge leaves the others
-        t0 = time.perf_counter()
-        try:
-            st = static_analysis(case, load_cases=[lc])
-            out[lc.name] = float(st.hook_load[0])
-            logging.info("static %s: %.2f kN (%d iterations, %.0f s, %d unknowns)", lc.name, out[lc.name] / 1e3,
-                         int(st.iterations[0]), time.perf_counter() - t0, st.attrs["unknowns"])
-        except DrillstringError as exc:
-            logging.warning("static %s did not converge: %s", lc.name, exc)
     return out
 
 
@@ -206,8 +162,19 @@ def transient(case, tag, wobs, duration):
         sim = dict(base, run="drilling", wob=f"{w} kN", axial={"top": "hook_load", "start_sliding": True},
                    bit={"rop": f"{ROP} m/s"}, friction_v_reg=f"{V_REG} m/s")
         t0 = time.perf_counter()
+        # where the case's mesh has no stable sliding state (compression past 12 EI/L² of its
+        # elements), the static model's refined mesh, with that mesh's own H_ref
+        c_w, ref_w, suffix = buckling_mesh(case, w * 1e3), ref, ""
         try:
-            p = run_transient(case.replace(simulation=sim), RUNS / f"{tag}_slide{w}.nc")
+            if c_w is None:
+                c_w = case
+            else:
+                suffix = "_fine"
+                p = run_transient(c_w.replace(simulation=dict(base, run="off_bottom")),
+                                  RUNS / f"{tag}_off_bottom_fine{w}.nc")
+                with xr.open_dataset(p) as ds:
+                    ref_w = pp.mean_hook_load(ds, duration / 2)
+            p = run_transient(c_w.replace(simulation=sim), RUNS / f"{tag}_slide{w}{suffix}.nc")
         except DrillstringError as exc:   # e.g. a static sliding state that does not converge
             logging.warning("transient %s sliding %d kN stopped: %s", tag, w, exc)
             continue
@@ -216,7 +183,8 @@ def transient(case, tag, wobs, duration):
             wob = float(late["wob"].mean())
             h = pp.mean_hook_load(ds, duration / 2)
             c = json.loads(ds.attrs["simulation_json"])["bit"]["rock_damping"]
-            res[f"low2_{w}"] = ref - h - wob
+            res[f"low2_{w}"] = ref_w - h - wob
+            res[f"nodes_{w}"] = int(ds.sizes["node"])
             res[f"wob_{w}"] = wob
             res[f"wob_range_{w}"] = float(late["wob"].max() - late["wob"].min())
             res[f"dashpot_{w}"] = c * float(late["bit_axial_velocity"].mean() - ROP)
@@ -263,6 +231,7 @@ def main(argv=None) -> None:
                     row[f"wob_range_{w}kN_kN"] = r[f"wob_range_{w}"] / 1e3          # max − min over the window
                     row[f"rock_dashpot_mean_{w}kN_kN"] = r[f"dashpot_{w}"] / 1e3    # c (mean bit speed − ROP)
                     row[f"sum_wall_friction_{w}kN_kN"] = r[f"sumf_{w}"] / 1e3
+                    row[f"nodes_{w}kN"] = r[f"nodes_{w}"]    # 420: the case's mesh; more: buckling_mesh's
             rows.append(row)
     OUT.mkdir(parents=True, exist_ok=True)
     keys = list(dict.fromkeys(k for r in rows for k in r))
