@@ -462,13 +462,20 @@ class BatchStepper:
         if j0 < 0 or (f - j0 < n and f - j0 < self.size // 4):   # a short rest: refill from t0
             t = t0
             terms = self.hook.terms
-            for j in range(self.size):   # the times and time-dependent parameters of the steps
+            motions = [pm.motion for pm in self.model.prescribed]   # FEModel.prescribed_at's values
+            ts, pres, laws = [], [], []
+            for _ in range(self.size):   # the times and time-dependent parameters of the steps
                 t = t + self.dt          # as the solver's t0 + dt, step after step
-                self.t[j] = t
-                self._PQ[j], self._PV[j], self._PA[j] = self.model.prescribed_at(t)
-                for i, term in enumerate(terms):
-                    par = term.compiled_law(t)[2]
-                    self._PAR[j, i, :len(par)] = par
+                ts.append(t)
+                pres.append([motion(t) for motion in motions])
+                laws.append([term.compiled_law(t)[2] for term in terms])
+            self.t[:] = ts               # one conversion per batch, not three small arrays per step
+            if motions:
+                P = np.array(pres, float)
+                self._PQ[:], self._PV[:], self._PA[:] = P[:, :, 0], P[:, :, 1], P[:, :, 2]
+            for i in range(len(terms)):
+                par = np.array([row[i] for row in laws], float)
+                self._PAR[:, i, :par.shape[1]] = par
             self._base, self._filled, j0 = t0, self.size, 0
         return j0, min(n, self._filled - j0)
 
