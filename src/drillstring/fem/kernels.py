@@ -284,14 +284,19 @@ def lanes_data(Tb, dmis, EAL, Pfix, plane, bars, G):
 
 
 @njit(cache=True)
-def _scatter_lanes(out, row0, ne, f):
-    """f[6 e + c] += out[e // LANES, row0 + c, e % LANES] (out flat), element after element (the
-    order of :func:`_scatter_add`)."""
+def _scatter_lanes(out, ne, f, fm, P):
+    """f[6 e + c] += out[e // LANES, c, e % LANES] (out flat), fm (unless empty) the same from rows
+    12–23, element after element (the order of :func:`_scatter_add`); P[e] from row 24."""
+    inertia = fm.shape[0] > 0
     for e in range(ne):
-        w = NOUT * LANES * (e // LANES) + e % LANES + LANES * row0
+        w = NOUT * LANES * (e // LANES) + e % LANES
         o = 6 * e
         for c in range(12):
             f[o + c] += out[w + LANES * c]
+        if inertia:
+            for c in range(12):
+                fm[o + c] += out[w + LANES * (12 + c)]
+        P[e] = out[w + LANES * (NOUT - 1)]
 
 
 @njit(cache=True)
@@ -305,11 +310,7 @@ def element_pass_lanes(qf, vf, af, geo, lanes, ray_a, ray_b, f, fm, P):
     out = np.empty(lanes.shape[0] // NROW * NOUT)
     element_lanes(np.ascontiguousarray(qf), np.ascontiguousarray(vf), np.ascontiguousarray(af), geo, lanes, ne,
                   ray_a, ray_b, out)
-    _scatter_lanes(out, 0, ne, f)
-    if af.shape[0] > 0:
-        _scatter_lanes(out, 12, ne, fm)
-    for e in range(ne):
-        P[e] = out[NOUT * LANES * (e // LANES) + e % LANES + LANES * (NOUT - 1)]
+    _scatter_lanes(out, ne, f, fm if af.shape[0] > 0 else fm[:0], P)
 
 
 @njit(cache=True)
