@@ -358,7 +358,8 @@ def _unstable_count(model, q):
     if n_neg > 0:
         over = overlong_elements(model, qf)
         log.warning("static: the equilibrium found is past buckling (%d negative pivot(s) of the "
-                    "linearized stiffness)%s", n_neg, "" if over is None else
+                    "linearized stiffness)%s", n_neg,
+                    "; StaticOptions(stabilize=True) pushes it to a stable state" if over is None else
                     (": the elements between %.0f and %.0f m MD carry more compression than 12 EI/L², "
                      "the Euler load of a span held at both nodes, and have no stable state on this "
                      "mesh; elements of %.2f m or less there would (a margin of 2)" % over))
