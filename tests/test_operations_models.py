@@ -137,7 +137,7 @@ def test_models_do_not_read_the_operation_table_themselves():
     root = Path(drillstring.__file__).parent
     models = ["transient/run.py", "transient/spec.py", "post/steering.py", "post/build_tendency.py",
               "lumped/from_case.py", "torsion/build.py", "torsion/run_case.py", "fem/analysis.py",
-              "tnd/adapter.py"]
+              "tnd/adapter.py", "sweep/analyses.py", "commands/steer.py", "field/calibrate.py"]
     bad = []
     for rel in models:
         tree = ast.parse((root / rel).read_text())

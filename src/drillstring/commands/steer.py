@@ -21,6 +21,7 @@ import typer
 
 from ..case import load_case
 from ..errors import CaseError
+from ..operations import case_rpm, case_wob, rotating_rpm
 from ..string.motor import motors_of
 from ._common import console, default_out, print_table, write_csv
 
@@ -45,9 +46,9 @@ def summary_row(case, s, n: int, source: str = "static FE") -> dict:
             "build_mean_N": s.build_mean, "drop_mean_N": s.drop_mean,
             "build_resultant_N": s.build_resultant, "walk_resultant_N": s.walk_resultant,
             "side_force_min_N": s.side_min, "side_force_max_N": s.side_max, "side_force_mean_N": s.side_mean,
-            "toolfaces": n, "wob_N": case.operation.wob, "inclination_deg": inc,
+            "toolfaces": n, "wob_N": case_wob(case), "inclination_deg": inc,
             "bend_angle_deg": math.degrees(m[0].bend_angle) if m else 0.0,
-            "string_rpm": (case.operation.rpm if case.operation.rpm > 0 else 2 * math.pi) * 30 / math.pi,
+            "string_rpm": rotating_rpm(case) * 30 / math.pi,
             "rotor_rpm": m[0].rotor_speed * 30 / math.pi if m else 0.0, "source": source}
 
 
@@ -113,7 +114,7 @@ def _transient(case, out: Path, duration):
     """Run the transient with the bit side-force observer; the samples of its last whole revolutions."""
     from ..post.steering_transient import BitSideForceObserver, summarize_run
     from ..transient.run import prepare, run_transient
-    rpm = case.operation.rpm
+    rpm = case_rpm(case)
     if duration is None:
         if not rpm > 0:
             raise CaseError("operation.rpm", rpm, "> 0 for a transient over whole revolutions (or give --duration)")

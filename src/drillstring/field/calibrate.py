@@ -38,7 +38,8 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from ..errors import CaseError
-from ..tnd.adapter import DEFAULT_RPM, DEFAULT_TRIP_SPEED
+from ..operations import rotating_rpm
+from ..tnd.adapter import DEFAULT_TRIP_SPEED
 from ..tnd.loadcases import LoadCase
 from .classify import FITTED_DEFAULT, Classification, Rules, classify
 from .log import FieldLog, check_depths
@@ -268,7 +269,7 @@ def _case_of(fam: str, cls: Classification, lg: FieldLog, idx: np.ndarray, case)
         return LoadCase("slack_off", hook_speed=-1.0)
     rpm = float(np.median(lg.rpm[idx])) if lg.rpm is not None else 0.0
     if not rpm > 0:
-        rpm = float(getattr(case.operation, "rpm", 0.0) or 0.0) or DEFAULT_RPM
+        rpm = rotating_rpm(case)
     if fam == "rotating_off_bottom":
         return LoadCase("rotating_off_bottom", rpm=rpm)
     speed = float(np.median(cls.speed[idx])) if idx.size else DEFAULT_TRIP_SPEED
@@ -351,7 +352,7 @@ def calibrate(case, lg: FieldLog, *, sections: str | Sequence[str] = ("cased", "
             pmap[j, g] = next(p for p in range(len(pnames)) if pgroup[p] == g
                               and (pkind[p] is None or pkind[p] == _FAMILY_KIND[fam]))
     init_mu = np.array([np.mean([case.hole_sections[k].friction if case.hole_sections[k].friction is not None
-                                 else case.operation.friction for k in groups[pgroup[p]].file_index])
+                                 else case.friction for k in groups[pgroup[p]].file_index])
                         for p in range(len(pnames))])
 
     all_idx = np.concatenate([index[f] for f in used])

@@ -24,6 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..operations import case_tob, case_wob, rotating_rpm
 from ..tnd.loadcases import LoadCase
 from .log import FieldLog
 from .model import ModelGrid, resolve_sections
@@ -149,11 +150,10 @@ def synthetic_trip_log(case, *, start_depth: float = 600.0, bottom: float | None
     bottom = td - 5.0 if bottom is None else float(bottom)
     groups = resolve_sections(case, sections)
     base = {g.name: float(np.mean([case.hole_sections[k].friction if case.hole_sections[k].friction is not None
-                                   else case.operation.friction for k in g.file_index])) for g in groups}
+                                   else case.friction for k in g.file_index])) for g in groups}
     mu = dict(base, **(frictions or {}))
-    op = case.operation
-    rpm_drill = float(op.rpm) if op.rpm > 0 else 2 * np.pi
-    wob_drill = float(op.wob) if op.wob > 0 else 50e3
+    rpm_drill = rotating_rpm(case)
+    wob_drill = case_wob(case) or 50e3   # N: a drilling WOB for the synthetic log when the case gives none
     rec = _Recorder(dt)
 
     def slips(depth, duration):
@@ -220,7 +220,7 @@ def synthetic_trip_log(case, *, start_depth: float = 600.0, bottom: float | None
     # clean signals from the model on a fine depth grid
     cases = [LoadCase("pick_up", hook_speed=1.0), LoadCase("slack_off", hook_speed=-1.0),
              LoadCase("rotating_off_bottom", rpm=rpm_drill),
-             LoadCase("rotary_drilling", wob=wob_drill, tob=float(op.torque_on_bit), rpm=rpm_drill)]
+             LoadCase("rotary_drilling", wob=wob_drill, tob=case_tob(case), rpm=rpm_drill)]
     lo = max(float(depth.min()) - 1.0, float(case.trajectory().md[0]) + 1.0)
     grid = np.unique(np.concatenate([np.arange(lo, float(depth.max()), grid_step), [float(depth.max())]]))
     model = ModelGrid(case, grid, groups, cases, spacing=spacing)

@@ -29,6 +29,7 @@ import numpy as np
 from .. import __version__
 from ..display_units import display_units
 from ..errors import CaseError, DrillstringError
+from ..operations import case_rpm
 from . import figures as F
 from . import tables as T
 from .html import Section, render_page
@@ -196,7 +197,7 @@ def _sections(case, u, tnd, broom, static, modal, ds, t_from, title, measured=No
     sections.append(s)
 
     m = Section("modal", "Modes and Campbell diagram")
-    rpm_op = case.operation.rpm * 60 / (2 * np.pi)
+    rpm_op = case_rpm(case) * 60 / (2 * np.pi)
     unstable = int(modal.attrs.get("unstable_modes", 0) or 0)
     if not getattr(modal, "physical", True):
         unstable = max(unstable, 1)

@@ -7,6 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..display_units import DisplayUnits
+from ..operations import case_rpm
 
 __all__ = ["case_rows", "hole_rows", "string_rows", "tnd_rows", "static_rows", "modal_rows",
            "critical_rows", "bha_rows", "transient_rows", "derived_warnings"]
@@ -165,7 +166,7 @@ def derived_warnings(case, u: DisplayUnits, tnd=None, modal=None, transient=None
         if n_unstable:
             out.append(f"modal: {n_unstable} mode(s) with ω² < 0 — the static state is past buckling; the modes and "
                        "critical speeds about it are not physical")
-        rpm_op = case.operation.rpm * 60 / (2 * np.pi)
+        rpm_op = case_rpm(case) * 60 / (2 * np.pi)
         for c in modal.critical:
             if rpm_op > 0 and abs(c["rpm"] - rpm_op) <= 0.1 * rpm_op:
                 out.append(f"modal: critical speed {c['rpm']:.1f} rpm (order {c['order']:g}, mode {int(c['mode']) + 1}) "

@@ -122,7 +122,8 @@ def _modal(case, path: Path, options: dict) -> dict:
     from ..fem.analysis import modal_analysis
     res = modal_analysis(case, n_modes=int(options.get("modes", 10)))
     res.save(path)
-    rpm = case.operation.rpm / RPM
+    from ..operations import case_rpm
+    rpm = case_rpm(case) / RPM
     return summaries.modal_metrics(res, rpm)
 
 
