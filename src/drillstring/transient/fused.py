@@ -276,9 +276,9 @@ def run_steps(q, v, a, g, Ma, a_prev, G, H, Pinv, index, fresh_start, ts, PQ, PV
     State of the last accepted step in: q, v, a, g (its force), Ma (its M a), a_prev (the
     acceleration before it). ``fresh_start``: the state has no cached factorization (the run's
     start, after a checkpoint; G, H, Pinv empty, a_prev empty: the constant predictor): the
-    first step factorizes at its predictor, as ``_attempt`` does without a cache. The model: ``md`` (its :class:`~drillstring.fem.kernels.ResidualData`),
-    its DOF maps and point laws as :func:`balance_kernel` takes them, ``tan`` what :func:`_refactor`
-    takes. cK, cC: the iteration matrix's coefficients for h (cM is in ``tan``'s constant blocks).
+    first step factorizes at its predictor, as ``_attempt`` does without a cache. The model:
+    ``md`` (its :class:`~drillstring.fem.kernels.ResidualData`), its DOF maps and point laws as
+    :func:`balance_kernel` takes them, ``tan`` what :func:`_refactor` takes. cK, cC: the iteration matrix's coefficients for h (cM is in ``tan``'s constant blocks).
     Per step m of the batch: ts[m] its end time, PQ/PV/PA[m] the prescribed motions, PAR[m] the
     point laws' parameters at ts[m]. Accepted steps go to rows m of QF, VF, AF (full q, v, a), FC,
     FN (contact forces at the contact nodes), NIT (Newton iterations), NFAC (factorizations), TERMS
