@@ -111,6 +111,8 @@ def prepare(case, spec: SimulationSpec | None = None, duration: float | None = N
     from ..operations import transient_operation   # WOB, rpm, hook speeds and their signs: one module
     op = transient_operation(case, spec)
     omega, omega0, v_hook, v_hook0, drilling, wob = op.omega, op.omega0, op.v_hook, op.v_hook0, op.drilling, op.wob
+    from .travel import warn_long_travel   # issue 17: the hook load drifts past ~0.003 rad / κ_max of travel
+    warn_long_travel(mesh, spec)
     bitc = case.drillstring().bit
     radius = 0.5 * (bitc.od if bitc is not None else case.hole().sections[-1].diameter)
 
