@@ -189,20 +189,27 @@ def dataset_csv(ds, path, variables: Sequence[str], dims: Sequence[str]) -> Path
     return write_rows(path, heads, zip(*cols))
 
 
-def labels_coordinate(ds, attr: str = "monitor_labels", name: str = "monitor_label", dim: str = "monitor",
-                      long_name: str = "name of the monitor node"):
-    """``ds`` with the JSON list attribute ``attr`` (an older file's, or a results store's
-    internal one) turned into the text coordinate ``name`` along ``dim`` (CF: no data as JSON in
-    attributes). Returned unchanged when ``attr`` is absent or does not fit ``dim``."""
+def attribute_labels(attrs, sizes, attr: str = "monitor_labels", dim: str = "monitor"):
+    """The names in the JSON list attribute ``attr`` (an older file's, or a results store's
+    internal one), or None when it is absent, not a list, or does not fit dimension ``dim``."""
     import json
-    text = ds.attrs.get(attr)
+    text = attrs.get(attr)
     if text is None:
-        return ds
+        return None
     try:
         labels = [str(x) for x in (json.loads(text) if isinstance(text, str) else list(text))]
     except ValueError:
-        return ds
-    if ds.sizes.get(dim, -1) != len(labels):
+        return None
+    return labels if sizes.get(dim, -1) == len(labels) else None
+
+
+def labels_coordinate(ds, attr: str = "monitor_labels", name: str = "monitor_label", dim: str = "monitor",
+                      long_name: str = "name of the monitor node"):
+    """``ds`` with the JSON list attribute ``attr`` turned into the text coordinate ``name`` along
+    ``dim`` (CF: no data as JSON in attributes; :func:`attribute_labels`). Returned unchanged when
+    ``attr`` is absent or does not fit ``dim``."""
+    labels = attribute_labels(ds.attrs, ds.sizes, attr, dim)
+    if labels is None:
         return ds
     ds = ds.assign_coords({name: (dim, np.array(labels, dtype=str), var(None, long_name))})
     ds.attrs.pop(attr, None)

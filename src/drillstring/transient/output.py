@@ -619,17 +619,11 @@ def _labels(sizes, attrs, attr="monitor_labels", name="monitor_label", dim="moni
     """The monitor names (JSON attribute ``attr``) as the text coordinate variable ``name`` along
     ``dim``, as :func:`drillstring.cf.labels_coordinate` makes it of a dataset (None where absent
     or not fitting; then the attribute stays)."""
-    text = attrs.get(attr)
-    if text is None:
-        return None
-    try:
-        labels = [str(x) for x in (json.loads(text) if isinstance(text, str) else list(text))]
-    except ValueError:
-        return None
-    if sizes.get(dim, -1) != len(labels):
+    from ..cf import attribute_labels, var
+    labels = attribute_labels(attrs, sizes, attr, dim)
+    if labels is None:
         return None
     attrs.pop(attr)
-    from ..cf import var
     return (name, (dim,), np.array(labels, dtype=str), var(None, long_name))
 
 
