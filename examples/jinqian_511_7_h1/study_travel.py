@@ -189,6 +189,28 @@ def jinqian_rows():
     return rows
 
 
+def kinks(path, kop, eob, rate_deg30, mu=0.3):
+    """Where the creep comes from, from a run's snapshots (first full one to the last): the
+    contact-force change at the kick-off and end-of-build nodes against P·u·κ (the kink of a
+    build rotated by u·κ), the change summed over the build's interior nodes, μ·ΣΔN over the
+    whole string against the hook-load change."""
+    with xr.open_dataset(path) as ds:
+        md, cf, P, u = (ds[k].values for k in ("node_md", "snap_contact_force", "snap_axial_force", "snap_u"))
+        st = ds["snapshot_time"].values
+        hook = ds["hook_load"].interp(time=st).values
+    i0, i1 = 1, -1
+    du, kap = abs(u[i1, 0] - u[i0, 0]), np.radians(rate_deg30) / 30.0
+    msg = [f"{path.name}: travel {du:.2f} m"]
+    for m in (kop, eob):
+        j = int(np.argmin(abs(md - m)))
+        msg.append(f"ΔN at {md[j]:.0f} m {(cf[i1, j] - cf[i0, j]) / 1e3:+.2f} kN (P·u·κ {P[i1, j] * du * kap / 1e3:.2f})")
+    inner = (md > kop + 1) & (md < eob - 3)
+    d = cf[i1] - cf[i0]
+    msg.append(f"build interior ΣΔN {d[inner].sum() / 1e3:+.2f} kN ({100 * d[inner].sum() / cf[i0, inner].sum():.1f} %)")
+    msg.append(f"μ·ΣΔN {mu * d.sum() / 1e3:+.2f} kN against ΔH {(hook[i1] - hook[i0]) / 1e3:+.2f} kN")
+    logging.info("; ".join(msg))
+
+
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--no-jinqian", action="store_true", help="skip reading the whole-well runs")
@@ -200,6 +222,10 @@ def main(argv=None) -> None:
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(message)s")
     logging.getLogger("drillstring").setLevel(logging.WARNING)
     rows = [] if args.no_jinqian else jinqian_rows()
+    if not args.no_jinqian:
+        for tag, rate, eob in (("dls12", 12.0, 1598.3), ("dls3.96683", 3.9668344, 2000.0)):
+            if (JQ_RUNS / f"{tag}_tripping_out.nc").exists():
+                kinks(JQ_RUNS / f"{tag}_tripping_out.nc", 1400.0, eob, rate)
     write(rows)
     if not args.no_small:
         small_well_rows(rows)
