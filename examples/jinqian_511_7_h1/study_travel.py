@@ -189,6 +189,37 @@ def jinqian_rows():
     return rows
 
 
+def jinqian_half_speed(rows):
+    """The 12 °/30 m whole well tripping out at 0.15 m/s for 16 s against the 0.3 m/s run of 8 s
+    (study_readings.py's): the same 2.4 m, creep fitted over 0.5–2.4 m of travel (a long window:
+    the hook load carries the string's axial oscillation, period ~3 s)."""
+    from study_transient import MON, with_build_rate
+    case = with_build_rate(load_case(HERE / "case.toml"), 12.0)
+    RUNS.mkdir(parents=True, exist_ok=True)
+    p = RUNS / "jq12_tripping_out_0.15_16.nc"
+    if not (args_reuse and p.exists()):
+        sim = {"run": "tripping_out", "duration": "16 s", "monitor": MON, "unbalance": None, "top_drive": {"rpm": 0.0},
+               "axial": {"hook_speed": "0.15 m/s"}, "output": {"profile_start": 8.0, "snapshot_interval": "1 s"}}
+        p = run_transient(case.replace(simulation=sim), p)
+    with xr.open_dataset(JQ_RUNS / "dls12_off_bottom.nc") as ds:
+        h_ref = pp.mean_hook_load(ds, 4.0)
+    out = {}
+    for name, path, speed in (("0.15 m/s", p, 0.15), ("0.3 m/s", JQ_RUNS / "dls12_tripping_out.nc", 0.3)):
+        with xr.open_dataset(path) as ds:
+            t, h = ds["time"].values, ds["hook_load"].values
+        x = speed * t
+        m = x >= 0.5
+        c = np.polyfit(x[m], h[m], 1)
+        out[name] = (float(c[0]), float(c[1] - h_ref))
+        rows.append({"well": "Jinqian", "build_deg30": 12.0, "element_m": 8.5, "run": "tripping_out",
+                     "speed_m_s": speed, "duration_s": float(t[-1]), "travel_m": float(x[-1]),
+                     "drag_kN": out[name][1] / 1e3, "creep_fe_kN_m": out[name][0] / 1e3})
+    logging.info("Jinqian 12 deg/30 m over 0.5-2.4 m of travel: creep %.3f kN/m at 0.15 m/s, %.3f kN/m at "
+                 "0.3 m/s; lifting drag at zero travel %.1f / %.1f kN", out["0.15 m/s"][0] / 1e3,
+                 out["0.3 m/s"][0] / 1e3, out["0.15 m/s"][1] / 1e3, out["0.3 m/s"][1] / 1e3)
+    write(rows)
+
+
 def kinks(path, kop, eob, rate_deg30, mu=0.3):
     """Where the creep comes from, from a run's snapshots (first full one to the last): the
     contact-force change at the kick-off and end-of-build nodes against P·u·κ (the kink of a
@@ -215,6 +246,7 @@ def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--no-jinqian", action="store_true", help="skip reading the whole-well runs")
     ap.add_argument("--no-small", action="store_true", help="skip the test-well runs")
+    ap.add_argument("--half-speed", action="store_true", help="also the whole-well 0.15 m/s, 16 s run")
     ap.add_argument("--reuse", action="store_true", help="read test-well runs already in out/jinqian_travel")
     args = ap.parse_args(argv)
     global args_reuse
@@ -229,6 +261,8 @@ def main(argv=None) -> None:
     write(rows)
     if not args.no_small:
         small_well_rows(rows)
+    if args.half_speed:
+        jinqian_half_speed(rows)
     print((OUT / "travel.csv").read_text())
 
 
