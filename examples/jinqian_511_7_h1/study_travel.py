@@ -239,7 +239,23 @@ def kinks(path, kop, eob, rate_deg30, mu=0.3):
     d = cf[i1] - cf[i0]
     msg.append(f"build interior ΣΔN {d[inner].sum() / 1e3:+.2f} kN ({100 * d[inner].sum() / cf[i0, inner].sum():.1f} %)")
     msg.append(f"μ·ΣΔN {mu * d.sum() / 1e3:+.2f} kN against ΔH {(hook[i1] - hook[i0]) / 1e3:+.2f} kN")
-    logging.info("; ".join(msg))
+    # the string's global force balance: the gravity loads are constant, so ΔH is the change of
+    # the wall forces' downward (TVD) resultant; wall push along −(v h + w r)/ρ, friction μN along
+    # +t (down-hole) while the string is pulled out
+    from study_transient import with_build_rate
+    from drillstring.transient.build import mesh_of
+    F = mesh_of(with_build_rate(load_case(HERE / "case.toml"), rate_deg30)).node_frames
+    with xr.open_dataset(path) as ds:
+        v, w = ds["snap_v"].values, ds["snap_w"].values
+    rho = np.where(np.hypot(v, w) > 0, np.hypot(v, w), 1.0)
+
+    def down(k):
+        push = -(v[k, :, None] * F[:, 1] + w[k, :, None] * F[:, 2]) / rho[k, :, None]
+        return cf[k] * push[:, 2], mu * cf[k] * F[:, 0, 2]
+    (n0, f0), (n1, f1) = down(i0), down(i1)
+    msg2 = f"ΔH from the wall forces' vertical resultant: normal {(n1 - n0).sum() / 1e3:+.2f} kN (build " \
+           f"{(n1 - n0)[(md > kop + 1) & (md < eob + 10)].sum() / 1e3:+.2f}), friction {(f1 - f0).sum() / 1e3:+.2f} kN"
+    logging.info("; ".join(msg) + "; " + msg2)
 
 
 def main(argv=None) -> None:
