@@ -197,6 +197,25 @@ def kill_at_call(module, name: str, n: int, when: str = "before"):
     return hook
 
 
+def signal_at_call(owner, name: str, n: int, sig):
+    """A hook: send ``sig`` to this process right after the n-th call of ``owner.name`` (the run's
+    own thread goes on: its handler stops the loop after the step or batch it is in). A signal
+    sent at a time would arrive after the end now that a cell's run takes half a second."""
+    def hook():
+        orig = getattr(owner, name)
+        count = [0]
+
+        def wrapped(*a, **kw):
+            res = orig(*a, **kw)
+            count[0] += 1
+            if count[0] == n:
+                os.kill(os.getpid(), sig)
+            return res
+
+        setattr(owner, name, wrapped)
+    return hook
+
+
 def kill_half_written(n: int, suffix: str):
     """A hook: at the n-th atomic commit of a file whose name ends with ``suffix`` (a segment's or
     the checkpoint's temporary file), cut the temporary file in half and SIGKILL (a kill while
@@ -305,23 +324,12 @@ class Matrix:
     def cell_signal(self, sig):
         f = self.folder(f"sig{sig}")
         out = f / "run.nc"
-        c = Child(run_args(self.case, out), f)
-        store = output.store_path(out)
-        # wait until the loop is running: the first checkpoint's segment is written (a segment per
-        # checkpoint, by the store's thread: the second may come only with the run's close)
-        while c.poll() is None:
-            if (store / output.MANIFEST).is_file():
-                try:
-                    if len(output.read_manifest(store)["segments"]) >= 1:
-                        break
-                except Exception:         # noqa: BLE001 (the manifest is being replaced)
-                    pass
-            time.sleep(0.002)
-        c.signal(sig)
+        # the signal comes from the loop's thread right after it hands its first regular checkpoint
+        # to the store (mid-run, so the stop's own checkpoint lies between two regular ones)
+        c = Child(run_args(self.case, out), f, hook=signal_at_call(output.ResultWriter, "checkpoint", 1, sig))
         c.wait()
-        if c.code == 0:     # finished before the signal arrived: it must simply be complete
-            ok, why = compare(self.ref, data_of(out))
-            return ok, f"the run had finished before the signal; {why}"
+        if c.code == 0:
+            return False, "the run finished: the signal did not stop it"
         lines = [ln for ln in c.stderr.splitlines() if ln.strip()]
         if c.code != 128 + sig or len(lines) != 1 or "--resume" not in lines[0]:
             return False, f"exit {c.code}, stderr {lines[-2:]}"
