@@ -216,6 +216,28 @@ def signal_at_call(owner, name: str, n: int, sig):
     return hook
 
 
+def pause_at_call(owner, name: str, n: int, ready: Path, go: Path, timeout: float = 120.0):
+    """A hook: right after the n-th call of ``owner.name`` write the file ``ready`` and wait (up to
+    ``timeout`` s) until the file ``go`` exists: the run holds its output's lock meanwhile, however
+    fast it is."""
+    def hook():
+        orig = getattr(owner, name)
+        count = [0]
+
+        def wrapped(*a, **kw):
+            res = orig(*a, **kw)
+            count[0] += 1
+            if count[0] == n:
+                ready.write_text("")
+                t0 = time.perf_counter()
+                while not go.exists() and time.perf_counter() - t0 < timeout:
+                    time.sleep(0.005)
+            return res
+
+        setattr(owner, name, wrapped)
+    return hook
+
+
 def kill_half_written(n: int, suffix: str):
     """A hook: at the n-th atomic commit of a file whose name ends with ``suffix`` (a segment's or
     the checkpoint's temporary file), cut the temporary file in half and SIGKILL (a kill while
@@ -394,10 +416,15 @@ class Matrix:
     def cell_concurrent(self):
         f = self.folder("concurrent")
         out = f / "run.nc"
-        a = Child(run_args(self.case, out), f)
-        while a.poll() is None and not (output.store_path(out) / output.MANIFEST).exists():
-            time.sleep(0.002)       # the first run holds the lock and is writing
+        # the first run holds the lock at its first checkpoint until the second has ended (a run
+        # takes half a second: without the pause the second could start after the first's end)
+        ready, go = f / "first-is-running", f / "second-has-ended"
+        a = Child(run_args(self.case, out), f,
+                  hook=pause_at_call(output.ResultWriter, "checkpoint", 1, ready, go))
+        while a.poll() is None and not ready.exists():
+            time.sleep(0.002)
         b = Child(run_args(self.case, out), f).wait()
+        go.write_text("")
         a.wait()
         ok_b, why_b = one_line_refusal(b)
         if a.code != 0:
