@@ -178,64 +178,48 @@ def compare(ref: dict, got: dict, tol=EXACT) -> tuple[bool, str]:
 
 
 # ---------------------------------------------------------------------------- hooks run in the child
-def kill_at_call(module, name: str, n: int, when: str = "before"):
-    """A hook: SIGKILL this process at the n-th call of ``module.name`` (before or after it)."""
+def at_call(owner, name: str, n: int, action, when: str = "after"):
+    """A hook: run ``action()`` at the n-th call of ``owner.name`` (a module's function or a class's
+    method), before or after the call."""
     def hook():
-        orig = getattr(module, name)
+        orig = getattr(owner, name)
         count = [0]
 
         def wrapped(*a, **kw):
             count[0] += 1
             if count[0] == n and when == "before":
-                os.kill(os.getpid(), signal.SIGKILL)
+                action()
             res = orig(*a, **kw)
             if count[0] == n and when == "after":
-                os.kill(os.getpid(), signal.SIGKILL)
+                action()
             return res
 
-        setattr(module, name, wrapped)
+        setattr(owner, name, wrapped)
     return hook
+
+
+def kill_at_call(owner, name: str, n: int, when: str = "before"):
+    """A hook: SIGKILL this process at the n-th call of ``owner.name`` (before or after it)."""
+    return at_call(owner, name, n, lambda: os.kill(os.getpid(), signal.SIGKILL), when)
 
 
 def signal_at_call(owner, name: str, n: int, sig):
     """A hook: send ``sig`` to this process right after the n-th call of ``owner.name`` (the run's
     own thread goes on: its handler stops the loop after the step or batch it is in). A signal
     sent at a time would arrive after the end now that a cell's run takes half a second."""
-    def hook():
-        orig = getattr(owner, name)
-        count = [0]
-
-        def wrapped(*a, **kw):
-            res = orig(*a, **kw)
-            count[0] += 1
-            if count[0] == n:
-                os.kill(os.getpid(), sig)
-            return res
-
-        setattr(owner, name, wrapped)
-    return hook
+    return at_call(owner, name, n, lambda: os.kill(os.getpid(), sig))
 
 
 def pause_at_call(owner, name: str, n: int, ready: Path, go: Path, timeout: float = 120.0):
     """A hook: right after the n-th call of ``owner.name`` write the file ``ready`` and wait (up to
     ``timeout`` s) until the file ``go`` exists: the run holds its output's lock meanwhile, however
     fast it is."""
-    def hook():
-        orig = getattr(owner, name)
-        count = [0]
-
-        def wrapped(*a, **kw):
-            res = orig(*a, **kw)
-            count[0] += 1
-            if count[0] == n:
-                ready.write_text("")
-                t0 = time.perf_counter()
-                while not go.exists() and time.perf_counter() - t0 < timeout:
-                    time.sleep(0.005)
-            return res
-
-        setattr(owner, name, wrapped)
-    return hook
+    def pause():
+        ready.write_text("")
+        t0 = time.perf_counter()
+        while not go.exists() and time.perf_counter() - t0 < timeout:
+            time.sleep(0.005)
+    return at_call(owner, name, n, pause)
 
 
 def kill_half_written(n: int, suffix: str):
