@@ -87,8 +87,8 @@ def _loop_residual(n, q, v, a, free, pdof, pq, pv, pa, md):
 @njit
 def _loop_expand_reduce(n, q, v, a, free, pdof, pq, pv, pa, md, qf, vf, af, f, fm, r, ma):
     for _ in range(n):
-        K.expand_free(q, v, a, free, pdof, pq, pv, qf, vf, af)
-        K.reduce_forces(f, fm, md.grav, md.loads, md.Mfp, pa, free, r, ma)
+        K.expand_free(q, v, a, md.runs, pdof, pq, pv, qf, vf, af)
+        K.reduce_forces(f, fm, md.grav, md.loads, md.Mfp, pa, md.runs, r, ma)
 
 
 @njit

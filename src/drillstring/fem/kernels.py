@@ -45,7 +45,7 @@ class ResidualData(NamedTuple):
     phase per node (me empty: none); dcoef: drag per node (empty: none); sdof, sk: grounded
     springs; bnode, bM, bG: point masses (mass and gyroscopic blocks); lanes: the element data
     of the dynamic element pass in chunks of lanes (:func:`lanes_data`; no chunks: the pattern
-    pass).
+    pass); runs: the free DOFs as runs of consecutive DOFs (:func:`free_runs`).
     """
 
     Mfp: np.ndarray
@@ -75,6 +75,21 @@ class ResidualData(NamedTuple):
     bM: np.ndarray
     bG: np.ndarray
     lanes: np.ndarray
+    runs: np.ndarray
+
+
+def free_runs(free):
+    """The free DOFs ``free`` (sorted full indices) as runs of consecutive DOFs, (nr, 3) int64:
+    reduced index k0, full index i0, length. A string has a few fixed DOFs among thousands of
+    free ones, so the copies between reduced and full vectors become a few contiguous sweeps
+    that vectorize instead of one indexed store per DOF."""
+    free = np.asarray(free, np.int64)
+    if free.size == 0:
+        return np.zeros((0, 3), np.int64)
+    cut = np.nonzero(np.diff(free) != 1)[0] + 1
+    k0 = np.concatenate(([0], cut))
+    k1 = np.concatenate((cut, [free.size]))
+    return np.ascontiguousarray(np.stack([k0, free[k0], k1 - k0], axis=1), np.int64)
 
 
 @njit(cache=True)
@@ -396,35 +411,45 @@ def contact_forces(qf, vf, cidx, cpar):
 
 
 @njit(cache=True)
-def expand_free(q, v, a, free, pdof, pq, pv, qf, vf, af):
-    """Full vectors from the free DOFs: qf, vf (and af unless empty) take q, v, a at ``free`` and
-    the prescribed values pq, pv at ``pdof`` (their acceleration stays 0 here: it enters the
-    residual through M_fp a_p, see :func:`reduce_forces`)."""
-    for k in range(free.shape[0]):
-        i = free[k]
-        qf[i] = q[k]
-        vf[i] = v[k]
-    if af.shape[0] > 0:
-        for k in range(free.shape[0]):
-            af[free[k]] = a[k]
+def expand_free(q, v, a, runs, pdof, pq, pv, qf, vf, af):
+    """Full vectors from the free DOFs: qf, vf (and af unless empty) take q, v, a at the free
+    DOFs (``runs``: :func:`free_runs`) and the prescribed values pq, pv at ``pdof`` (their
+    acceleration stays 0 here: it enters the residual through M_fp a_p, see
+    :func:`reduce_forces`). Slice copies per run: they vectorize, an indexed loop does not."""
+    inertia = af.shape[0] > 0
+    for r in range(runs.shape[0]):
+        k0, i0, ln = runs[r, 0], runs[r, 1], runs[r, 2]
+        qf[i0:i0 + ln] = q[k0:k0 + ln]
+        vf[i0:i0 + ln] = v[k0:k0 + ln]
+        if inertia:
+            af[i0:i0 + ln] = a[k0:k0 + ln]
     for p in range(pdof.shape[0]):
         qf[pdof[p]] = pq[p]
         vf[pdof[p]] = pv[p]
 
 
 @njit(cache=True)
-def reduce_forces(f, fm, grav, loads, Mfp, pa, free, r, ma):
-    """The reduced residual r = f − gravity − loads + M_fp a_p at the free DOFs, and M a (ma,
-    unless empty) from the full inertia fm."""
-    for k in range(free.shape[0]):
-        i = free[k]
-        r[k] = f[i] - grav[i] - loads[i]
+def _free_force(f, grav, loads, r):
+    """r = f − grav − loads over contiguous views (a loop LLVM vectorizes)."""
+    for j in range(r.shape[0]):
+        r[j] = f[j] - grav[j] - loads[j]
+
+
+@njit(cache=True)
+def reduce_forces(f, fm, grav, loads, Mfp, pa, runs, r, ma):
+    """The reduced residual r = f − gravity − loads + M_fp a_p at the free DOFs (``runs``:
+    :func:`free_runs`), and M a (ma, unless empty) from the full inertia fm."""
+    inertia = ma.shape[0] > 0
+    for m in range(runs.shape[0]):
+        k0, i0, ln = runs[m, 0], runs[m, 1], runs[m, 2]
+        _free_force(f[i0:i0 + ln], grav[i0:i0 + ln], loads[i0:i0 + ln], r[k0:k0 + ln])
+        if inertia:
+            ma[k0:k0 + ln] = fm[i0:i0 + ln]
+    n = r.shape[0]
     for p in range(pa.shape[0]):
         if pa[p] != 0.0:           # a prescribed DOF at constant speed couples nothing
-            for k in range(free.shape[0]):
+            for k in range(n):
                 r[k] += Mfp[p, k] * pa[p]
-    for k in range(ma.shape[0]):
-        ma[k] = fm[free[k]]
 
 
 @njit(cache=True)
@@ -442,11 +467,11 @@ def residual_kernel(q, v, a, free, pdof, pq, pv, pa, md):
     inertia = a.shape[0] > 0
     qf, vf = np.zeros(nf), np.zeros(nf)
     af = np.zeros(nf if inertia else 0)
-    expand_free(q, v, a, free, pdof, pq, pv, qf, vf, af)
+    expand_free(q, v, a, md.runs, pdof, pq, pv, qf, vf, af)
     f, fm, P, fc, Fn = dynamic_forces(qf, vf, af, md)
     r = np.empty(n)
     ma = np.empty(n if inertia else 0)
-    reduce_forces(f, fm, md.grav, md.loads, md.Mfp, pa, free, r, ma)
+    reduce_forces(f, fm, md.grav, md.loads, md.Mfp, pa, md.runs, r, ma)
     return r, ma, qf, vf, P, fc, Fn
 
 

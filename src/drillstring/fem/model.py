@@ -55,7 +55,7 @@ from .assembly import NDOF, Assembler
 from .boundary import Supports
 from .contact import contact_kernel, damping_ratio
 from .geometry import chord_frames, geometric_offsets, transformation_matrix, transformations
-from .kernels import (ResidualData, compact_element_data, contact_forces, element_pass, lanes_data,
+from .kernels import (ResidualData, compact_element_data, contact_forces, element_pass, free_runs, lanes_data,
                       residual_kernel, tangent_kernel)
 from .loads import G_ACC, added_mass_per_length, gravity_element_loads
 from .section import area, polar_moment, poisson, second_moment, shear_coefficient
@@ -546,7 +546,7 @@ class FEModel:
                 self._grp, self._gcol, self._gv, self._cidx, self._cpar,
                 self.me if self._has_unbalance else np.zeros(0), self.beta,
                 self.drag if self._has_drag else np.zeros(0), self._sdof, self._sk, self._bnode, self._bM, self._bG,
-                lanes)
+                lanes, free_runs(self._free_idx))
         return args
 
     def note_contact(self, qf, vf, fc, Fn):

@@ -81,9 +81,9 @@ def balance_kernel(x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, free, pdof, 
     R, g, a, v, q, Ma = red[0], red[1], red[2], red[3], red[4], red[5]
     kinematics_into(x, c0, q_n, v_tilde, bh2, gh, a, v, q)
     qf, vf, af = full[0], full[1], full[2]
-    expand_free(q, v, a, free, pdof, pq, pv, qf, vf, af)
+    expand_free(q, v, a, md.runs, pdof, pq, pv, qf, vf, af)
     f, fm, _, fc, Fn = dynamic_forces(qf, vf, af, md)
-    reduce_forces(f, fm, md.grav, md.loads, md.Mfp, pa, free, g, Ma)
+    reduce_forces(f, fm, md.grav, md.loads, md.Mfp, pa, md.runs, g, Ma)
     _point_laws(kind, dofs, par, qf, vf, red_idx, g)
     for p in range(pdof.shape[0]):      # after the passes: the observer's full a has a_p too
         af[pdof[p]] = pa[p]
