@@ -56,3 +56,32 @@ def test_no_compression_keeps_the_general_advice(prep):
     with pytest.raises(StateLimitError) as e:
         check_in_hole(m, qf, 0.5, m.node_md)
     assert "Reduce simulation.dt" in str(e.value) and "12 EI/L^2" not in str(e.value)
+
+
+def test_worst_excess_prefilter_gives_the_plain_hypot_answer():
+    """The in-hole check skips hypot for nodes well inside: the same index as the plain test
+    max over nodes of hypot(v, w) − clearance − limit, on states around the limit."""
+    import numpy as np
+
+    from drillstring.transient.resume import _worst_excess
+    rng = np.random.default_rng(11)
+    nn = 60
+    idx = np.arange(1, nn, dtype=np.int64)
+    clearance = rng.uniform(0.01, 0.03, idx.size)
+    lim = 0.1 * rng.uniform(0.05, 0.1, idx.size)
+    for trial in range(400):
+        qf = np.zeros(6 * nn)
+        r = (clearance + lim) * rng.uniform(0.9, 1.02 if trial % 2 else 0.999, idx.size)
+        phi = rng.uniform(0, 2 * np.pi, idx.size)
+        qf[6 * idx + 1], qf[6 * idx + 2] = r * np.cos(phi), r * np.sin(phi)
+        if trial % 50 == 7:
+            qf[6 * idx[3] + 2] = np.nan
+        over = np.hypot(qf[6 * idx + 1], qf[6 * idx + 2]) - clearance - lim
+        bad = ~(over <= 0.0)
+        if np.any(bad & ~np.isfinite(over)):
+            expect = int(np.nonzero(bad & ~np.isfinite(over))[0][0])
+        elif bad.any():
+            expect = int(np.nanargmax(np.where(bad, over, -np.inf)))
+        else:
+            expect = -1
+        assert _worst_excess(qf, idx, clearance, lim) == expect

@@ -157,7 +157,13 @@ def _worst_excess(qf, idx, clearance, lim):
     worst, wv = -1, 0.0
     for k in range(idx.size):
         b = 6 * idx[k]
-        over = np.hypot(qf[b + 1], qf[b + 2]) - clearance[k] - lim[k]
+        p1, p2 = qf[b + 1], qf[b + 2]
+        r = clearance[k] + lim[k]
+        # well inside (ρ ≤ 0.99 r, far beyond rounding): the hypot below would give over < 0;
+        # skipping its libm call halves the check (NaN and overflow fail the test and go on)
+        if p1 * p1 + p2 * p2 <= 0.98 * (r * r):
+            continue
+        over = np.hypot(p1, p2) - clearance[k] - lim[k]
         if not over <= 0.0:                    # NaN too
             if not np.isfinite(over):
                 return k
