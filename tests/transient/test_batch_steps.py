@@ -114,7 +114,7 @@ def test_six_by_six_block_factor_is_the_general_one_bit_for_bit():
     U = rng.standard_normal((nb - 1, 6, 6))
     a, b = _bt_factor(D, L, U), _bt_factor6(D, L, U)
     for x, y in zip(a[:3], b[:3]):
-        np.testing.assert_array_equal(x, y)     # same operations in the same order
+        np.testing.assert_array_equal(x, y.transpose(0, 2, 1))     # same operations in the same order (6×6: blocks kept transposed)
     assert a[3] == b[3]
 
 
