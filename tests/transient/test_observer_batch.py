@@ -186,3 +186,63 @@ def test_collision_events_identical_at_every_split():
     got = _collide(t, qf, idx, c, C, h, [])     # all in one batch
     for a, b in zip(got, ref):
         np.testing.assert_array_equal(a, b)
+
+
+class WallForces(Observer):
+    """An observer with the default observe_batch (its step on each state of a batch): keeps C."""
+
+    name = "wall_forces"
+
+    def __init__(self):
+        self.C = []
+
+    def step(self, s, writer):
+        self.C.append(s.C.copy())
+
+
+def test_a_batch_builds_the_wall_forces_only_for_an_observer_that_reads_them(recorded):
+    """The standard observers read the contact kernel's forces (BatchState.fc, fn), not the
+    (B, 3, nn) wall forces C; an observer that reads C gets, in a batch, what it gets step by
+    step (built once per batch on first use)."""
+    prep, r, _ = recorded
+    w = MemoryWriter()
+    sl = slice(0, 40)
+    args = (r["k"][sl], r["t"][sl], r["qf"][sl], r["vf"][sl], r["af"][sl], r["n_iter"][sl], r["n_sub"][sl],
+            r["terms"][sl], (r["fc"][sl], r["fn"][sl]))
+    std = Observers(prep, default_observers(prep))
+    std.step_batch(w, *args)
+    assert std._Cb.shape[0] == 0             # no C (B, 3, nn) was made for the standard set
+    batched, one = WallForces(), WallForces()
+    Observers(prep, [batched]).step_batch(w, *args)
+    obs = Observers(prep, [one])
+    for i in range(40):
+        prep.model.note_contact(r["qf"][i], r["vf"][i], r["fc"][i], r["fn"][i])
+        obs.step(w, int(r["k"][i]), float(r["t"][i]), r["qf"][i], r["vf"][i], r["af"][i], 1, 1, terms=r["terms"][i])
+    np.testing.assert_array_equal(np.array(batched.C), np.array(one.C))
+    assert np.array(one.C)[:, 0].max() > 0 and np.array(one.C)[:, 1].max() > 0     # wall and friction forces
+
+
+def test_profiles_are_the_wall_forces_reduced(recorded):
+    """The profiles (accumulated from the contact kernel's forces) equal the reductions of the
+    per-step wall forces C over the steps from profile_start: mean and max of F_n, friction
+    force and |friction torque|, and the contact onsets (F_n > 0 after a step with F_n = 0)."""
+    prep, r, _ = recorded
+    one = _replay(prep, r, [17, 40])
+    obs = Observers(prep, [])
+    C = []
+    for i in range(r["t"].size):
+        prep.model.note_contact(r["qf"][i], r["vf"][i], r["fc"][i], r["fn"][i])
+        C.append(obs.state(int(r["k"][i]), float(r["t"][i]), r["qf"][i], r["vf"][i], r["af"][i]).C.copy())
+    C = np.array(C)[r["t"] >= prep.spec.output.profile_start - 1e-12]
+    assert 0 < len(C) < r["t"].size            # the start cuts the run
+    on = C[:, 0] > 0
+    onsets = on[0] + (on[1:] & ~on[:-1]).sum(axis=0)
+    # sums of the same values in the same order: equal to round-off of n additions (1e-12)
+    np.testing.assert_allclose(one.puts["contact_force_mean"], C[:, 0].mean(axis=0), rtol=1e-12, atol=0)
+    np.testing.assert_allclose(one.puts["friction_force_mean"], C[:, 1].mean(axis=0), rtol=1e-12, atol=0)
+    np.testing.assert_allclose(one.puts["friction_torque_mean"], np.abs(C[:, 2]).mean(axis=0), rtol=1e-12, atol=0)
+    np.testing.assert_array_equal(one.puts["contact_force_max"], C[:, 0].max(axis=0))
+    np.testing.assert_array_equal(one.puts["friction_force_max"], C[:, 1].max(axis=0))
+    np.testing.assert_array_equal(one.puts["friction_torque_max"], np.abs(C[:, 2]).max(axis=0))
+    np.testing.assert_array_equal(one.puts["impacts"], onsets)
+    assert onsets.sum() > 0 and C[:, 1].max() > 0

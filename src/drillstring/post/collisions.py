@@ -17,7 +17,8 @@ longest duration, the fraction of time on the wall, and a histogram of the peak 
 
 The same compiled step (:func:`collision_step`) runs in the transient's observer
 (``transient.observe.CollisionObserver``: one step, or a batch of steps through
-:func:`collision_batch_nodes`, whose state carries across batches) and in
+:func:`collision_batch_nodes` or :func:`collision_batch_contact`, whose state carries across
+batches) and in
 :func:`count_collisions` on a recorded history (tests, results files).
 """
 from __future__ import annotations
@@ -131,6 +132,32 @@ def collision_batch_nodes(t, qf, idx, clearance, C, h, st, hist, edges, delta, f
         collision_step_nodes(t[b], dt, qf[b], idx, clearance, C[b], h, st, hist, edges, delta, force)
 
 
+@njit(cache=True)
+def collision_batch_contact(t, qf, idx, clearance, fn, h, st, hist, edges, delta, force, clock, start_time):
+    """:func:`collision_batch_nodes` from the contact kernel's normal forces fn (B, nc) at the
+    contact nodes idx (unique) instead of a scattered C (B, 3, nn): the force of slot k is fn
+    if > 0, else 0 (what C[:, 0] holds: ``transient.observe._contact_values``). A node clear of
+    the wall, armed and in no event stays so in :func:`collision_step` whatever its
+    penetration: that one is not computed (its square root), delta[k] = 0 stands for it."""
+    for b in range(t.size):
+        dt = t[b] - clock[0]
+        clock[0] = t[b]
+        if t[b] < start_time - 1e-12 or idx.size == 0:
+            continue
+        clock[1] += dt
+        clock[2] = dt
+        q, fb = qf[b], fn[b]
+        for k in range(idx.size):
+            f = fb[k] if fb[k] > 0.0 else 0.0
+            force[k] = f
+            if f == 0.0 and st[IN_EVENT, k] == 0.0 and st[ARMED, k] == 1.0:
+                delta[k] = 0.0       # not read: collision_step changes nothing at this node
+            else:
+                j = 6 * idx[k]
+                delta[k] = np.sqrt(q[j + 1] ** 2 + q[j + 2] ** 2) - clearance[k]
+        collision_step(t[b], dt, delta, force, h, st, hist, edges)
+
+
 def summary(st: np.ndarray, hist: np.ndarray, window: float, tributary: np.ndarray, dt: float,
             edges: np.ndarray = FORCE_BIN_EDGES) -> dict:
     """Per-node statistics from the state after the last step (events still open count, with
@@ -171,5 +198,6 @@ def count_collisions(t, delta, force, hysteresis: float = DEFAULT_HYSTERESIS, tr
 
 
 __all__ = ["DEFAULT_HYSTERESIS", "FORCE_BIN_EDGES", "collision_step", "collision_step_nodes", "collision_batch_nodes",
+           "collision_batch_contact",
            "count_collisions",
            "new_state", "summary"]

@@ -57,14 +57,16 @@ class StepState:
     resisting the spin (N·m) at every node (0 off the wall), also as ``contact_force``,
     ``friction_force``, ``friction_torque``; n_iter, n_substeps: Newton iterations and
     substeps of the step; terms: (top-drive torque N·m, WOB N, TOB N·m) of the step when it
-    comes from a batch (None: read them from the run's terms, which are at this step).
+    comes from a batch (None: read them from the run's terms, which are at this step); fc
+    (nc, 4), fn (nc,): what C is made of, the contact kernel's forces at
+    :func:`contact_slots`' nodes (:func:`_contact_values`).
     """
 
-    __slots__ = ("k", "t", "qf", "vf", "af", "C", "n_iter", "n_substeps", "terms")
+    __slots__ = ("k", "t", "qf", "vf", "af", "C", "n_iter", "n_substeps", "terms", "fc", "fn")
 
-    def __init__(self, k, t, qf, vf, af, C, n_iter=0, n_substeps=1, terms=None):
+    def __init__(self, k, t, qf, vf, af, C, n_iter=0, n_substeps=1, terms=None, fc=None, fn=None):
         self.k, self.t, self.qf, self.vf, self.af, self.C = k, t, qf, vf, af, C
-        self.n_iter, self.n_substeps, self.terms = n_iter, n_substeps, terms
+        self.n_iter, self.n_substeps, self.terms, self.fc, self.fn = n_iter, n_substeps, terms, fc, fn
 
     @property
     def contact_force(self):
@@ -86,14 +88,25 @@ class BatchState:
     k (B,): step numbers; t (B,): times (s); qf, vf, af (B, 6 nn): full displacement, velocity
     and acceleration vectors; C (B, 3, nn): wall normal force, friction force (N) and friction
     torque (N·m) at every node; n_iter, n_substeps (B,); terms (B, 3): top-drive torque (N·m),
-    WOB (N), TOB (N·m) of each step (0 without a top drive / bit law).
+    WOB (N), TOB (N·m) of each step (0 without a top drive / bit law); fc (B, nc, 4), fn (B,
+    nc): what C is made of, the contact kernel's forces at :func:`contact_slots`' nodes
+    (:func:`_contact_values`; the standard observers read these, not the whole C).
+
+    C is built on first use (``C`` may be given as a callable returning it): an observer that
+    reads only some nodes' forces need not pay for the whole (B, 3, nn) array.
     """
 
-    __slots__ = ("k", "t", "qf", "vf", "af", "C", "n_iter", "n_substeps", "terms")
+    __slots__ = ("k", "t", "qf", "vf", "af", "_C", "n_iter", "n_substeps", "terms", "fc", "fn")
 
-    def __init__(self, k, t, qf, vf, af, C, n_iter, n_substeps, terms):
-        self.k, self.t, self.qf, self.vf, self.af, self.C = k, t, qf, vf, af, C
-        self.n_iter, self.n_substeps, self.terms = n_iter, n_substeps, terms
+    def __init__(self, k, t, qf, vf, af, C, n_iter, n_substeps, terms, fc, fn):
+        self.k, self.t, self.qf, self.vf, self.af, self._C = k, t, qf, vf, af, C
+        self.n_iter, self.n_substeps, self.terms, self.fc, self.fn = n_iter, n_substeps, terms, fc, fn
+
+    @property
+    def C(self) -> np.ndarray:
+        if callable(self._C):
+            self._C = self._C()
+        return self._C
 
     def __len__(self):
         return len(self.t)
@@ -101,7 +114,7 @@ class BatchState:
     def state(self, i: int) -> StepState:
         """Step i of the batch as a :class:`StepState` (views into the batch)."""
         return StepState(int(self.k[i]), float(self.t[i]), self.qf[i], self.vf[i], self.af[i], self.C[i],
-                         int(self.n_iter[i]), int(self.n_substeps[i]), self.terms[i])
+                         int(self.n_iter[i]), int(self.n_substeps[i]), self.terms[i], self.fc[i], self.fn[i])
 
 
 class Observer:
@@ -156,17 +169,37 @@ class Observer:
 
 
 # ---- compiled helpers --------------------------------------------------------------------------
+def contact_slots(model) -> tuple[np.ndarray, np.ndarray]:
+    """The contact kernel's nodes (``FEModel.contact_nodes``: unique, increasing) and the contact
+    radius (m) at each (0 where none): the slots of its forces fc (nc, 4), F_n (nc,)."""
+    idx = np.ascontiguousarray(model.contact_nodes, np.int64)
+    radius = np.zeros(idx.size)
+    if model.contact is not None:
+        radius = np.ascontiguousarray((np.asarray(model.contact.radius, float) * np.ones(model.n_nodes))[idx])
+    return idx, radius
+
+
+@njit(cache=True)
+def _contact_values(fn, fc0, fc3, radius):
+    """F_n, |friction force| (axial and tangential parts, N) and friction torque (N·m) of a
+    contact node from the kernel's F_n and its fc[0] (axial force), fc[3] (torque) and the
+    contact radius (0: none): (0, 0, 0) off the wall (F_n ≤ 0), where the kernel's forces are
+    zero. The one definition of the values in C (scalars only: a call per node passes no
+    arrays, whose reference counts would cost more than the work)."""
+    if fn > 0.0:
+        return fn, np.hypot(fc0, fc3 / radius if radius > 0.0 else 0.0), -fc3
+    return 0.0, 0.0, 0.0
+
+
 @njit(cache=True)
 def _scatter_contact(fc, fn, idx, radius, C):
-    """C (3, nn): F_n, |friction force| (axial and tangential parts) and friction torque at the
-    contact nodes, zero elsewhere. radius (nc,): contact radius, 0 where none."""
+    """C (3, nn): :func:`_contact_values` at the contact nodes idx, zero elsewhere. radius (nc,):
+    contact radius, 0 where none."""
     C[:, :] = 0.0
     for k in range(idx.size):
         if fn[k] > 0.0:             # off the wall the kernel's forces are zero
             i = idx[k]
-            C[0, i] = fn[k]
-            C[1, i] = np.hypot(fc[k, 0], fc[k, 3] / radius[k] if radius[k] > 0.0 else 0.0)
-            C[2, i] = -fc[k, 3]
+            C[0, i], C[1, i], C[2, i] = _contact_values(fn[k], fc[k, 0], fc[k, 3], radius[k])
 
 
 @njit(cache=True)
@@ -181,34 +214,37 @@ ACC_ROWS = ("sum_fn", "max_fn", "sum_ff", "max_ff", "sum_tf", "max_tf", "impacts
 
 
 @njit(cache=True)
-def _accumulate(C, acc):
-    """Add one step of the contact C (3, nn) to the profiles acc (ACC_ROWS, nn) in place; a
-    contact onset counts as an impact."""
-    for i in range(C.shape[1]):
-        fn, ff, tf = C[0, i], C[1, i], abs(C[2, i])
-        if fn == 0.0 and ff == 0.0 and tf == 0.0 and acc[7, i] == 0.0:
-            continue                # off the wall and was: adding zeros changes nothing
-        on = fn > 0.0
+def _accumulate(fc, fn, idx, radius, acc):
+    """Add one step's wall forces to the profiles acc (ACC_ROWS, nn) in place, from the contact
+    kernel's fc (nc, 4), F_n (nc,) at the nodes idx (unique; C = 0 at the others, which it
+    therefore skips) through :func:`_contact_values`; a contact onset counts as an impact."""
+    for k in range(idx.size):
+        i = idx[k]
+        if not fn[k] > 0.0 and acc[7, i] == 0.0:
+            continue                # off the wall (C = 0) and was: adding zeros changes nothing
+        fnk, ff, tf = _contact_values(fn[k], fc[k, 0], fc[k, 3], radius[k])
+        tf = abs(tf)
+        on = fnk > 0.0
         if on and acc[7, i] == 0.0:
             acc[6, i] += 1.0
         acc[7, i] = 1.0 if on else 0.0
-        acc[0, i] += fn
+        acc[0, i] += fnk
         acc[2, i] += ff
         acc[4, i] += tf
-        acc[1, i] = max(acc[1, i], fn)
+        acc[1, i] = max(acc[1, i], fnk)
         acc[3, i] = max(acc[3, i], ff)
         acc[5, i] = max(acc[5, i], tf)
 
 
 @njit(cache=True)
-def _accumulate_batch(t, C, acc, start_time):
-    """:func:`_accumulate` over a batch (C (B, 3, nn)) for the steps from ``start_time`` on;
-    returns how many it added."""
+def _accumulate_batch(t, fc, fn, idx, radius, acc, start_time):
+    """:func:`_accumulate` over a batch (fc (B, nc, 4), fn (B, nc)) for the steps from
+    ``start_time`` on; returns how many it added."""
     n = 0
     for b in range(t.size):
         if t[b] < start_time - 1e-12:
             continue
-        _accumulate(C[b], acc)
+        _accumulate(fc[b], fn[b], idx, radius, acc)
         n += 1
     return n
 
@@ -216,23 +252,30 @@ def _accumulate_batch(t, C, acc, start_time):
 @njit(cache=True)
 def _end_forces(qf, dofs, T, K0, off, feq, P, Tq, Mb):
     """Tension, torque (+ drive torque carried down-hole) and bending moment of a few elements:
-    rows 6, 9, 10, 11 of K₀ (T q_e + offset) − f_eq (see FEModel.end_force_operator)."""
+    rows 6, 9, 10, 11 of K₀ (T q_e + offset) − f_eq (see FEModel.end_force_operator).
+
+    Each sum is taken term by term in the order j = 0..11 (the same rounding as the row-by-row
+    dot products); the loops run j outside so the twelve (four) sums advance together instead
+    of one serial chain after the other."""
     d = np.empty(12)
-    r = np.empty(4)
     for k in range(dofs.shape[0]):
+        Tk, Kk = T[k], K0[k]
         for i in range(12):
-            s = off[k, i]
-            for j in range(12):
-                s += T[k, i, j] * qf[dofs[k, j]]
-            d[i] = s
-        for m, i in enumerate((6, 9, 10, 11)):
-            s = -feq[k, i]
-            for j in range(12):
-                s += K0[k, i, j] * d[j]
-            r[m] = s
-        P[k] = r[0]
-        Tq[k] = -r[1]
-        Mb[k] = np.hypot(r[2], r[3])
+            d[i] = off[k, i]
+        for j in range(12):
+            qj = qf[dofs[k, j]]
+            for i in range(12):
+                d[i] += Tk[i, j] * qj
+        r0, r1, r2, r3 = -feq[k, 6], -feq[k, 9], -feq[k, 10], -feq[k, 11]
+        for j in range(12):
+            dj = d[j]
+            r0 += Kk[6, j] * dj
+            r1 += Kk[9, j] * dj
+            r2 += Kk[10, j] * dj
+            r3 += Kk[11, j] * dj
+        P[k] = r0
+        Tq[k] = -r1
+        Mb[k] = np.hypot(r2, r3)
 
 
 # ---- the monitors: scalar series and monitor-node quantities along ``time`` ---------------------
@@ -277,9 +320,10 @@ MONITOR_ROWS = tuple(MONITOR)
 
 
 @njit(cache=True)
-def _monitor_rows(out, qf, vf, af, mon, C, PTM, ms, A, c, I, J):
+def _monitor_rows(out, qf, vf, af, mon, cm, PTM, ms, A, c, I, J):
     """The monitor quantities into out (rows in MONITOR_ROWS order, one column per monitor
-    node) in one pass; PTM[:, ms[i]]: tension, torque and bending moment of monitor i's element.
+    node) in one pass; PTM[:, ms[i]]: tension, torque and bending moment of monitor i's element;
+    cm (3, nm): wall force, friction force and friction torque at the monitor nodes (C[:, mon]).
 
     Whirl from the lateral displacement (v, w); its direction relative to the spin's sense
     (+1 forward, −1 backward, 0 below 0.1 rad/s); radial and tangential accelerations in the
@@ -310,9 +354,9 @@ def _monitor_rows(out, qf, vf, af, mon, C, PTM, ms, A, c, I, J):
         out[8, i] = (co * af[b + 1] + si * af[b + 2]) / G_ACC
         out[9, i] = (-si * af[b + 1] + co * af[b + 2]) / G_ACC
         out[10, i] = af[b] / G_ACC
-        out[11, i] = C[0, n]
-        out[12, i] = C[1, n]
-        out[13, i] = C[2, n]
+        out[11, i] = cm[0, i]
+        out[12, i] = cm[1, i]
+        out[13, i] = cm[2, i]
         out[14, i] = P[e]
         out[15, i] = T[e]
         out[16, i] = np.sqrt(sig * sig + 3.0 * tau * tau)
@@ -320,11 +364,12 @@ def _monitor_rows(out, qf, vf, af, mon, C, PTM, ms, A, c, I, J):
 
 
 @njit(cache=True)
-def _fill_row(row, qf, vf, af, mon, C, sel, props, axial_top, extra, dofs, TK, OF, PTM):
+def _fill_row(row, qf, vf, af, mon, cm, sel, props, axial_top, extra, dofs, TK, OF, PTM):
     """A sample row in place: time, the series of :data:`SERIES` (their order), then the
     monitor block (rows of :func:`_monitor_rows`, flattened row by row).
 
-    sel: the sampled elements' rows for the top element, then each monitor's; props (4, nm):
+    cm (3, nm): C[:, mon] (:func:`_monitor_rows`); sel: the sampled elements' rows for the top
+    element, then each monitor's; props (4, nm):
     area, outer radius, I, J of the monitors' elements; extra: (t, top-drive torque, WOB, TOB,
     Newton iterations, substeps); dofs, TK = (T, K₀), OF = (offset, f_eq): the sampled
     elements' end-force operator (:func:`_end_forces`), or no rows when PTM (3, k) already holds
@@ -350,28 +395,35 @@ def _fill_row(row, qf, vf, af, mon, C, sel, props, axial_top, extra, dofs, TK, O
     row[10] = extra[4]            # newton_iterations
     row[11] = extra[5]            # substeps
     # the monitor block in place: row[12:] viewed as (MONITOR_ROWS, monitors), row by row
-    _monitor_rows(row[12:].reshape((len(MONITOR_ROWS), mon.size)), qf, vf, af, mon, C, PTM, sel[1:], props[0],
+    _monitor_rows(row[12:].reshape((len(MONITOR_ROWS), mon.size)), qf, vf, af, mon, cm, PTM, sel[1:], props[0],
                   props[1], props[2], props[3])
 
 
 @njit(cache=True)
-def _fill_rows(rows, k, every, t, qf, vf, af, mon, C, sel, props, axial_top, terms, n_iter, n_sub, dofs, TK, OF,
-               PTM):
+def _fill_rows(rows, k, every, t, qf, vf, af, mon, fc, fn, pos, radius, sel, props, axial_top, terms, n_iter, n_sub,
+               dofs, TK, OF, PTM):
     """:func:`_fill_row` for the steps of a batch whose number k is a multiple of ``every``:
-    rows (≥ their count, width) filled from the top; returns their count. terms (B, 3):
-    top-drive torque, WOB, TOB; n_iter, n_sub (B,)."""
+    rows (≥ their count, width) filled from the top; returns their count. fc (B, nc, 4), fn
+    (B, nc): the contact kernel's forces, pos (nm,): each monitor node's contact slot (−1:
+    none; C = 0 there), radius (nc,) (:func:`_contact_values`); terms (B, 3): top-drive torque,
+    WOB, TOB; n_iter, n_sub (B,)."""
     extra = np.empty(6)
+    cm = np.zeros((3, mon.size))
     j = 0
     for b in range(t.size):
         if k[b] % every != 0:
             continue
+        for i in range(mon.size):
+            p = pos[i]
+            if p >= 0:
+                cm[0, i], cm[1, i], cm[2, i] = _contact_values(fn[b, p], fc[b, p, 0], fc[b, p, 3], radius[p])
         extra[0] = t[b]
         extra[1] = terms[b, 0]
         extra[2] = terms[b, 1]
         extra[3] = terms[b, 2]
         extra[4] = n_iter[b]
         extra[5] = n_sub[b]
-        _fill_row(rows[j], qf[b], vf[b], af[b], mon, C[b], sel, props, axial_top, extra, dofs, TK, OF, PTM)
+        _fill_row(rows[j], qf[b], vf[b], af[b], mon, cm, sel, props, axial_top, extra, dofs, TK, OF, PTM)
         j += 1
     return j
 
@@ -422,6 +474,11 @@ class Monitors(Observer):
         self._row = np.empty(len(TIME_VARS) + len(MONITOR_ROWS) * self.mon.size)
         self._extra = np.zeros(6)
         self._rows = None         # rows of a batch (observe_batch)
+        # each monitor node's slot among the contact kernel's nodes (-1: none), C[:, mon] of a step
+        idx, self._radius = contact_slots(m)
+        slot = {int(n): k for k, n in enumerate(idx)}
+        self._pos = np.array([slot.get(int(n), -1) for n in self.mon], np.int64)
+        self._cm = np.zeros((3, self.mon.size))
         self.props = np.ascontiguousarray(np.stack([el.area[e], el.od[e] / 2, el.inertia[e], el.polar[e]]), float)
         self.nn = nn
 
@@ -457,7 +514,8 @@ class Monitors(Observer):
         if ef is None:      # a bent housing among the sampled elements: the general path
             self._PTM[:] = element_forces(self.m, s.qf, self.sample_elems)
             ef = self._none
-        _fill_row(self._row, s.qf, s.vf, s.af, self.mon, s.C, self.sel, self.props, self._axial_top, x, *ef,
+        np.take(s.C, self.mon, axis=1, out=self._cm)
+        _fill_row(self._row, s.qf, s.vf, s.af, self.mon, self._cm, self.sel, self.props, self._axial_top, x, *ef,
                   self._PTM)
         return self._row
 
@@ -474,8 +532,9 @@ class Monitors(Observer):
         n = len(b)
         if self._rows is None or self._rows.shape[0] < n:
             self._rows = np.empty((n, self._row.size))
-        m = _fill_rows(self._rows, b.k, self.every, b.t, b.qf, b.vf, b.af, self.mon, b.C, self.sel, self.props,
-                       self._axial_top, b.terms, b.n_iter, b.n_substeps, *self._ef, self._PTM)
+        m = _fill_rows(self._rows, b.k, self.every, b.t, b.qf, b.vf, b.af, self.mon, b.fc, b.fn, self._pos,
+                       self._radius, self.sel, self.props, self._axial_top, b.terms, b.n_iter, b.n_substeps, *self._ef,
+                       self._PTM)
         if m:
             writer.append_rows(self.name, "time", self._rows[:m])
 
@@ -527,6 +586,8 @@ class Snapshots(Observer):
         self._PTM = np.zeros((3, elems.size))
         self._row = np.empty(1 + len(SNAPSHOT) * self.nn)
         self._above = np.ascontiguousarray(self.elem_above, np.int64)
+        self._idx, self._radius = contact_slots(self.m)
+        self._C = np.zeros((3, self.nn))      # C of a sampled step of a batch
 
     def dimensions(self):
         return {"snapshot": None, "node": int(self.nn)}
@@ -554,8 +615,15 @@ class Snapshots(Observer):
             writer.append(self.name, "snapshot", self.sample(s))
 
     def observe_batch(self, b, writer):
-        for i in np.flatnonzero(np.asarray(b.k) % self.every == 0):   # a few per batch at most
-            self.step(b.state(int(i)), writer)
+        sampled = np.flatnonzero(np.asarray(b.k) % self.every == 0)   # a few per batch at most
+        if self._ef is None:                         # the general path
+            for i in sampled:
+                self.step(b.state(int(i)), writer)
+            return
+        for i in sampled:                            # the wall forces of that step only
+            _scatter_contact(b.fc[i], b.fn[i], self._idx, self._radius, self._C)
+            _snapshot_row(self._row, float(b.t[i]), b.qf[i], b.vf[i], self._C, *self._ef, self._PTM, self._above)
+            writer.append(self.name, "snapshot", self._row)
 
 
 PROFILE = {
@@ -589,6 +657,7 @@ class Profiles(Observer):
         self.nn = prep.model.n_nodes
         self.start_time = prep.spec.output.profile_start
         self.ltrib = tributary_length(prep.mesh.node_md)
+        self._idx, self._radius = contact_slots(prep.model)
         self.reset()
 
     def reset(self):
@@ -604,11 +673,11 @@ class Profiles(Observer):
     def step(self, s, writer):
         if s.t < self.start_time - 1e-12:
             return
-        _accumulate(s.C, self.acc)
+        _accumulate(s.fc, s.fn, self._idx, self._radius, self.acc)
         self.n += 1
 
     def observe_batch(self, b, writer):
-        self.n += _accumulate_batch(b.t, b.C, self.acc, self.start_time)
+        self.n += _accumulate_batch(b.t, b.fc, b.fn, self._idx, self._radius, self.acc, self.start_time)
 
     def attributes(self):
         # readers tell "no wall contact" from "the run ended before the profiles began"
@@ -700,8 +769,9 @@ class CollisionObserver(Observer):
                                  self.edges, self._d, self._f)
 
     def observe_batch(self, b, writer):
-        col.collision_batch_nodes(b.t, b.qf, self.idx, self.clearance, b.C, self.h, self.st, self.hist, self.edges,
-                                  self._d, self._f, self.clock, self.start_time)
+        # idx is the contact kernel's nodes (contact_slots): fn's slots are this observer's
+        col.collision_batch_contact(b.t, b.qf, self.idx, self.clearance, b.fn, self.h, self.st, self.hist,
+                                    self.edges, self._d, self._f, self.clock, self.start_time)
 
     def write(self, writer):
         out = col.summary(self.st, self.hist, self.clock[1], self.ltrib[self.idx], self.clock[2], self.edges)
@@ -741,14 +811,12 @@ class Observers:
             raise ValueError(f"observer names must be unique: {names}")
         m = self.m = prep.model
         nn = m.n_nodes
-        self.idx = np.ascontiguousarray(m.contact_nodes, np.int64)
-        self.radius = np.zeros(self.idx.size)
-        if m.contact is not None:
-            self.radius = np.ascontiguousarray((np.asarray(m.contact.radius, float) * np.ones(nn))[self.idx])
+        self.idx, self.radius = contact_slots(m)
         self.C = np.zeros((3, nn))
         self._s = StepState(0, 0.0, None, None, None, self.C)
         self.prep = prep
-        self._Cb = np.zeros((0, 3, nn))     # the wall forces of a batch (step_batch)
+        self._Cb = np.zeros((0, 3, nn))     # the wall forces of a batch, built if an observer asks (BatchState.C)
+        self._no_contact = (np.zeros((0, 4)), np.zeros(0))
 
     # what the writer needs to create the file
     def layout(self) -> dict:
@@ -769,11 +837,13 @@ class Observers:
         return {"dims": dims, "variables": variables, "constants": constants, "attrs": attrs}
 
     def state(self, k, t, qf, vf, af, n_iter=0, n_substeps=1, terms=None) -> StepState:
+        fc, fn = self._no_contact
         if self.idx.size:
             fc, fn = self.m.contact_node_forces(qf, vf, copy=False)
             _scatter_contact(fc, fn, self.idx, self.radius, self.C)
         s = self._s     # one state object for the run, refilled (observers must not keep it)
         s.k, s.t, s.qf, s.vf, s.af, s.n_iter, s.n_substeps, s.terms = k, t, qf, vf, af, n_iter, n_substeps, terms
+        s.fc, s.fn = fc, fn
         return s
 
     def start(self, writer, k, t, qf, vf, af):
@@ -806,22 +876,29 @@ class Observers:
         t = np.ascontiguousarray(t, float)
         B = t.size
         qf, vf, af = (np.ascontiguousarray(np.reshape(x, (B, -1)), float) for x in (qf, vf, af))
-        if self._Cb.shape[0] < B:
-            self._Cb = np.zeros((B,) + self.C.shape)
-        C = self._Cb[:B]
-        if self.idx.size:
-            if contact is None:
-                fc = np.empty((B, self.idx.size, 4))
-                fn = np.empty((B, self.idx.size))
+        nc = self.idx.size
+        if contact is None:
+            fc = np.empty((B, nc, 4))
+            fn = np.empty((B, nc))
+            if nc:
                 for i in range(B):
                     fc[i], fn[i] = self.m.contact_node_forces(qf[i], vf[i], copy=False)
-            else:
-                fc, fn = (np.ascontiguousarray(x, float) for x in contact)
-            _scatter_contact_batch(fc, fn, self.idx, self.radius, C)
         else:
-            C[...] = 0.0
-        b = BatchState(np.ascontiguousarray(k, np.int64), t, qf, vf, af, C, np.asarray(n_iter, float),
-                       np.asarray(n_substeps, float), np.ascontiguousarray(np.reshape(terms, (B, 3)), float))
+            fc, fn = (np.ascontiguousarray(x, float) for x in contact)
+            fc, fn = fc.reshape(B, nc, 4), fn.reshape(B, nc)
+
+        def wall_forces():
+            if self._Cb.shape[0] < B:
+                self._Cb = np.zeros((B,) + self.C.shape)
+            C = self._Cb[:B]
+            if nc:
+                _scatter_contact_batch(fc, fn, self.idx, self.radius, C)
+            else:
+                C[...] = 0.0
+            return C
+
+        b = BatchState(np.ascontiguousarray(k, np.int64), t, qf, vf, af, wall_forces, np.asarray(n_iter, float),
+                       np.asarray(n_substeps, float), np.ascontiguousarray(np.reshape(terms, (B, 3)), float), fc, fn)
         for o in self.list:
             o.observe_batch(b, writer)
 
@@ -844,7 +921,7 @@ class Observers:
         raise KeyError(name)
 
 
-__all__ = ["Observer", "Observers", "StepState", "BatchState", "Monitors", "Snapshots", "Profiles", "CollisionObserver",
+__all__ = ["Observer", "Observers", "StepState", "BatchState", "contact_slots", "Monitors", "Snapshots", "Profiles", "CollisionObserver",
            "default_observers", "COLLISIONS",
            "Variable", "SERIES", "MONITOR", "SNAPSHOT", "PROFILE", "TIME_VARS", "tributary_length",
            "element_forces"]
