@@ -32,6 +32,7 @@ from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
+from numba import njit  # noqa: E402
 
 from drillstring.case import load_case  # noqa: E402
 from drillstring.transient import prepare, run_transient  # noqa: E402
@@ -145,11 +146,15 @@ def main() -> None:
         print(f"run {k + 1}: real-time factor {res['rtf']:.2f}x ({res['rtf_loop']:.2f}x in the stepping loop), "
               f"{res['ms_step']:.3f} ms per step, {res['solves_per_step_cost']:.2f} banded solves' worth per step "
               f"(one solve {res['t_solve'] * 1e6:.1f} µs), {res['solves_per_step_cpu']:.2f} in CPU time")
+        print(f"run {k + 1}: {res['lapack_solves_per_step_cpu']:.2f} LAPACK banded solves (dgbtrs) per step in CPU time "
+              f"(one {res['c_lapack'] * 1e6:.1f} µs CPU)")
     if args.repeat > 1:
         med = {k: float(np.median([r[k] for r in runs])) for k in runs[0]}
         print(f"median of {args.repeat}: real-time factor {med['rtf']:.2f}x ({med['rtf_loop']:.2f}x in the stepping "
               f"loop), {med['ms_step']:.3f} ms per step, {med['solves_per_step_cost']:.2f} solves' worth per step, "
               f"{med['solves_per_step_cpu']:.2f} in CPU time")
+        print(f"median of {args.repeat}: {med['lapack_solves_per_step_cpu']:.2f} LAPACK banded solves (dgbtrs) per step "
+              f"in CPU time")
 
 
 def _median_time(f, n=200):
@@ -176,9 +181,87 @@ def _cpu_time(f, n=200, blocks=5):
     return float(np.median(ts))
 
 
+@njit
+def _solve_loop(n, G, H, Pinv, index, b):
+    """n block solves in one compiled call (what the stepping loop pays: no Python between them)."""
+    s = 0.0
+    for _ in range(n):
+        s += _bt_solve6(G, H, Pinv, index, b)[0]
+    return s
+
+
+def banded_lapack(S):
+    """LAPACK's banded LU (dgbtrf, partial pivoting) of the sparse matrix S in band storage,
+    kl and ku its lower and upper bandwidths: (lu, piv, kl, ku)."""
+    from scipy.linalg.lapack import dgbtrf
+    A = S.tocoo()
+    A.sum_duplicates()
+    kl, ku = int(max(0, (A.row - A.col).max())), int(max(0, (A.col - A.row).max()))
+    ab = np.zeros((2 * kl + ku + 1, A.shape[0]), order="F")    # kl more rows for the pivoting's fill
+    ab[kl + ku + A.row - A.col, A.col] = A.data
+    lu, piv, info = dgbtrf(ab, kl, ku)
+    if info != 0:
+        raise RuntimeError(f"dgbtrf: info = {info}")
+    return lu, piv, kl, ku
+
+
+def _interleaved(fns, blocks):
+    """Per function f of ``fns`` = [(f, n), ...] (f(n) runs n calls): (median wall s, median CPU s,
+    CPU interquartile range / median) per call over ``blocks`` blocks, the functions taking turns
+    block by block (a slow spell of a shared machine falls on all of them alike); one warm-up
+    block each first (compiled code, the factorization's memory in cache)."""
+    for f, n in fns:
+        f(n)
+    wall, cpu = [[] for _ in fns], [[] for _ in fns]
+    for _ in range(blocks):
+        for k, (f, n) in enumerate(fns):
+            t0, c0 = time.perf_counter(), time.process_time()
+            f(n)
+            c1, t1 = time.process_time(), time.perf_counter()
+            wall[k].append((t1 - t0) / n)
+            cpu[k].append((c1 - c0) / n)
+    out = []
+    for w, c in zip(wall, cpu):
+        q1, med, q3 = np.percentile(c, [25, 50, 75])
+        out.append((float(np.median(w)), float(med), float((q3 - q1) / med)))
+    return out
+
+
+def solve_units(prep, q, v, blocks=25):
+    """The two units of the cost per step, at the state (q, v) (free DOFs) of this model: one
+    solve of the iteration matrix by our block LU (``Factorization.solve``; in a compiled loop
+    for the block kind) and one by LAPACK's banded solve (dgbtrs of dgbtrf's LU of the same
+    matrix, kl = ku = its bandwidth, through scipy: its Python call included, ~1 µs), timed in
+    interleaved blocks. Returns {"ours": (wall, cpu, iqr), "lapack": (wall, cpu, iqr), "kl", "ku"}."""
+    from scipy.linalg.lapack import dgbtrs
+    pb, solver = prep.problem, prep.solver
+    h = prep.spec.dt
+    am, af, beta, gamma = solver.alpha_m, solver.alpha_f, solver.beta, solver.gamma
+    cM, cC, cK = (1 - am) / (beta * h * h), (1 - af) * gamma / (beta * h), 1 - af
+    A = pb.iteration_matrix(0.5, q, v, cM, cC, cK)
+    fact = Factorization(A)
+    b = np.random.default_rng(0).standard_normal(q.size)
+    if fact._kind == "block" and fact._lu[2].shape[1] == 6:
+        G, H, Pinv, index = fact._lu
+        ours = (lambda n: _solve_loop(n, G, H, Pinv, index, b), 200)
+    else:
+        ours = (lambda n: [fact.solve(b) for _ in range(n)], 200)
+    S = A.tocsc() if hasattr(A, "tocsc") else A
+    lu, piv, kl, ku = banded_lapack(S)
+    x_lapack, info = dgbtrs(lu, kl, ku, b, piv)
+    x_ours = fact.solve(b)
+    # the same system: the two solutions agree to round-off (else the unit would time another one)
+    if info != 0 or np.abs(x_lapack - x_ours).max() > 1e-8 * np.abs(x_ours).max():
+        raise RuntimeError("LAPACK's banded solve and the block solve disagree")
+    lapack = (lambda n: [dgbtrs(lu, kl, ku, b, piv) for _ in range(n)], 50)
+    (w_o, c_o, r_o), (w_l, c_l, r_l) = _interleaved([ours, lapack], blocks)
+    return {"ours": (w_o, c_o, r_o), "lapack": (w_l, c_l, r_l), "kl": kl, "ku": ku, "blocks": blocks}
+
+
 def unit_costs(prep, q, v):
     """Median times (s) of one banded solve, one residual (the Newton iterate's whole compiled
-    evaluation) and one tangent + factorization, at the state (q, v) (free DOFs) of this model."""
+    evaluation) and one tangent + factorization, at the state (q, v) (free DOFs) of this model;
+    the solve (ours and LAPACK's) from :func:`solve_units`."""
     pb, solver = prep.problem, prep.solver
     h = prep.spec.dt
     am, af, beta, gamma = solver.alpha_m, solver.alpha_f, solver.beta, solver.gamma
@@ -188,25 +271,19 @@ def unit_costs(prep, q, v):
     def factor():
         return Factorization(pb.iteration_matrix(t, q, v, cM, cC, cK))
 
-    fact = factor()
-    b = np.random.default_rng(0).standard_normal(q.size)
-    if fact._kind == "block":
-        G, H, Pinv, index = fact._lu
-        solve = lambda: _bt_solve6(G, H, Pinv, index, b)  # noqa: E731
-    else:
-        solve = lambda: fact.solve(b)  # noqa: E731
-    t_solve = _median_time(solve, 400)
-    c_solve = _cpu_time(solve, 200)
+    units = solve_units(prep, q, v)
+    t_solve, c_solve = units["ours"][:2]
     n = q.size
     z = np.zeros(n)
     bal = pb._balance
+    b = np.random.default_rng(0).standard_normal(q.size)
     if bal is not None:
         x = 1e-6 * b
         t_res = _median_time(lambda: bal(t, x, z, q, v, beta * h * h, gamma * h, z, z, 1 - am, 1 - af), 200)
     else:
         t_res = _median_time(lambda: prep.model.residual_inertia(t, q, v, z), 200)
     t_fac = _median_time(factor, 50)
-    return t_solve, t_res, t_fac, c_solve
+    return t_solve, t_res, t_fac, c_solve, units
 
 
 def unit_cpu_costs(prep, q, v):
@@ -292,11 +369,13 @@ def run_once(args, profile, verbose, elements=None):
     nfac = summ["factorizations"]
     pb = prep.problem
     loop = args.duration / summ["real_time_factor"]     # wall time of the stepping loop (s)
-    t_solve, t_res, t_fac, c_solve = unit_costs(prep, *final.state())
+    t_solve, t_res, t_fac, c_solve, units = unit_costs(prep, *final.state())
+    c_lapack = units["lapack"][1]
     res = {"rtf": args.duration / wall, "rtf_loop": summ["real_time_factor"], "ms_step": loop / steps * 1e3,
            "ms_step_call": wall / steps * 1e3, "t_solve": t_solve,
            "solves_per_step_cost": loop / steps / t_solve, "newton_per_step": nit / steps,
-           "solves_per_step_cpu": summ["loop_cpu_s"] / steps / c_solve}
+           "solves_per_step_cpu": summ["loop_cpu_s"] / steps / c_solve, "c_lapack": c_lapack,
+           "lapack_solves_per_step_cpu": summ["loop_cpu_s"] / steps / c_lapack}
     if not verbose:
         return res
     per = loop / steps
@@ -314,6 +393,11 @@ def run_once(args, profile, verbose, elements=None):
           f"({wall / steps / t_solve:.2f} for the whole call); real-time factor {summ['real_time_factor']:.2f}x")
     print(f"COST PER STEP in CPU time: {summ['loop_cpu_s'] / steps / c_solve:.2f} banded solves "
           f"(loop {summ['loop_cpu_s'] / steps * 1e6:.0f} µs CPU per step, one solve {c_solve * 1e6:.1f} µs CPU)")
+    kl, ku, nbk = units["kl"], units["ku"], units["blocks"]
+    print(f"COST PER STEP in LAPACK banded solves (dgbtrs of the same {prep.model.n} unknowns, kl = {kl}, ku = {ku}; "
+          f"CPU time): {summ['loop_cpu_s'] / steps / c_lapack:.2f} (one LAPACK solve {c_lapack * 1e6:.1f} µs CPU, "
+          f"our block solve {c_solve * 1e6:.1f} µs CPU = {c_solve / c_lapack:.3f} of it; medians of {nbk} interleaved "
+          f"blocks, interquartile range {units['lapack'][2] * 100:.1f} % and {units['ours'][2] * 100:.1f} %)")
     if "python_step_cpu_s" in summ:    # CPU pieces of the loop (run_transient's summary) and the call
         c_res, c_fac = unit_cpu_costs(prep, *final.state())
         cpu = [("residuals", n_res * c_res), ("solves", nit / steps * c_solve),
