@@ -68,14 +68,17 @@ def test_worst_excess_prefilter_gives_the_plain_hypot_answer():
     nn = 60
     idx = np.arange(1, nn, dtype=np.int64)
     clearance = rng.uniform(0.01, 0.03, idx.size)
-    lim = 0.1 * rng.uniform(0.05, 0.1, idx.size)
+    lim0 = 0.1 * rng.uniform(0.05, 0.1, idx.size)
     for trial in range(400):
+        lim = lim0
         qf = np.zeros(6 * nn)
         r = (clearance + lim) * rng.uniform(0.9, 1.02 if trial % 2 else 0.999, idx.size)
         phi = rng.uniform(0, 2 * np.pi, idx.size)
         qf[6 * idx + 1], qf[6 * idx + 2] = r * np.cos(phi), r * np.sin(phi)
         if trial % 50 == 7:
             qf[6 * idx[3] + 2] = np.nan
+        if trial % 50 == 9:           # a negative limit (the batch test's "every node beyond")
+            lim = np.full_like(lim, -1.0)
         over = np.hypot(qf[6 * idx + 1], qf[6 * idx + 2]) - clearance - lim
         bad = ~(over <= 0.0)
         if np.any(bad & ~np.isfinite(over)):

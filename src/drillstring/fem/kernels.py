@@ -523,6 +523,40 @@ def _flush_node(blocks, kd, cd, ns, n, Xk, Xc, fr, D, cK, cC):
 
 
 @njit(cache=True)
+def _all_free(fr, o):
+    """Whether the 12 DOFs from o on are all free (fr ≠ 0)."""
+    for i in range(12):
+        if fr[o + i] == 0:
+            return False
+    return True
+
+
+@njit(cache=True)
+def _tangent_quadrant(e, i0, j0, Pe, spe, g, axial_row, KGn, Gn, vd, geo, dyn, cK, cC, B):
+    """B (6×6) += cK K + cC C of element e's rows i0.., columns j0.. (0 or 6): the entries of
+    :func:`tangent_kernel`'s element loop with the same operations, for an element whose DOFs
+    are all free (no per-entry masks and no 12×12 temporaries: the loops over columns
+    vectorize)."""
+    for r in range(6):
+        i = i0 + r
+        gi = g[i, e] if geo == 1 else 0.0
+        vdi = 0.5 * vd[i, e] if dyn else 0.0
+        for c in range(6):
+            j = j0 + c
+            vk = 0.0
+            if geo != 0:
+                vk = Pe * KGn[e, i, j]
+                if geo == 1:
+                    vk += gi * axial_row[e, j]
+            vc = 0.0
+            if dyn:
+                vc = spe * Gn[e, i, j]
+                if c == 3:
+                    vc += vdi
+            B[r, c] += cK * vk + cC * vc
+
+
+@njit(cache=True)
 def tangent_kernel(qf, vf, dyn, scale, geo, Pfix, Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, KGn, Gn, axial_row,
                    es, ns, kd, cd, cidx, cpar, me, ub, dcoef, bnode, bG, blocks, fr, D, L, U, cK, cC):
     """Add the state-dependent parts of K = ∂r/∂q and (with dyn) C = ∂r/∂v to CSR data kd, cd,
@@ -559,7 +593,15 @@ def tangent_kernel(qf, vf, dyn, scale, geo, Pfix, Tb, dmis, EAL, rp, col, ev, gr
         _rotate(Tb, vd, gc, True)
         vd[:, :] = gc
     if geo != 0 or dyn:
+        if not dyn:
+            vd, sp = d, P             # unread without dyn
         for e in range(ne):
+            if blocks and _all_free(fr, 6 * e):   # straight into the four node blocks
+                _tangent_quadrant(e, 0, 0, P[e], sp[e], g, axial_row, KGn, Gn, vd, geo, dyn, cK, cC, D[e])
+                _tangent_quadrant(e, 0, 6, P[e], sp[e], g, axial_row, KGn, Gn, vd, geo, dyn, cK, cC, U[e])
+                _tangent_quadrant(e, 6, 0, P[e], sp[e], g, axial_row, KGn, Gn, vd, geo, dyn, cK, cC, L[e])
+                _tangent_quadrant(e, 6, 6, P[e], sp[e], g, axial_row, KGn, Gn, vd, geo, dyn, cK, cC, D[e + 1])
+                continue
             for i in range(12):
                 for j in range(12):
                     vk = 0.0

@@ -159,9 +159,9 @@ def _worst_excess(qf, idx, clearance, lim):
         b = 6 * idx[k]
         p1, p2 = qf[b + 1], qf[b + 2]
         r = clearance[k] + lim[k]
-        # well inside (ρ ≤ 0.99 r, far beyond rounding): the hypot below would give over < 0;
-        # skipping its libm call halves the check (NaN and overflow fail the test and go on)
-        if p1 * p1 + p2 * p2 <= 0.98 * (r * r):
+        # well inside (ρ ≤ 0.99 r, r > 0; a margin far beyond rounding): the hypot below would
+        # give over < 0; skipping its libm call halves the check (NaN, overflow go on to it)
+        if r > 0.0 and p1 * p1 + p2 * p2 <= 0.98 * (r * r):
             continue
         over = np.hypot(p1, p2) - clearance[k] - lim[k]
         if not over <= 0.0:                    # NaN too
