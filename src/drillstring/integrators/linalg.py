@@ -329,21 +329,22 @@ def _absmax36(typingctx, A, ia):
 
 
 @intrinsic
-def _forward6(typingctx, GT, ig, y, o):
-    """y[o : o+6] = y[o : o+6] − Σ_c GT[ig + 6c : +6]·y[o − 6 + c]: one block row of the forward
-    sweep, G_{i−1} stored transposed (the sums of _bt_solve's loop over c, lane by lane)."""
-    if not _c_f64(GT, y):
+def _forward6(typingctx, GT, ig, src, isrc, y, o):
+    """y[o : o+6] = src[isrc : isrc+6] − Σ_c GT[ig + 6c : +6]·y[o − 6 + c]: one block row of the
+    forward sweep (src: y itself, or b where the block's 6 unknowns are b's next 6), G_{i−1}
+    stored transposed (the sums of _bt_solve's loop over c, lane by lane)."""
+    if not _c_f64(GT, src, y):
         return None
-    sig = types.void(GT, types.intp, y, types.intp)
+    sig = types.void(GT, types.intp, src, types.intp, y, types.intp)
 
     def codegen(context, builder, signature, args):
-        g, ig_, yy, o_ = args
-        pg, py = _ptr(context, builder, GT, g), _ptr(context, builder, y, yy)
+        g, ig_, sr, is_, yy, o_ = args
+        pg, ps, py = _ptr(context, builder, GT, g), _ptr(context, builder, src, sr), _ptr(context, builder, y, yy)
         s = _zero6()
         for c in range(6):
             yc = _bcast(builder, _scalar(builder, py, _at(builder, o_, c - 6)))
             s = _lanes(builder.fadd, s, _lanes(builder.fmul, _load6(builder, pg, _at(builder, ig_, 6 * c)), yc))
-        _store6(builder, py, o_, _lanes(builder.fsub, _load6(builder, py, o_), s))
+        _store6(builder, py, o_, _lanes(builder.fsub, _load6(builder, ps, is_), s))
         return context.get_dummy_value()
 
     return sig, codegen
@@ -376,7 +377,7 @@ def _back6(typingctx, PT, ip, HT, ih, y, x, o, last):
     return sig, codegen
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _inverse6_flat(W, out):
     """out (36,) = W⁻¹ (36,, row-major, overwritten): _inverse's pivots and operations in the same
     order, rows as vectors (the pivot search without branches; a swap of row c with itself when
@@ -410,7 +411,7 @@ def _inverse6_flat(W, out):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _transpose6_into(S, X, off):
     """X[off + 6c + r] = S[6r + c]: a row-major 6×6 block stored transposed (S, X flat)."""
     for r in range(6):
@@ -462,9 +463,11 @@ def _bt_factor6(D, L, U):
 @njit(cache=True)
 def _bt_solve6(G, H, Pinv, index, b):
     """:func:`_bt_solve` for the 6×6 block LU of :func:`_bt_factor6` (blocks transposed): the
-    same sums in the same order, a block row at a time as vectors; b's entries are placed into
-    the block vector during the forward sweep and the solution's read out during the back
-    sweep (``index`` ascending; otherwise beforehand and afterwards, the same result)."""
+    same sums in the same order, a block row at a time as vectors. With ``index`` strictly
+    ascending, b's entries are placed during the forward sweep and the solution's read out
+    during the back sweep, a whole block of 6 at once where its unknowns are 6 consecutive
+    entries of b (most blocks: only prescribed DOFs leave gaps); otherwise beforehand and
+    afterwards (the same result)."""
     nb = Pinv.shape[0]
     n = index.shape[0]
     y = np.zeros(nb * 6)
@@ -472,24 +475,39 @@ def _bt_solve6(G, H, Pinv, index, b):
     out = np.empty(n)
     if nb == 0:
         return out
-    m = 0
-    ordered = True
-    for i in range(nb):
-        o = i * 6
-        while m < n and index[m] < o + 6:
-            ordered &= index[m] >= o
-            y[index[m]] = b[m]
-            m += 1
-        if i > 0:
-            _forward6(G, (i - 1) * 36, y, o)
-    if not ordered or m < n:     # not ascending (or out of range): place b first, then the sweep
-        y[:] = 0.0
+    strict = n == 0 or (index[0] >= 0 and index[n - 1] < nb * 6)
+    for k in range(1, n):
+        strict &= index[k] > index[k - 1]
+    if not strict:
         for m in range(n):
             if index[m] < 0 or index[m] >= nb * 6:
                 raise IndexError("_bt_solve6: index out of range")
             y[index[m]] = b[m]
         for i in range(1, nb):
-            _forward6(G, (i - 1) * 36, y, i * 6)
+            _forward6(G, (i - 1) * 36, y, i * 6, y, i * 6)
+        _back6(Pinv, (nb - 1) * 36, Pinv, 0, y, x, (nb - 1) * 6, True)
+        for i in range(nb - 2, -1, -1):
+            _back6(Pinv, i * 36, H, i * 36, y, x, i * 6, False)
+        for m in range(n):
+            out[m] = x[index[m]]
+        return out
+    m = 0
+    for i in range(nb):
+        o = i * 6
+        # strictly ascending: the entries m..m+5 are the block's 6 unknowns if the ends are
+        if m + 5 < n and index[m] == o and index[m + 5] == o + 5:
+            if i > 0:
+                _forward6(G, (i - 1) * 36, b, m, y, o)
+            else:
+                for r in range(6):
+                    y[r] = b[m + r]
+            m += 6
+        else:
+            while m < n and index[m] < o + 6:
+                y[index[m]] = b[m]
+                m += 1
+            if i > 0:
+                _forward6(G, (i - 1) * 36, y, o, y, o)
     m = n - 1
     for i in range(nb - 1, -1, -1):
         o = i * 6
@@ -497,13 +515,14 @@ def _bt_solve6(G, H, Pinv, index, b):
             _back6(Pinv, i * 36, Pinv, 0, y, x, o, True)
         else:
             _back6(Pinv, i * 36, H, i * 36, y, x, o, False)
-        if ordered:
+        if m >= 5 and index[m] == o + 5 and index[m - 5] == o:
+            for r in range(6):
+                out[m - 5 + r] = x[o + r]
+            m -= 6
+        else:
             while m >= 0 and index[m] >= o:
                 out[m] = x[index[m]]
                 m -= 1
-    if not ordered:
-        for m in range(n):
-            out[m] = x[index[m]]
     return out
 
 
