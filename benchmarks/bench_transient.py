@@ -297,10 +297,10 @@ def unit_cpu_costs(prep, q, v):
     x = 1e-6 * np.random.default_rng(0).standard_normal(q.size)
     bal = pb._balance
     if bal is not None:
-        c_res = _cpu_time(lambda: bal(0.5, x, z, q, v, beta * h * h, gamma * h, z, z, 1 - am, 1 - af), 100)
+        c_res = _cpu_time(lambda: bal(0.5, x, z, q, v, beta * h * h, gamma * h, z, z, 1 - am, 1 - af), 100, 9)
     else:
-        c_res = _cpu_time(lambda: prep.model.residual_inertia(0.5, q, v, z), 100)
-    c_fac = _cpu_time(lambda: Factorization(pb.iteration_matrix(0.5, q, v, cM, cC, cK)), 20, 3)
+        c_res = _cpu_time(lambda: prep.model.residual_inertia(0.5, q, v, z), 100, 9)
+    c_fac = _cpu_time(lambda: Factorization(pb.iteration_matrix(0.5, q, v, cM, cC, cK)), 20, 7)
     return c_res, c_fac
 
 
