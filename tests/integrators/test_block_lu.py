@@ -117,3 +117,16 @@ def test_checkpoint_of_either_block_layout_solves_identically():
     # a checkpoint written before the 6×6 blocks were kept transposed: no mark, blocks as they are
     old = {k: (v.transpose(0, 2, 1) if k in ("G", "H", "Pinv") else v) for k, v in d.items() if k != "layout"}
     np.testing.assert_array_equal(Factorization.from_arrays(old).solve(b), f.solve(b))
+
+
+def test_block_solve_refuses_factors_of_another_size():
+    # the vector rows read raw memory: mismatched shapes are refused, not read past their end
+    A = _matrix(3, seed=9)
+    G, H, Pinv, _ = _bt_factor6(A.D, A.L, A.U)
+    b = np.ones(A.index.size)
+    with pytest.raises(ValueError, match="_bt_solve6"):
+        _bt_solve6(G[:1], H[:1], Pinv, A.index, b)
+    with pytest.raises(ValueError, match="_bt_solve6"):
+        _bt_solve6(G, H, Pinv, A.index, b[:-1])
+    with pytest.raises(ValueError, match="_bt_factor6"):
+        _bt_factor6(A.D, A.L[:1], A.U)

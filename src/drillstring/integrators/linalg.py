@@ -470,6 +470,10 @@ def _bt_solve6(G, H, Pinv, index, b):
     afterwards (the same result)."""
     nb = Pinv.shape[0]
     n = index.shape[0]
+    # the row operations read raw memory: the shapes they assume, checked once
+    if (Pinv.shape[1] != 6 or Pinv.shape[2] != 6 or G.shape != (max(nb - 1, 0), 6, 6) or H.shape != G.shape
+            or b.shape[0] != n):
+        raise ValueError("_bt_solve6: G, H (nb - 1, 6, 6), P⁻¹ (nb, 6, 6) and b (index.size,) expected")
     y = np.zeros(nb * 6)
     x = np.empty(nb * 6)
     out = np.empty(n)
