@@ -6,7 +6,9 @@ The case and settings are ``bench_transient.py``'s (Jinqian 511-7-H1, dt = 1.5 m
 nodes, snapshots every 0.5 s). In-process timers, in the run's own process:
 
 * each observer's per-step call (``Observers.step``: the contact scatter, then every observer;
-  a batch of steps through ``Observers.step_batch`` when the loop hands batches);
+  a batch of steps through ``Observers.step_batch`` when the loop hands batches: there the
+  standard observers read the contact kernel's forces themselves, and "observers (total)" less
+  the four observers is what the batch costs besides them: argument checks, the BatchState);
 * the results store's work: the segment writes (HDF5, fsync, SHA-256, manifest) wherever they
   run: in the loop's thread (synchronous flushes) and in the store's writer thread (its CPU
   time: on a machine with no spare core it is taken from the loop, so it is counted too);
@@ -21,7 +23,8 @@ segments to be durable, and the writer thread's CPU time (an upper bound: a segm
 waited for counts twice).
 
 It prints, per run, µs per step of each part and the share of a step; with ``--repeat N`` the
-median of N runs (shared machines: one run can be disturbed).
+median of N runs and, beside it, the least of them (shared machines: other processes only add
+time, and CPU time grows when the other core is busy, so the least is the steadier figure).
 """
 from __future__ import annotations
 
@@ -261,18 +264,20 @@ def main() -> None:
               f"{r['observers + store [CPU]'] * 1e6:.1f} µs CPU = {r['share [CPU]'] * 100:.1f} % "
               f"({r['share [wall]'] * 100:.1f} % in wall time)")
     keys = [k for k in runs[0] if k != "steps"]
-    print(f"\nmedian of {len(runs)} runs (per step; % of the stepping loop's step, CPU time for [CPU] rows):")
+    print(f"\nmedian of {len(runs)} runs (per step; % of the stepping loop's step, CPU time for [CPU] rows; "
+          f"least of the runs in brackets); load average {' '.join(f'{x:.2f}' for x in os.getloadavg())}:")
     loop = {"wall": statistics.median(r["loop per step [wall]"] for r in runs),
             "CPU": statistics.median(r["loop per step [CPU, all threads]"] for r in runs)}
     for k in sorted(keys, key=lambda x: (x.startswith("replay"), x.startswith("share"), x)):
         m = statistics.median(r.get(k, 0.0) for r in runs)
+        lo = min(r.get(k, 0.0) for r in runs)
         if k.startswith("store segments"):
             print(f"  {k:58s} {m:8.0f} segments")
         elif k.startswith("share"):
             print(f"  {k:58s} {m * 100:8.1f} %")
         else:
             ref = loop["wall"] if "wall" in k else loop["CPU"]
-            print(f"  {k:58s} {m * 1e6:8.1f} µs  {m / ref * 100:5.1f} %")
+            print(f"  {k:58s} {m * 1e6:8.1f} µs  {m / ref * 100:5.1f} %   ({lo * 1e6:.1f})")
 
 
 if __name__ == "__main__":

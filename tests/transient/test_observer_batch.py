@@ -246,3 +246,31 @@ def test_profiles_are_the_wall_forces_reduced(recorded):
     np.testing.assert_array_equal(one.puts["friction_torque_max"], np.abs(C[:, 2]).max(axis=0))
     np.testing.assert_array_equal(one.puts["impacts"], onsets)
     assert onsets.sum() > 0 and C[:, 1].max() > 0
+
+
+def test_collision_events_from_the_kernel_forces_equal_those_from_C():
+    """collision_batch_contact (the observer's batch: the normal forces at the contact slots,
+    the square root skipped where a node is armed, off the wall and in no event) gives the
+    state of collision_batch_nodes (C scattered over the nodes) at every split, through impacts,
+    rests on the wall and chatter below the hysteresis."""
+    t, qf, idx, c, C, h = _synthetic()
+    fn = np.ascontiguousarray(C[:, 0, idx])
+    fn[fn == 0.0] = -1.0           # the kernel's F_n off the wall may be <= 0: C holds 0 there
+
+    def contact(splits):
+        st = col.new_state(idx.size)
+        hist = np.zeros((idx.size, col.FORCE_BIN_EDGES.size - 1))
+        clock = np.array([0.0, 0.0, 0.0])
+        d, f = np.zeros(idx.size), np.zeros(idx.size)
+        a = 0
+        for b in list(splits) + [t.size]:
+            col.collision_batch_contact(t[a:b], qf[a:b], idx, c, fn[a:b], h, st, hist, col.FORCE_BIN_EDGES, d, f,
+                                        clock, 0.0)
+            a = b
+        return st, hist, clock
+
+    for splits in ([], list(range(1, t.size)), [1, 57, 200, 201]):
+        ref = _collide(t, qf, idx, c, C, h, splits)
+        assert ref[0][col.COUNT].sum() == 7       # the events the history has (the test above)
+        for a, b in zip(contact(splits), ref):
+            np.testing.assert_array_equal(a, b)

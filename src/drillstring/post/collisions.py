@@ -133,12 +133,27 @@ def collision_batch_nodes(t, qf, idx, clearance, C, h, st, hist, edges, delta, f
 
 
 @njit(cache=True)
+def collision_step_contact(t, dt, qf, idx, clearance, fn, h, st, hist, edges, delta, force):
+    """:func:`collision_step_nodes` from the contact kernel's normal forces fn (nc,) at the
+    contact nodes idx (unique) instead of a scattered C (3, nn): the force of slot k is fn if
+    > 0, else 0 (what C[0] holds: ``transient.observe._contact_values``). A node clear of the
+    wall, armed and in no event stays so in :func:`collision_step` whatever its penetration:
+    that one is not computed (nor its row of qf read), delta[k] = 0 stands for it."""
+    for k in range(idx.size):
+        f = fn[k] if fn[k] > 0.0 else 0.0
+        force[k] = f
+        if f == 0.0 and st[IN_EVENT, k] == 0.0 and st[ARMED, k] == 1.0:
+            delta[k] = 0.0           # not read: collision_step changes nothing at this node
+        else:
+            j = 6 * idx[k]
+            delta[k] = np.sqrt(qf[j + 1] ** 2 + qf[j + 2] ** 2) - clearance[k]
+    collision_step(t, dt, delta, force, h, st, hist, edges)
+
+
+@njit(cache=True)
 def collision_batch_contact(t, qf, idx, clearance, fn, h, st, hist, edges, delta, force, clock, start_time):
-    """:func:`collision_batch_nodes` from the contact kernel's normal forces fn (B, nc) at the
-    contact nodes idx (unique) instead of a scattered C (B, 3, nn): the force of slot k is fn
-    if > 0, else 0 (what C[:, 0] holds: ``transient.observe._contact_values``). A node clear of
-    the wall, armed and in no event stays so in :func:`collision_step` whatever its
-    penetration: that one is not computed (its square root), delta[k] = 0 stands for it."""
+    """:func:`collision_batch_nodes` with :func:`collision_step_contact`: fn (B, nc), the
+    contact kernel's normal forces at the contact nodes idx, instead of C (B, 3, nn)."""
     for b in range(t.size):
         dt = t[b] - clock[0]
         clock[0] = t[b]
@@ -146,16 +161,7 @@ def collision_batch_contact(t, qf, idx, clearance, fn, h, st, hist, edges, delta
             continue
         clock[1] += dt
         clock[2] = dt
-        q, fb = qf[b], fn[b]
-        for k in range(idx.size):
-            f = fb[k] if fb[k] > 0.0 else 0.0
-            force[k] = f
-            if f == 0.0 and st[IN_EVENT, k] == 0.0 and st[ARMED, k] == 1.0:
-                delta[k] = 0.0       # not read: collision_step changes nothing at this node
-            else:
-                j = 6 * idx[k]
-                delta[k] = np.sqrt(q[j + 1] ** 2 + q[j + 2] ** 2) - clearance[k]
-        collision_step(t[b], dt, delta, force, h, st, hist, edges)
+        collision_step_contact(t[b], dt, qf[b], idx, clearance, fn[b], h, st, hist, edges, delta, force)
 
 
 def summary(st: np.ndarray, hist: np.ndarray, window: float, tributary: np.ndarray, dt: float,
@@ -198,6 +204,6 @@ def count_collisions(t, delta, force, hysteresis: float = DEFAULT_HYSTERESIS, tr
 
 
 __all__ = ["DEFAULT_HYSTERESIS", "FORCE_BIN_EDGES", "collision_step", "collision_step_nodes", "collision_batch_nodes",
-           "collision_batch_contact",
+           "collision_step_contact", "collision_batch_contact",
            "count_collisions",
            "new_state", "summary"]

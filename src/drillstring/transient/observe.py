@@ -59,14 +59,21 @@ class StepState:
     substeps of the step; terms: (top-drive torque N·m, WOB N, TOB N·m) of the step when it
     comes from a batch (None: read them from the run's terms, which are at this step); fc
     (nc, 4), fn (nc,): what C is made of, the contact kernel's forces at
-    :func:`contact_slots`' nodes (:func:`_contact_values`).
+    :func:`contact_slots`' nodes (:func:`_contact_values`). C is built on first use (``C``
+    may be given as a callable returning it; the standard observers read fc and fn).
     """
 
-    __slots__ = ("k", "t", "qf", "vf", "af", "C", "n_iter", "n_substeps", "terms", "fc", "fn")
+    __slots__ = ("k", "t", "qf", "vf", "af", "_C", "n_iter", "n_substeps", "terms", "fc", "fn")
 
     def __init__(self, k, t, qf, vf, af, C, n_iter=0, n_substeps=1, terms=None, fc=None, fn=None):
-        self.k, self.t, self.qf, self.vf, self.af, self.C = k, t, qf, vf, af, C
+        self.k, self.t, self.qf, self.vf, self.af, self._C = k, t, qf, vf, af, C
         self.n_iter, self.n_substeps, self.terms, self.fc, self.fn = n_iter, n_substeps, terms, fc, fn
+
+    @property
+    def C(self) -> np.ndarray:
+        if callable(self._C):
+            self._C = self._C()
+        return self._C
 
     @property
     def contact_force(self):
@@ -112,8 +119,9 @@ class BatchState:
         return len(self.t)
 
     def state(self, i: int) -> StepState:
-        """Step i of the batch as a :class:`StepState` (views into the batch)."""
-        return StepState(int(self.k[i]), float(self.t[i]), self.qf[i], self.vf[i], self.af[i], self.C[i],
+        """Step i of the batch as a :class:`StepState` (views into the batch; its C, a view of the
+        batch's, built on first use)."""
+        return StepState(int(self.k[i]), float(self.t[i]), self.qf[i], self.vf[i], self.af[i], lambda: self.C[i],
                          int(self.n_iter[i]), int(self.n_substeps[i]), self.terms[i], self.fc[i], self.fn[i])
 
 
@@ -400,23 +408,57 @@ def _fill_row(row, qf, vf, af, mon, cm, sel, props, axial_top, extra, dofs, TK, 
 
 
 @njit(cache=True)
+def _contact_at_nodes(fc, fn, pos, radius, cm):
+    """cm (3, m): C[:, nodes] of one step from the contact kernel's fc (nc, 4), F_n (nc,); pos
+    (m,): each node's contact slot (−1: none, C = 0)."""
+    for i in range(pos.size):
+        p = pos[i]
+        if p >= 0:
+            cm[0, i], cm[1, i], cm[2, i] = _contact_values(fn[p], fc[p, 0], fc[p, 3], radius[p])
+        else:
+            cm[0, i] = cm[1, i] = cm[2, i] = 0.0
+
+
+@njit(cache=True)
+def _touch(k, every, qf, vf, af, fc, fn, cq, cv, ca, pos):
+    """Sum of every value :func:`_fill_rows` will read of the sampled steps (qf[:, cq], vf[:, cv],
+    af[:, ca], the contact forces at the slots pos): loads that depend on nothing, so the
+    processor has many of their cache misses in flight at once. The batch was written step by
+    step long before and is mostly out of cache; the rows' arithmetic, waiting on one miss after
+    the other, took twice as long (1.9 → 4.3 µs per step in the run)."""
+    s = 0.0
+    for b in range(k.size):
+        if k[b] % every != 0:
+            continue
+        for c in cq:
+            s += qf[b, c]
+        for c in cv:
+            s += vf[b, c]
+        for c in ca:
+            s += af[b, c]
+        for p in pos:
+            if p >= 0:
+                s += fn[b, p] + fc[b, p, 0] + fc[b, p, 3]
+    return s
+
+
+@njit(cache=True)
 def _fill_rows(rows, k, every, t, qf, vf, af, mon, fc, fn, pos, radius, sel, props, axial_top, terms, n_iter, n_sub,
-               dofs, TK, OF, PTM):
+               dofs, TK, OF, PTM, touch):
     """:func:`_fill_row` for the steps of a batch whose number k is a multiple of ``every``:
-    rows (≥ their count, width) filled from the top; returns their count. fc (B, nc, 4), fn
-    (B, nc): the contact kernel's forces, pos (nm,): each monitor node's contact slot (−1:
-    none; C = 0 there), radius (nc,) (:func:`_contact_values`); terms (B, 3): top-drive torque,
-    WOB, TOB; n_iter, n_sub (B,)."""
+    rows (≥ their count, width) filled from the top; returns their count and the sum of
+    :func:`_touch` (returned so that its loads are kept). fc (B, nc, 4), fn (B, nc): the
+    contact kernel's forces, pos (nm,): each monitor node's contact slot (−1: none; C = 0
+    there), radius (nc,) (:func:`_contact_values`); terms (B, 3): top-drive torque, WOB, TOB;
+    n_iter, n_sub (B,); touch: the columns of qf, vf, af the rows read (:func:`_touch`)."""
+    sink = _touch(k, every, qf, vf, af, fc, fn, touch[0], touch[1], touch[2], pos)
     extra = np.empty(6)
     cm = np.zeros((3, mon.size))
     j = 0
     for b in range(t.size):
         if k[b] % every != 0:
             continue
-        for i in range(mon.size):
-            p = pos[i]
-            if p >= 0:
-                cm[0, i], cm[1, i], cm[2, i] = _contact_values(fn[b, p], fc[b, p, 0], fc[b, p, 3], radius[p])
+        _contact_at_nodes(fc[b], fn[b], pos, radius, cm)
         extra[0] = t[b]
         extra[1] = terms[b, 0]
         extra[2] = terms[b, 1]
@@ -425,7 +467,17 @@ def _fill_rows(rows, k, every, t, qf, vf, af, mon, fc, fn, pos, radius, sel, pro
         extra[5] = n_sub[b]
         _fill_row(rows[j], qf[b], vf[b], af[b], mon, cm, sel, props, axial_top, extra, dofs, TK, OF, PTM)
         j += 1
-    return j
+    return j, sink
+
+
+def _line_columns(cols) -> np.ndarray:
+    """Of the columns cols (float64), one at least every 4 (32 bytes): one load in every cache
+    line (64 bytes, whatever the row's alignment) that holds one of them."""
+    keep = []
+    for c in np.unique(np.asarray(cols, np.int64)):
+        if not keep or c >= keep[-1] + 4:
+            keep.append(c)
+    return np.array(keep, np.int64)
 
 
 def element_forces(model, qf, elems=None):
@@ -479,6 +531,14 @@ class Monitors(Observer):
         slot = {int(n): k for k, n in enumerate(idx)}
         self._pos = np.array([slot.get(int(n), -1) for n in self.mon], np.int64)
         self._cm = np.zeros((3, self.mon.size))
+        # the columns of qf, vf, af a row reads (_fill_row, _monitor_rows): touched first (_touch)
+        n6 = 6 * self.mon.astype(np.int64)
+        bitu = 6 * (nn - 1)
+        cq = np.concatenate([np.ravel(self._ef[0]) if self._ef is not None else np.arange(12), np.arange(12),
+                             (n6[:, None] + np.arange(3)).ravel()])
+        cv = np.concatenate([(n6[:, None] + np.arange(1, 4)).ravel(), [3, bitu, bitu + 3]])
+        ca = (n6[:, None] + np.arange(3)).ravel()
+        self._touch = tuple(_line_columns(c) for c in (cq, cv, ca))
         self.props = np.ascontiguousarray(np.stack([el.area[e], el.od[e] / 2, el.inertia[e], el.polar[e]]), float)
         self.nn = nn
 
@@ -514,7 +574,7 @@ class Monitors(Observer):
         if ef is None:      # a bent housing among the sampled elements: the general path
             self._PTM[:] = element_forces(self.m, s.qf, self.sample_elems)
             ef = self._none
-        np.take(s.C, self.mon, axis=1, out=self._cm)
+        _contact_at_nodes(s.fc, s.fn, self._pos, self._radius, self._cm)
         _fill_row(self._row, s.qf, s.vf, s.af, self.mon, self._cm, self.sel, self.props, self._axial_top, x, *ef,
                   self._PTM)
         return self._row
@@ -532,9 +592,9 @@ class Monitors(Observer):
         n = len(b)
         if self._rows is None or self._rows.shape[0] < n:
             self._rows = np.empty((n, self._row.size))
-        m = _fill_rows(self._rows, b.k, self.every, b.t, b.qf, b.vf, b.af, self.mon, b.fc, b.fn, self._pos,
-                       self._radius, self.sel, self.props, self._axial_top, b.terms, b.n_iter, b.n_substeps, *self._ef,
-                       self._PTM)
+        m, _ = _fill_rows(self._rows, b.k, self.every, b.t, b.qf, b.vf, b.af, self.mon, b.fc, b.fn, self._pos,
+                          self._radius, self.sel, self.props, self._axial_top, b.terms, b.n_iter, b.n_substeps,
+                          *self._ef, self._PTM, self._touch)
         if m:
             writer.append_rows(self.name, "time", self._rows[:m])
 
@@ -765,8 +825,9 @@ class CollisionObserver(Observer):
             return
         c[1] += dt
         c[2] = dt
-        col.collision_step_nodes(s.t, dt, s.qf, self.idx, self.clearance, s.C, self.h, self.st, self.hist,
-                                 self.edges, self._d, self._f)
+        # idx is the contact kernel's nodes (contact_slots): fn's slots are this observer's
+        col.collision_step_contact(s.t, dt, s.qf, self.idx, self.clearance, s.fn, self.h, self.st, self.hist,
+                                   self.edges, self._d, self._f)
 
     def observe_batch(self, b, writer):
         # idx is the contact kernel's nodes (contact_slots): fn's slots are this observer's
@@ -840,11 +901,19 @@ class Observers:
         fc, fn = self._no_contact
         if self.idx.size:
             fc, fn = self.m.contact_node_forces(qf, vf, copy=False)
-            _scatter_contact(fc, fn, self.idx, self.radius, self.C)
         s = self._s     # one state object for the run, refilled (observers must not keep it)
         s.k, s.t, s.qf, s.vf, s.af, s.n_iter, s.n_substeps, s.terms = k, t, qf, vf, af, n_iter, n_substeps, terms
-        s.fc, s.fn = fc, fn
+        s.fc, s.fn, s._C = fc, fn, self._wall_forces      # C scattered only if an observer reads it
         return s
+
+    def _wall_forces(self) -> np.ndarray:
+        """C (3, nn) of the state :meth:`state` filled last."""
+        s = self._s
+        if self.idx.size:
+            _scatter_contact(s.fc, s.fn, self.idx, self.radius, self.C)
+        else:
+            self.C[...] = 0.0
+        return self.C
 
     def start(self, writer, k, t, qf, vf, af):
         s = self.state(k, t, qf, vf, af)
