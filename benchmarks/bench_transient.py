@@ -205,6 +205,29 @@ def banded_lapack(S):
     return lu, piv, kl, ku
 
 
+def _lapack_solver():
+    """LAPACK's dgbtrs called from compiled code (scipy's cython_lapack entry, Fortran calling
+    convention: every argument by reference), so that the unit is LAPACK's own cost without a
+    Python call per solve: ``loop(n, lu, piv, b, x)`` solves n times (x = b, then dgbtrs on x)."""
+    import ctypes
+
+    from numba import njit
+    from numba.extending import get_cython_function_address
+    ptr = ctypes.c_void_p
+    fn = ctypes.CFUNCTYPE(None, *([ptr] * 11))(get_cython_function_address("scipy.linalg.cython_lapack", "dgbtrs"))
+
+    @njit
+    def loop(n, lu, piv, b, x, ints, trans):
+        # ints: n, kl, ku, nrhs, ldab, ldb, info (int32, Fortran INTEGER)
+        for _ in range(n):
+            x[:] = b
+            fn(trans.ctypes.data, ints[0:].ctypes.data, ints[1:].ctypes.data, ints[2:].ctypes.data,
+               ints[3:].ctypes.data, lu.ctypes.data, ints[4:].ctypes.data, piv.ctypes.data, x.ctypes.data,
+               ints[5:].ctypes.data, ints[6:].ctypes.data)
+        return ints[6]
+    return loop
+
+
 def _interleaved(fns, blocks):
     """Per function f of ``fns`` = [(f, n), ...] (f(n) runs n calls): (median wall s, median CPU s,
     CPU interquartile range / median) per call over ``blocks`` blocks, the functions taking turns
@@ -231,7 +254,7 @@ def solve_units(prep, q, v, blocks=25):
     """The two units of the cost per step, at the state (q, v) (free DOFs) of this model: one
     solve of the iteration matrix by our block LU (``Factorization.solve``; in a compiled loop
     for the block kind) and one by LAPACK's banded solve (dgbtrs of dgbtrf's LU of the same
-    matrix, kl = ku = its bandwidth, through scipy: its Python call included, ~1 µs), timed in
+    matrix, kl = ku = its bandwidth, called from compiled code as the block solve is), timed in
     interleaved blocks. Returns {"ours": (wall, cpu, iqr), "lapack": (wall, cpu, iqr), "kl", "ku"}."""
     from scipy.linalg.lapack import dgbtrs
     pb, solver = prep.problem, prep.solver
@@ -253,7 +276,17 @@ def solve_units(prep, q, v, blocks=25):
     # the same system: the two solutions agree to round-off (else the unit would time another one)
     if info != 0 or np.abs(x_lapack - x_ours).max() > 1e-8 * np.abs(x_ours).max():
         raise RuntimeError("LAPACK's banded solve and the block solve disagree")
-    lapack = (lambda n: [dgbtrs(lu, kl, ku, b, piv) for _ in range(n)], 50)
+    # the timed LAPACK solve: dgbtrs from compiled code (no Python call per solve), checked to
+    # give scipy's answer bit for bit
+    loop = _lapack_solver()
+    lu_f = np.asfortranarray(lu)
+    piv_f = np.ascontiguousarray(piv + 1, dtype=np.int32)        # scipy returns 0-based pivots
+    ints = np.array([lu.shape[1], kl, ku, 1, lu.shape[0], lu.shape[1], 0], dtype=np.int32)
+    trans = np.frombuffer(b"N", dtype=np.uint8).copy()
+    x_c = np.empty_like(b)
+    if loop(1, lu_f, piv_f, b, x_c, ints, trans) != 0 or not np.array_equal(x_c, x_lapack):
+        raise RuntimeError("the compiled dgbtrs call does not reproduce scipy's")
+    lapack = (lambda n: loop(n, lu_f, piv_f, b, x_c, ints, trans), 200)
     (w_o, c_o, r_o), (w_l, c_l, r_l) = _interleaved([ours, lapack], blocks)
     return {"ours": (w_o, c_o, r_o), "lapack": (w_l, c_l, r_l), "kl": kl, "ku": ku, "blocks": blocks}
 
