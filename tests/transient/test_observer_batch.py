@@ -274,3 +274,23 @@ def test_collision_events_from_the_kernel_forces_equal_those_from_C():
         assert ref[0][col.COUNT].sum() == 7       # the events the history has (the test above)
         for a, b in zip(contact(splits), ref):
             np.testing.assert_array_equal(a, b)
+
+
+def test_the_initial_rows_equal_a_step_s_rows(recorded):
+    """Observers.start writes the monitors' row through the batches' compiled call (a batch of
+    one) and the snapshot with the wall forces from F_n: the same rows as the per-step path
+    (Monitors.row) and as C (the snapshot's wall force is C[0])."""
+    prep, r, _ = recorded
+    i = 31                                   # a state with the collars on the wall
+    args = (float(r["t"][i]), r["qf"][i], r["vf"][i], r["af"][i])
+    prep.model.note_contact(r["qf"][i], r["vf"][i], r["fc"][i], r["fn"][i])
+    obs = Observers(prep, default_observers(prep))
+    w = MemoryWriter()
+    obs.start(w, 0, *args)
+    s = obs.state(0, *args)
+    np.testing.assert_array_equal(w.rows[("monitors", "time")][0], obs["monitors"].row(s))
+    snap = w.rows[("snapshots", "snapshot")][0]
+    nn = prep.model.n_nodes
+    wall = snap[1 + 4 * nn:1 + 5 * nn]
+    np.testing.assert_array_equal(wall, s.C[0])
+    assert wall.max() > 0 and (wall == 0).any()

@@ -560,15 +560,21 @@ class Monitors(Observer):
     def attributes(self):
         return {"monitor_labels": json.dumps(self.labels)}
 
+    def _terms(self, s: StepState) -> np.ndarray:
+        """(top-drive torque, WOB, TOB) of the step: the batch's, or the run's terms (at this step)."""
+        prep, x = self.prep, np.empty(3)
+        if s.terms is not None:
+            x[:] = s.terms
+        else:
+            x[0] = prep.top_drive.last if prep.top_drive is not None else 0.0
+            x[1], x[2] = prep.bit.last if prep.bit is not None else (0.0, 0.0)
+        return x
+
     def row(self, s: StepState) -> np.ndarray:
         """One row of the ``time`` group (:data:`TIME_VARS`, then the :data:`MONITOR` blocks)."""
-        prep, x = self.prep, self._extra
+        x = self._extra
         x[0] = s.t
-        if s.terms is not None:
-            x[1], x[2], x[3] = s.terms
-        else:
-            x[1] = prep.top_drive.last if prep.top_drive is not None else 0.0
-            x[2], x[3] = prep.bit.last if prep.bit is not None else (0.0, 0.0)
+        x[1:4] = self._terms(s)
         x[4], x[5] = s.n_iter, s.n_substeps
         ef = self._ef
         if ef is None:      # a bent housing among the sampled elements: the general path
@@ -580,19 +586,27 @@ class Monitors(Observer):
         return self._row
 
     def start(self, s, writer):
-        writer.append(self.name, "time", self.row(s))
+        if self._ef is None:
+            writer.append(self.name, "time", self.row(s))
+            return
+        # the initial row through the batches' compiled call (a batch of one; row(s) would be
+        # another compiled function to load, a few ms, in every run that then goes in batches)
+        one = BatchState(np.zeros(1, np.int64), np.array([s.t], float), s.qf[None], s.vf[None], s.af[None], None,
+                         np.array([s.n_iter], float), np.array([s.n_substeps], float), self._terms(s)[None],
+                         s.fc[None], s.fn[None])
+        self.observe_batch(one, writer, every=1)
 
     def step(self, s, writer):
         if s.k % self.every == 0:
             writer.append(self.name, "time", self.row(s))
 
-    def observe_batch(self, b, writer):
+    def observe_batch(self, b, writer, every=None):
         if self._ef is None:      # a bent housing among the sampled elements: the general path per step
             return super().observe_batch(b, writer)
         n = len(b)
         if self._rows is None or self._rows.shape[0] < n:
             self._rows = np.empty((n, self._row.size))
-        m, _ = _fill_rows(self._rows, b.k, self.every, b.t, b.qf, b.vf, b.af, self.mon, b.fc, b.fn, self._pos,
+        m, _ = _fill_rows(self._rows, b.k, self.every if every is None else every, b.t, b.qf, b.vf, b.af, self.mon, b.fc, b.fn, self._pos,
                           self._radius, self.sel, self.props, self._axial_top, b.terms, b.n_iter, b.n_substeps,
                           *self._ef, self._PTM, self._touch)
         if m:
@@ -611,10 +625,11 @@ SNAPSHOT = {
 
 
 @njit(cache=True)
-def _snapshot_row(row, t, qf, vf, C, dofs, T, K0, off, feq, PTM, above):
+def _snapshot_row(row, t, qf, vf, fn, idx, dofs, T, K0, off, feq, PTM, above):
     """A snapshot row in place: time, then u, v, w, spin, wall force, axial force and torque of
     every node (:data:`SNAPSHOT` order; the forces of the element above each node, by the
-    compiled end-force operator of :func:`_end_forces`)."""
+    compiled end-force operator of :func:`_end_forces`). The wall force C[0] from the contact
+    kernel's F_n (nc,) at the nodes idx: F_n where > 0, else 0 (:func:`_contact_values`)."""
     _end_forces(qf, dofs, T, K0, off, feq, PTM[0], PTM[1], PTM[2])
     nn = above.size
     row[0] = t
@@ -624,9 +639,12 @@ def _snapshot_row(row, t, qf, vf, C, dofs, T, K0, off, feq, PTM, above):
         row[1 + nn + i] = qf[b + 1]
         row[1 + 2 * nn + i] = qf[b + 2]
         row[1 + 3 * nn + i] = vf[b + 3]
-        row[1 + 4 * nn + i] = C[0, i]
+        row[1 + 4 * nn + i] = 0.0
         row[1 + 5 * nn + i] = PTM[0, above[i]]
         row[1 + 6 * nn + i] = PTM[1, above[i]]
+    for k in range(idx.size):
+        if fn[k] > 0.0:
+            row[1 + 4 * nn + idx[k]] = fn[k]
 
 
 class Snapshots(Observer):
@@ -646,8 +664,7 @@ class Snapshots(Observer):
         self._PTM = np.zeros((3, elems.size))
         self._row = np.empty(1 + len(SNAPSHOT) * self.nn)
         self._above = np.ascontiguousarray(self.elem_above, np.int64)
-        self._idx, self._radius = contact_slots(self.m)
-        self._C = np.zeros((3, self.nn))      # C of a sampled step of a batch
+        self._idx = contact_slots(self.m)[0]
 
     def dimensions(self):
         return {"snapshot": None, "node": int(self.nn)}
@@ -660,7 +677,7 @@ class Snapshots(Observer):
         """One snapshot: a flat row (:data:`SNAPSHOT` after the time), or a dict name -> values
         on the general path."""
         if self._ef is not None:
-            _snapshot_row(self._row, s.t, s.qf, s.vf, s.C, *self._ef, self._PTM, self._above)
+            _snapshot_row(self._row, s.t, s.qf, s.vf, s.fn, self._idx, *self._ef, self._PTM, self._above)
             return self._row
         qn, vn = s.qf.reshape(-1, 6), s.vf.reshape(-1, 6)
         P, T, _ = element_forces(self.m, s.qf, self.elem_above)
@@ -680,9 +697,9 @@ class Snapshots(Observer):
             for i in sampled:
                 self.step(b.state(int(i)), writer)
             return
-        for i in sampled:                            # the wall forces of that step only
-            _scatter_contact(b.fc[i], b.fn[i], self._idx, self._radius, self._C)
-            _snapshot_row(self._row, float(b.t[i]), b.qf[i], b.vf[i], self._C, *self._ef, self._PTM, self._above)
+        for i in sampled:
+            _snapshot_row(self._row, float(b.t[i]), b.qf[i], b.vf[i], b.fn[i], self._idx, *self._ef, self._PTM,
+                          self._above)
             writer.append(self.name, "snapshot", self._row)
 
 
