@@ -122,7 +122,7 @@ def instrument(timers: Timers):
 
     output.ResultWriter.flush = timed_flush
     undo.append((output.ResultWriter, "flush", orig_flush))
-    wrap(observe.Observers, "state", "  the state: contact forces scattered")
+    wrap(observe.Observers, "state", "  the state: contact forces fetched (per step)")
     for cls in (observe.Monitors, observe.Snapshots, observe.Profiles, observe.CollisionObserver):
         for meth in ("step", "observe_batch"):
             if meth in cls.__dict__:

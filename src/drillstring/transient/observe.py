@@ -3,7 +3,7 @@
 An observer declares the variables it owns (:class:`~.output.Variable`: name, dimensions,
 units), sees every accepted state, and writes its own output through the results writer;
 the run loop (:func:`~.run.run_transient`) knows none of them. It talks to one
-:class:`Observers` set, which computes the wall contact of the state once and hands every
+:class:`Observers` set, which fetches the wall contact of the state once and hands every
 observer the same :class:`StepState`::
 
     class Peak(Observer):
@@ -30,7 +30,10 @@ scalar series and the monitor-node quantities, one compiled call per sample),
 :class:`CollisionObserver` (collision events with a hysteresis, seed 002).
 
 Every observer that runs each step does its work in compiled loops over arrays it holds;
-the per-step Python cost is one method call and a few attribute reads.
+the per-step Python cost is one method call and a few attribute reads. A batch of steps
+(:meth:`Observer.observe_batch`) is one compiled call per observer: the standard ones read
+the batch's buffers directly (the contact kernel's forces, not a scattered C), and the
+run's results are those of one step at a time, bit for bit.
 """
 from __future__ import annotations
 
@@ -876,10 +879,13 @@ def default_observers(prep) -> list[Observer]:
 # ---- the set the run loop talks to ----------------------------------------------------------------
 class Observers:
     """The observers of one run: the writer's layout from their declarations, the contact of each
-    state computed once, every observer called in turn.
+    state fetched once, every observer called in turn.
 
     The contact forces come from the FE model's public API (``contact_node_forces``: at an
-    accepted step, the very forces its last residual computed).
+    accepted step, the very forces its last residual computed), or from the batch. The states
+    carry them as the kernel gives them (``fc``, ``fn`` at :func:`contact_slots`' nodes); the
+    wall forces C (3, nn) per node are built from them only when an observer reads ``C`` (the
+    standard observers do not: in a batch of 128 steps, C is 1.3 MB written and read again).
     """
 
     def __init__(self, prep, observers):
