@@ -170,8 +170,15 @@ def summary(st: np.ndarray, hist: np.ndarray, window: float, tributary: np.ndarr
     their duration so far). window: observed time (s); tributary: string length per node (m)."""
     st = st.copy()
     hist = hist.copy()
-    for i in np.nonzero(st[IN_EVENT] > 0)[0]:
-        _close(st, hist, edges, int(i), dt)
+    if np.any(st[IN_EVENT] > 0):
+        # every open event closed as a step clear of the wall closes it (penetration -inf, no
+        # force: collision_step's _close with this dt), through the batch kernel that the run's
+        # observer has already called (a compiled function's first call in a process loads it
+        # from numba's cache, ~4 ms: one function fewer to load)
+        m = st.shape[1]
+        collision_batch_contact(np.array([float(dt)]), np.zeros((1, 6 * m)), np.arange(m, dtype=np.int64),
+                                np.full(m, np.inf), np.zeros((1, m)), 0.0, st, hist, edges, np.zeros(m), np.zeros(m),
+                                np.zeros(3), -np.inf)
     n = st[COUNT]
     with np.errstate(invalid="ignore", divide="ignore"):
         mean_peak = np.where(n > 0, st[PEAK_SUM] / np.maximum(st[CLOSED], 1), 0.0)
