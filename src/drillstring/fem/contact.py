@@ -87,67 +87,72 @@ def contact_pass(qf, vf, cidx, cpar, fc, Fn, f):
     δ ≤ 0 and the law's force is zero: those nodes get exactly 0 (the full sweep gave ±0).
     """
     nc = cidx.shape[0]
-    has_pull = cpar.shape[1] > 9     # a 9-column cpar: the wall cannot pull
+    npar = cpar.shape[1]
+    has_pull = npar > 9              # a 9-column cpar: the wall cannot pull
     act = np.empty(nc, np.int64)     # the nodes that may touch the wall, in order
+    xn = np.empty((3, nc))           # their v, w; then ρ, n1, n2 (rows 2, 0, 1)
     na = 0
+    stribeck = False
     for m in range(nc):
         o = 6 * cidx[m]
         p1, p2, c = qf[o + 1], qf[o + 2], cpar[m, 0]
         act[na] = m
-        na += max(p1 * p1 + p2 * p2, 1e-300) > c * c     # no branch: a store and a conditional count
-        Fn[m] = 0.0
-        fc[m, 0], fc[m, 1], fc[m, 2], fc[m, 3] = 0.0, 0.0, 0.0, 0.0
-    x = np.empty((6, na))          # v, w, u̇, v̇, ẇ, θ̇x of the nodes that may touch the wall
-    for k in range(na):
-        o = 6 * cidx[act[k]]
-        x[0, k] = qf[o + 1]
-        x[1, k] = qf[o + 2]
-        x[2, k] = vf[o]
-        x[3, k] = vf[o + 1]
-        x[4, k] = vf[o + 2]
-        x[5, k] = vf[o + 3]
-    y = np.empty((6, na))          # F_n, n1, n2, circumferential speed, −F_n/S, friction coefficient
+        xn[0, na] = p1
+        xn[1, na] = p2
+        na += max(p1 * p1 + p2 * p2, 1e-300) > c * c     # no branch: stores and a conditional count
+        stribeck |= cpar[m, 7] != cpar[m, 4]
+    Fn[:] = 0.0
+    fc[:, :] = 0.0
+    _normals(xn, na)
+    # The rest of the law, node by node (its parameters read in place: gathering them into
+    # rows for a vector sweep cost more than the sweep saved; the square root and divisions
+    # of the normal are the part that pays).
     for k in range(na):
         m = act[k]
-        p1, p2, va, v1, v2, om = x[0, k], x[1, k], x[2, k], x[3, k], x[4, k], x[5, k]
+        o = 6 * cidx[m]
+        n1, n2, rho = xn[0, k], xn[1, k], xn[2, k]
+        va, v1, v2, om = vf[o], vf[o + 1], vf[o + 2], vf[o + 3]
         c, R, ks, cd, mu, vreg, ds = cpar[m, 0], cpar[m, 1], cpar[m, 2], cpar[m, 3], cpar[m, 4], cpar[m, 5], cpar[m, 6]
-        rho = np.sqrt(max(p1 * p1 + p2 * p2, 1e-300))
         delta = rho - c
         dl = max(delta, 0.0)
-        lin = dl >= ds
-        Fe = ks * (dl - 0.5 * ds) if lin else ks * dl * dl / (2.0 * ds)
-        s = 1.0 if lin else dl / ds          # ds > 0 (WallContact checks it)
-        n1 = p1 / rho
-        n2 = p2 / rho
+        if dl >= ds:         # nearly every node on the wall: a predictable branch without divisions
+            Fe = ks * (dl - 0.5 * ds)
+            s = 1.0
+        else:
+            Fe = ks * dl * dl / (2.0 * ds)
+            s = dl / ds          # ds > 0 (WallContact checks it)
         F = Fe + cd * s * (n1 * v1 + n2 * v2)
-        pull = has_pull and cpar[m, min(9, cpar.shape[1] - 1)] != 0.0
+        pull = has_pull and cpar[m, min(9, npar - 1)] != 0.0
         F = F if (delta > 0.0 and (F > 0.0 or pull)) else 0.0
         Fp = max(F, 0.0)            # friction from the pressing part only
         Vp = -n2 * v1 + n1 * v2 + R * om          # circumferential sliding speed, e = (−n2, n1)
         S = max(np.sqrt(va * va + Vp * Vp + vreg * vreg), 1e-300)   # > 0 off the wall at rest too
-        y[0, k], y[1, k], y[2, k], y[3, k], y[4, k], y[5, k] = F, n1, n2, Vp, -Fp / S, mu
-        x[1, k] = S                 # row 1 (w) is read for this node: it keeps S for the Stribeck sweep
-    stribeck = False
-    for m in range(nc):
-        stribeck |= cpar[m, 7] != cpar[m, 4]
-    if stribeck:    # μ(S) = μ + (μ_s − μ) exp(−(S/v_s)²): exp in a sweep of its own
-        for k in range(na):
-            m = act[k]
-            z = x[1, k] / cpar[m, 8]
-            y[5, k] += (cpar[m, 7] - cpar[m, 4]) * np.exp(-z * z)
-    for k in range(na):
-        m = act[k]
-        F, n1, n2, Vp, b, mu = y[0, k], y[1, k], y[2, k], y[3, k], y[4, k], y[5, k]
+        b = -Fp / S
+        if stribeck:    # μ(S) = μ + (μ_s − μ) exp(−(S/v_s)²) at every node once one node has it
+            z = S / cpar[m, 8]
+            mu += (cpar[m, 7] - cpar[m, 4]) * np.exp(-z * z)
         a = mu * b
         fp = a * Vp
         Fn[m] = F
-        o = 6 * cidx[m]
-        f0, f1, f2, f3 = a * x[2, k], -F * n1 - fp * n2, -F * n2 + fp * n1, cpar[m, 1] * fp
+        f0, f1, f2, f3 = a * va, -F * n1 - fp * n2, -F * n2 + fp * n1, R * fp
         fc[m, 0], fc[m, 1], fc[m, 2], fc[m, 3] = f0, f1, f2, f3
         f[o] -= f0
         f[o + 1] -= f1
         f[o + 2] -= f2
         f[o + 3] -= f3
+
+
+@njit(cache=True, error_model="numpy")
+def _normals(xn, na):
+    """ρ = √max(v² + w², 1e-300) and the unit normal (v, w)/ρ of :func:`contact_pass`'s first
+    na nodes, in place: rows (v, w, ·) become (n1, n2, ρ). A sweep of its own over contiguous
+    rows, so it vectorizes (the square root and the two divisions, 4 nodes at a time)."""
+    for k in range(na):
+        p1, p2 = xn[0, k], xn[1, k]
+        rho = np.sqrt(max(p1 * p1 + p2 * p2, 1e-300))
+        xn[0, k] = p1 / rho
+        xn[1, k] = p2 / rho
+        xn[2, k] = rho
 
 
 @njit(cache=True)
