@@ -375,17 +375,20 @@ def _monitor_rows(out, qf, vf, af, mon, cm, PTM, ms, A, c, I, J):
 
 
 @njit(cache=True)
-def _fill_row(row, qf, vf, af, mon, cm, sel, props, axial_top, extra, dofs, TK, OF, PTM):
+def _fill_row(row, qf, vf, af, mon, fc, fn, pos, radius, cm, sel, props, axial_top, extra, dofs, TK, OF, PTM):
     """A sample row in place: time, the series of :data:`SERIES` (their order), then the
     monitor block (rows of :func:`_monitor_rows`, flattened row by row).
 
-    cm (3, nm): C[:, mon] (:func:`_monitor_rows`); sel: the sampled elements' rows for the top
+    fc (nc, 4), fn (nc,): the contact kernel's forces, pos (nm,): each monitor node's contact
+    slot (−1: none), radius (nc,): C[:, mon] into the scratch cm (3, nm) by
+    :func:`_contact_at_nodes`; sel: the sampled elements' rows for the top
     element, then each monitor's; props (4, nm):
     area, outer radius, I, J of the monitors' elements; extra: (t, top-drive torque, WOB, TOB,
     Newton iterations, substeps); dofs, TK = (T, K₀), OF = (offset, f_eq): the sampled
     elements' end-force operator (:func:`_end_forces`), or no rows when PTM (3, k) already holds
     their tension, torque and bending moment.
     """
+    _contact_at_nodes(fc, fn, pos, radius, cm)
     if dofs.shape[0] > 0:
         _end_forces(qf, dofs, TK[0], TK[1], OF[0], OF[1], PTM[0], PTM[1], PTM[2])
     nn = qf.shape[0] // 6
@@ -461,14 +464,14 @@ def _fill_rows(rows, k, every, t, qf, vf, af, mon, fc, fn, pos, radius, sel, pro
     for b in range(t.size):
         if k[b] % every != 0:
             continue
-        _contact_at_nodes(fc[b], fn[b], pos, radius, cm)
         extra[0] = t[b]
         extra[1] = terms[b, 0]
         extra[2] = terms[b, 1]
         extra[3] = terms[b, 2]
         extra[4] = n_iter[b]
         extra[5] = n_sub[b]
-        _fill_row(rows[j], qf[b], vf[b], af[b], mon, cm, sel, props, axial_top, extra, dofs, TK, OF, PTM)
+        _fill_row(rows[j], qf[b], vf[b], af[b], mon, fc[b], fn[b], pos, radius, cm, sel, props, axial_top, extra,
+                  dofs, TK, OF, PTM)
         j += 1
     return j, sink
 
@@ -563,11 +566,12 @@ class Monitors(Observer):
     def attributes(self):
         return {"monitor_labels": json.dumps(self.labels)}
 
-    def _terms(self, s: StepState) -> np.ndarray:
-        """(top-drive torque, WOB, TOB) of the step: the batch's, or the run's terms (at this step)."""
-        prep, x = self.prep, np.empty(3)
+    def _terms(self, s: StepState, x: np.ndarray) -> np.ndarray:
+        """x (3,) := (top-drive torque, WOB, TOB) of the step: the batch's, or the run's terms
+        (which are at this step)."""
+        prep = self.prep
         if s.terms is not None:
-            x[:] = s.terms
+            x[0], x[1], x[2] = s.terms
         else:
             x[0] = prep.top_drive.last if prep.top_drive is not None else 0.0
             x[1], x[2] = prep.bit.last if prep.bit is not None else (0.0, 0.0)
@@ -577,15 +581,14 @@ class Monitors(Observer):
         """One row of the ``time`` group (:data:`TIME_VARS`, then the :data:`MONITOR` blocks)."""
         x = self._extra
         x[0] = s.t
-        x[1:4] = self._terms(s)
+        self._terms(s, x[1:4])
         x[4], x[5] = s.n_iter, s.n_substeps
         ef = self._ef
         if ef is None:      # a bent housing among the sampled elements: the general path
             self._PTM[:] = element_forces(self.m, s.qf, self.sample_elems)
             ef = self._none
-        _contact_at_nodes(s.fc, s.fn, self._pos, self._radius, self._cm)
-        _fill_row(self._row, s.qf, s.vf, s.af, self.mon, self._cm, self.sel, self.props, self._axial_top, x, *ef,
-                  self._PTM)
+        _fill_row(self._row, s.qf, s.vf, s.af, self.mon, s.fc, s.fn, self._pos, self._radius, self._cm, self.sel,
+                  self.props, self._axial_top, x, *ef, self._PTM)
         return self._row
 
     def start(self, s, writer):
@@ -595,7 +598,7 @@ class Monitors(Observer):
         # the initial row through the batches' compiled call (a batch of one; row(s) would be
         # another compiled function to load, a few ms, in every run that then goes in batches)
         one = BatchState(np.zeros(1, np.int64), np.array([s.t], float), s.qf[None], s.vf[None], s.af[None], None,
-                         np.array([s.n_iter], float), np.array([s.n_substeps], float), self._terms(s)[None],
+                         np.array([s.n_iter], float), np.array([s.n_substeps], float), self._terms(s, np.empty(3))[None],
                          s.fc[None], s.fn[None])
         self.observe_batch(one, writer, every=1)
 
