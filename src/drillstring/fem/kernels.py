@@ -557,6 +557,92 @@ def _tangent_quadrant(e, i0, j0, Pe, spe, g, axial_row, KGn, Gn, vd, geo, dyn, c
 
 
 @njit(cache=True)
+def _tangent_nodes(qf, vf, dyn, ns, kd, cd, cidx, cpar, me, ub, dcoef, bnode, bG, blocks, fr, D, cK, cC):
+    """The node terms of :func:`tangent_kernel`: − the contact and friction Jacobians (Jv only
+    with dyn), − unbalance, − drag, point-mass gyroscopics.
+
+    Each entry the laws set goes straight into its block (or CSR slot) as :func:`_flush_node`
+    adds it: left out where its K and C parts are both zero or a DOF is fixed, else
+    cK K + cC C added. Written out in loops without calls (the 6×6 temporaries swept entry by
+    entry, or a helper per entry, cost more than the laws: a call with arrays brings their
+    reference counts) and with the branch on ``blocks`` outside the entries' loops."""
+    fq = np.empty(4)
+    jq = np.empty((4, 4))
+    jv = np.empty((4, 4))
+    zv = np.full((4, 4), -0.0)       # −(−0.0) = +0.0: the C part without dyn, as before
+    jc = jv if dyn else zv
+    for m in range(cidx.shape[0]):
+        nd = cidx[m]
+        o = 6 * nd
+        Fn = contact_node(qf[o + 1], qf[o + 2], vf[o], vf[o + 1], vf[o + 2], vf[o + 3], cpar[m, 0], cpar[m, 1],
+                          cpar[m, 2], cpar[m, 3], cpar[m, 4], cpar[m, 5], cpar[m, 6], cpar[m, 7], cpar[m, 8],
+                          cpar[m, 9] if cpar.shape[1] > 9 else 0.0, fq, jq, jv, True)
+        if not Fn > 0.0:
+            continue
+        if blocks:
+            for i in range(4):
+                for j in range(4):
+                    xk = -jq[i, j]
+                    xc = -jc[i, j]
+                    if (xk != 0.0 or xc != 0.0) and fr[o + i] != 0 and fr[o + j] != 0:
+                        D[nd, i, j] += cK * xk + cC * xc
+        else:
+            for i in range(4):
+                for j in range(4):
+                    xk = -jq[i, j]
+                    xc = -jc[i, j]
+                    if xk != 0.0 or xc != 0.0:
+                        sl = ns[nd * 36 + i * 6 + j]
+                        kd[sl] += xk
+                        cd[sl] += xc
+    if not dyn:
+        return
+    for n in range(me.shape[0]):     # unbalance: entries (1, 3) and (2, 3)
+        if me[n] != 0.0:
+            o = 6 * n
+            _, _, tv, tw, wv, ww = unbalance_node(qf[o + 3], vf[o + 3], me[n], ub[n])
+            for i in range(1, 3):
+                xk = -tv if i == 1 else -tw
+                xc = -wv if i == 1 else -ww
+                if not (xk != 0.0 or xc != 0.0):
+                    continue
+                if not blocks:
+                    sl = ns[n * 36 + i * 6 + 3]
+                    kd[sl] += xk
+                    cd[sl] += xc
+                elif fr[o + i] != 0 and fr[o + 3] != 0:
+                    D[n, i, 3] += cK * xk + cC * xc
+    for n in range(dcoef.shape[0]):   # drag: C entries (1, 1), (1, 2), (2, 1), (2, 2)
+        if dcoef[n] != 0.0:
+            o = 6 * n
+            _, _, j11, j12, j22 = drag_node(vf[o + 1], vf[o + 2], dcoef[n], _DRAG_V_REG)
+            for i in range(1, 3):
+                for j in range(1, 3):
+                    xc = -j11 if i + j == 2 else (-j22 if i + j == 4 else -j12)
+                    if not xc != 0.0:
+                        continue
+                    if not blocks:
+                        sl = ns[n * 36 + i * 6 + j]
+                        kd[sl] += 0.0
+                        cd[sl] += xc
+                    elif fr[o + i] != 0 and fr[o + j] != 0:
+                        D[n, i, j] += cK * 0.0 + cC * xc
+    Nk = np.zeros((6, 6))
+    Nc = np.empty((6, 6))     # every entry set per node below
+    for m in range(bnode.shape[0]):
+        nd = bnode[m]
+        o = 6 * nd
+        w = vf[o + 3]
+        for i in range(6):
+            s = 0.0
+            for j in range(6):
+                Nc[i, j] = w * bG[m, i, j]
+                s += bG[m, i, j] * vf[o + j]
+            Nc[i, 3] += s
+        _flush_node(blocks, kd, cd, ns, nd, Nk, Nc, fr, D, cK, cC)
+
+
+@njit(cache=True)
 def tangent_kernel(qf, vf, dyn, scale, geo, Pfix, Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, KGn, Gn, axial_row,
                    es, ns, kd, cd, cidx, cpar, me, ub, dcoef, bnode, bG, blocks, fr, D, L, U, cK, cC):
     """Add the state-dependent parts of K = ∂r/∂q and (with dyn) C = ∂r/∂v to CSR data kd, cd,
@@ -617,50 +703,5 @@ def tangent_kernel(qf, vf, dyn, scale, geo, Pfix, Tb, dmis, EAL, rp, col, ev, gr
                     Xk[i, j] = vk
                     Xc[i, j] = vc
             _flush_elem(blocks, kd, cd, es, e, Xk, Xc, fr, D, L, U, cK, cC)
-    fq = np.empty(4)
-    jq = np.empty((4, 4))
-    jv = np.empty((4, 4))
-    Nk = np.zeros((6, 6))
-    Nc = np.zeros((6, 6))
-    for m in range(cidx.shape[0]):
-        nd = cidx[m]
-        o = 6 * nd
-        Fn = contact_node(qf[o + 1], qf[o + 2], vf[o], vf[o + 1], vf[o + 2], vf[o + 3], cpar[m, 0], cpar[m, 1],
-                          cpar[m, 2], cpar[m, 3], cpar[m, 4], cpar[m, 5], cpar[m, 6], cpar[m, 7], cpar[m, 8],
-                          cpar[m, 9] if cpar.shape[1] > 9 else 0.0, fq, jq, jv, True)
-        if Fn > 0.0:
-            for i in range(4):
-                for j in range(4):
-                    Nk[i, j] = -jq[i, j]
-                    Nc[i, j] = -jv[i, j] if dyn else 0.0
-            _flush_node(blocks, kd, cd, ns, nd, Nk, Nc, fr, D, cK, cC)
-    Nk[:, :] = 0.0
-    Nc[:, :] = 0.0
-    if not dyn:
-        return P
-    for n in range(me.shape[0]):
-        if me[n] != 0.0:
-            o = 6 * n
-            _, _, tv, tw, wv, ww = unbalance_node(qf[o + 3], vf[o + 3], me[n], ub[n])
-            Nk[1, 3], Nk[2, 3], Nc[1, 3], Nc[2, 3] = -tv, -tw, -wv, -ww
-            _flush_node(blocks, kd, cd, ns, n, Nk, Nc, fr, D, cK, cC)
-    Nk[:, :] = 0.0
-    Nc[:, :] = 0.0
-    for n in range(dcoef.shape[0]):
-        if dcoef[n] != 0.0:
-            o = 6 * n
-            _, _, j11, j12, j22 = drag_node(vf[o + 1], vf[o + 2], dcoef[n], _DRAG_V_REG)
-            Nc[1, 1], Nc[1, 2], Nc[2, 1], Nc[2, 2] = -j11, -j12, -j12, -j22
-            _flush_node(blocks, kd, cd, ns, n, Nk, Nc, fr, D, cK, cC)
-    for m in range(bnode.shape[0]):
-        nd = bnode[m]
-        o = 6 * nd
-        w = vf[o + 3]
-        for i in range(6):
-            s = 0.0
-            for j in range(6):
-                Nc[i, j] = w * bG[m, i, j]
-                s += bG[m, i, j] * vf[o + j]
-            Nc[i, 3] += s
-        _flush_node(blocks, kd, cd, ns, nd, Nk, Nc, fr, D, cK, cC)
+    _tangent_nodes(qf, vf, dyn, ns, kd, cd, cidx, cpar, me, ub, dcoef, bnode, bG, blocks, fr, D, cK, cC)
     return P
