@@ -453,3 +453,38 @@ def test_compiled_end_forces_of_the_sampler_match_the_model():
     assert np.abs(T + s[:, 9]).max() <= 1e-12 * scale
     assert np.abs(Mb - np.hypot(s[:, 10], s[:, 11])).max() <= 1e-12 * scale
     assert build(bends=True).end_force_operator(np.array([8, 9])) is None
+
+
+@pytest.mark.parametrize("pull", [True, False])     # a 10-column cpar (pull flags) / 9 columns
+def test_contact_pass_on_shuffled_gapped_nodes(pull):
+    """contact_pass on contact nodes in no order and with gaps (its compaction and the vector
+    sweep of the normals keep each node's own values): the per-node law's forces at those nodes,
+    −force added to f there and nothing elsewhere."""
+    from drillstring.fem.contact import contact_kernel, contact_pass
+    rng = np.random.default_rng(8)
+    nn, n = 60, 25
+    cidx = rng.permutation(nn)[:n].astype(np.int64)
+    c = rng.uniform(0.01, 0.03, n)
+    rho = c * rng.choice([0.5, 1.0 + 1e-7, 1.01, 1.2], n)
+    ang = rng.uniform(-np.pi, np.pi, n)
+    qf, vf = rng.normal(scale=1e-3, size=6 * nn), rng.normal(scale=0.3, size=6 * nn)
+    qf[6 * cidx + 1], qf[6 * cidx + 2] = rho * np.cos(ang), rho * np.sin(ang)
+    x, xd = qf.reshape(-1, 6)[cidx, :4].copy(), vf.reshape(-1, 6)[cidx, :4].copy()
+    mu = np.where(np.arange(n) % 4 == 0, 0.0, 0.3)
+    par = [c, np.full(n, 0.06), np.full(n, 1e7), np.full(n, 2e4), mu, np.full(n, 0.01), np.full(n, 1e-3),
+           np.where(np.arange(n) % 2 == 0, 1.4, 1.0) * mu, np.full(n, 0.2)]
+    if pull:
+        par.append((np.arange(n) % 3 == 0).astype(float))
+    f_ref, _, _, Fn_ref = contact_kernel(x, xd, *par)
+    assert 5 < np.count_nonzero(Fn_ref) < n - 5 and (not pull or np.any(Fn_ref < 0))   # on and off the wall
+    f0 = rng.normal(size=6 * nn)
+    fc, Fn, f = np.full((n, 4), 7.0), np.full(n, 7.0), f0.copy()
+    contact_pass(qf, vf, cidx, np.ascontiguousarray(np.stack(par, axis=1)), fc, Fn, f)
+    # round-off only: the sweep and the per-node law do the same arithmetic in other code
+    assert np.abs(Fn - Fn_ref).max() <= 1e-12 * np.abs(Fn_ref).max()
+    assert np.abs(fc - f_ref).max() <= 1e-12 * np.abs(f_ref).max()
+    df = (f - f0).reshape(-1, 6)
+    assert np.array_equal(f.reshape(-1, 6)[cidx, :4], f0.reshape(-1, 6)[cidx, :4] - fc)
+    rest = np.ones(nn, bool)
+    rest[cidx] = False
+    assert not df[rest].any() and not df[:, 4:].any()
