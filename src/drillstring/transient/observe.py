@@ -51,7 +51,19 @@ G_ACC = 9.80665
 
 
 # ---- the state an observer sees --------------------------------------------------------------
-class StepState:
+class _LazyWallForces:
+    """The wall forces C of a state or batch, built on first read when ``_C`` is a callable."""
+
+    __slots__ = ()
+
+    @property
+    def C(self) -> np.ndarray:
+        if callable(self._C):
+            self._C = self._C()
+        return self._C
+
+
+class StepState(_LazyWallForces):
     """One accepted state of the run (arrays are the run's buffers: read them, copy what you keep).
 
     k: step number (0: the initial state); t: time (s); qf, vf, af: full displacement,
@@ -72,11 +84,6 @@ class StepState:
         self.k, self.t, self.qf, self.vf, self.af, self._C = k, t, qf, vf, af, C
         self.n_iter, self.n_substeps, self.terms, self.fc, self.fn = n_iter, n_substeps, terms, fc, fn
 
-    @property
-    def C(self) -> np.ndarray:
-        if callable(self._C):
-            self._C = self._C()
-        return self._C
 
     @property
     def contact_force(self):
@@ -91,7 +98,7 @@ class StepState:
         return self.C[2]
 
 
-class BatchState:
+class BatchState(_LazyWallForces):
     """A batch of consecutive accepted steps, leading axis the step (arrays are the run's
     buffers: read them, copy what you keep).
 
@@ -112,11 +119,6 @@ class BatchState:
         self.k, self.t, self.qf, self.vf, self.af, self._C = k, t, qf, vf, af, C
         self.n_iter, self.n_substeps, self.terms, self.fc, self.fn = n_iter, n_substeps, terms, fc, fn
 
-    @property
-    def C(self) -> np.ndarray:
-        if callable(self._C):
-            self._C = self._C()
-        return self._C
 
     def __len__(self):
         return len(self.t)
