@@ -415,14 +415,24 @@ def expand_free(q, v, a, runs, pdof, pq, pv, qf, vf, af):
     """Full vectors from the free DOFs: qf, vf (and af unless empty) take q, v, a at the free
     DOFs (``runs``: :func:`free_runs`) and the prescribed values pq, pv at ``pdof`` (their
     acceleration stays 0 here: it enters the residual through M_fp a_p, see
-    :func:`reduce_forces`). Slice copies per run: they vectorize, an indexed loop does not."""
+    :func:`reduce_forces`). Slice copies per run: they vectorize, an indexed loop does not. The
+    fixed DOFs between the runs are set to 0 here, so qf, vf, af may come uninitialized."""
     inertia = af.shape[0] > 0
+    end = 0                          # the end of the last run: fixed DOFs up to the next one
     for r in range(runs.shape[0]):
         k0, i0, ln = runs[r, 0], runs[r, 1], runs[r, 2]
+        qf[end:i0] = 0.0
+        vf[end:i0] = 0.0
         qf[i0:i0 + ln] = q[k0:k0 + ln]
         vf[i0:i0 + ln] = v[k0:k0 + ln]
         if inertia:
+            af[end:i0] = 0.0
             af[i0:i0 + ln] = a[k0:k0 + ln]
+        end = i0 + ln
+    qf[end:] = 0.0
+    vf[end:] = 0.0
+    if inertia:
+        af[end:] = 0.0
     for p in range(pdof.shape[0]):
         qf[pdof[p]] = pq[p]
         vf[pdof[p]] = pv[p]
@@ -465,8 +475,8 @@ def residual_kernel(q, v, a, free, pdof, pq, pv, pa, md):
     nf = md.grav.shape[0]
     n = free.shape[0]
     inertia = a.shape[0] > 0
-    qf, vf = np.zeros(nf), np.zeros(nf)
-    af = np.zeros(nf if inertia else 0)
+    qf, vf = np.empty(nf), np.empty(nf)          # every entry set by expand_free
+    af = np.empty(nf if inertia else 0)
     expand_free(q, v, a, md.runs, pdof, pq, pv, qf, vf, af)
     f, fm, P, fc, Fn = dynamic_forces(qf, vf, af, md)
     r = np.empty(n)

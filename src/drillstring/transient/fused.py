@@ -77,7 +77,7 @@ def balance_kernel(x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, free, pdof, 
     """
     n = free.shape[0]
     red = np.empty((6, n))             # written in place: no temporaries, no row copies
-    full = np.zeros((3, md.grav.shape[0]))
+    full = np.empty((3, md.grav.shape[0]))     # every entry set by expand_free (fixed DOFs 0)
     R, g, a, v, q, Ma = red[0], red[1], red[2], red[3], red[4], red[5]
     kinematics_into(x, c0, q_n, v_tilde, bh2, gh, a, v, q)
     qf, vf, af = full[0], full[1], full[2]
