@@ -1,10 +1,14 @@
 """Small results of every analysis for the output tests (computed once per session)."""
 from __future__ import annotations
 
+import sys
 from functools import lru_cache
 from pathlib import Path
 
 from drillstring.case import case_from_dict, load_case
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "transient"))
+from transient_cases import short_well_dict  # noqa: E402  (the short test well, one definition)
 
 ROOT = Path(__file__).resolve().parents[2]
 EX = ROOT / "examples"
@@ -64,26 +68,10 @@ def torsion():
 
 
 def short_transient_case():
-    """A 420 m build-and-hold well with a Jinqian-like string; 15 ms simulated."""
-    return case_from_dict({
-        "name": "short output test well",
-        "well": {"plan": {"azimuth": "0 deg", "station_step": "10 m", "td": "420 m",
-                          "segment": [{"kind": "vertical", "to_md": "150 m"},
-                                      {"kind": "build", "build_rate": "8 deg/30 m", "to_inc": "70 deg"},
-                                      {"kind": "hold", "to_md": "420 m"}]}},
-        "hole": [{"kind": "open_hole", "md_top": "0 m", "diameter": "152.4 mm", "friction": 0.3}],
-        "mud": {"density": "0 kg/m3"},
-        "string": {"component": [
-            {"kind": "bit", "od": "152.4 mm", "length": "0.3 m"},
-            {"kind": "drill_collar", "od": "120 mm", "id": "57.2 mm", "length": "9.19 m"},
-            {"kind": "stabilizer", "od": "120 mm", "id": "57.2 mm", "blade_od": "146.1 mm", "length": "1.05 m"},
-            {"kind": "drill_collar", "od": "120 mm", "id": "57.2 mm", "length": "17.58 m"},
-            {"kind": "heavy_weight", "catalogue": "4 in HWDP", "length": "90 m"},
-            {"kind": "drill_pipe", "catalogue": "4 in DP 14 ppf", "length": "fill"}]},
-        "operation": {"wob": "20 kN", "rpm": "60 rpm", "friction": 0.3},
-        "mesh": {"element_length": "10 m", "bha_element_length": "3 m"},
-        "simulation": {"run": "off_bottom", "duration": "0.015 s", "monitor": {"md": [100, 300]}},
-    })
+    """A 420 m build-and-hold well with a Jinqian-like string (tests/transient's short well); 15 ms simulated."""
+    return case_from_dict(short_well_dict(
+        name="short output test well",
+        simulation={"run": "off_bottom", "duration": "0.015 s", "monitor": {"md": [100, 300]}}))
 
 
 @lru_cache(maxsize=None)

@@ -30,6 +30,9 @@ from typing import Callable
 
 import drillstring.cli  # noqa: F401  (imported once here: each class forks a child with it loaded)
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "transient"))
+from transient_cases import short_well_dict  # noqa: E402  (the short test well, one definition)
+
 TIME_LIMIT = float(os.environ.get("BADINPUT_TIME_LIMIT", 20.0))          # s per class (a hang is anything longer; refusals take ~0.1 s)
 MEM_LIMIT = 3 * 2 ** 30    # bytes of address space for the child: "10**10**10" must not eat the machine
 QUICK = 1.0                # s: unit-expression attacks must be refused within this (the issue's "under a second")
@@ -37,26 +40,9 @@ QUICK = 1.0                # s: unit-expression attacks must be refused within t
 
 def base_case() -> dict:
     """A small, valid FE case (the short test well of tests/transient): 420 m, build to 70°."""
-    return {
-        "name": "bad-input base case",
-        "well": {"plan": {"azimuth": "0 deg", "station_step": "10 m", "td": "420 m",
-                          "segment": [{"kind": "vertical", "to_md": "150 m"},
-                                      {"kind": "build", "build_rate": "8 deg/30 m", "to_inc": "70 deg"},
-                                      {"kind": "hold", "to_md": "420 m"}]}},
-        "hole": [{"kind": "open_hole", "md_top": "0 m", "diameter": "152.4 mm", "friction": 0.3}],
-        "mud": {"density": "0 kg/m3"},
-        "string": {"component": [
-            {"kind": "bit", "od": "152.4 mm", "length": "0.3 m"},
-            {"kind": "drill_collar", "od": "120 mm", "id": "57.2 mm", "length": "9.19 m"},
-            {"kind": "stabilizer", "od": "120 mm", "id": "57.2 mm", "blade_od": "146.1 mm", "length": "1.05 m"},
-            {"kind": "drill_collar", "od": "120 mm", "id": "57.2 mm", "length": "17.58 m"},
-            {"kind": "heavy_weight", "catalogue": "4 in HWDP", "length": "90 m"},
-            {"kind": "drill_pipe", "catalogue": "4 in DP 14 ppf", "length": "fill"}]},
-        "operation": {"wob": "20 kN", "rpm": "60 rpm", "friction": 0.3},
-        "mesh": {"element_length": "10 m", "bha_element_length": "3 m"},
-        "simulation": {"run": "drilling", "duration": "0.03 s",
-                       "monitor": {"md": ["120 m", "250 m"]}},
-    }
+    return short_well_dict(name="bad-input base case",
+                           simulation={"run": "drilling", "duration": "0.03 s",
+                                       "monitor": {"md": ["120 m", "250 m"]}})
 
 
 # ------------------------------------------------------------------ a minimal TOML writer

@@ -9,8 +9,14 @@ from drillstring.case import case_from_dict
 def short_well(simulation=None, build_rate="8 deg/30 m", friction=0.3, wob="20 kN", rpm="60 rpm",
                element_length="10 m"):
     """Vertical 150 m, build to 70°, hold to 420 m MD; 152.4 mm hole; a Jinqian-like string."""
+    return case_from_dict(short_well_dict(simulation, build_rate, friction, wob, rpm, element_length))
+
+
+def short_well_dict(simulation=None, build_rate="8 deg/30 m", friction=0.3, wob="20 kN", rpm="60 rpm",
+                    element_length="10 m", name="short transient test well"):
+    """:func:`short_well`'s case as a fresh plain dict (the tests of other folders start from it)."""
     d = {
-        "name": "short transient test well",
+        "name": name,
         "well": {"plan": {"azimuth": "0 deg", "station_step": "10 m", "td": "420 m",
                           "segment": [{"kind": "vertical", "to_md": "150 m"},
                                       {"kind": "build", "build_rate": build_rate, "to_inc": "70 deg"},
@@ -29,7 +35,7 @@ def short_well(simulation=None, build_rate="8 deg/30 m", friction=0.3, wob="20 k
     }
     if simulation is not None:
         d["simulation"] = copy.deepcopy(simulation)
-    return case_from_dict(d)
+    return d
 
 
 def vertical_collar(simulation, length=12.0, hole="400 mm", element="1 m"):
