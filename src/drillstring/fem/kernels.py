@@ -631,7 +631,7 @@ def _tangent_nodes(qf, vf, dyn, ns, kd, cd, cidx, cpar, me, ub, dcoef, bnode, bG
                     xc = -j11 if i + j == 2 else (-j22 if i + j == 4 else -j12)
                     if not xc != 0.0:
                         continue
-                    if not blocks:
+                    if not blocks:       # the zero K part added too, as _flush_node adds it (−0.0 → +0.0)
                         sl = ns[n * 36 + i * 6 + j]
                         kd[sl] += 0.0
                         cd[sl] += xc
