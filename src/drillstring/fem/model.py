@@ -56,7 +56,8 @@ from .boundary import Supports
 from .contact import contact_kernel, damping_ratio
 from .geometry import chord_frames, geometric_offsets, transformation_matrix, transformations
 from .kernels import (ResidualData, compact_element_data, contact_forces, element_pass, free_runs, lanes_data,
-                      residual_kernel, tangent_kernel)
+                      residual_kernel)
+from .tangent import tangent_kernel
 from .loads import G_ACC, added_mass_per_length, gravity_element_loads
 from .section import area, polar_moment, poisson, second_moment, shear_coefficient
 

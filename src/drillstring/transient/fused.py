@@ -32,7 +32,8 @@ import numpy as np
 from numba import njit
 
 from ..controls import pi_torque
-from ..fem.kernels import dynamic_forces, expand_free, reduce_forces, tangent_kernel
+from ..fem.kernels import dynamic_forces, expand_free, reduce_forces
+from ..fem.tangent import tangent_kernel
 from ..integrators.generalized_alpha import _predict, _update, balance_into, kinematics_into
 from ..integrators.linalg import _MAX_GROWTH, Factorization, _bt_factor6, _bt_solve6
 from .bitrock import LAW_PI_TOP_DRIVE, LAW_RATE_INDEPENDENT_BIT, rate_independent_law
