@@ -87,10 +87,17 @@ def contact_pass(qf, vf, cidx, cpar, fc, Fn, f):
     δ ≤ 0 and the law's force is zero: those nodes get exactly 0 (the full sweep gave ±0).
     """
     nc = cidx.shape[0]
+    contact_pass_into(qf, vf, cidx, cpar, fc, Fn, f, np.empty(nc, np.int64), np.empty((3, nc)))
+
+
+@njit(cache=True, error_model="numpy")
+def contact_pass_into(qf, vf, cidx, cpar, fc, Fn, f, act, xn):
+    """:func:`contact_pass` with its scratch from the caller: act (nc,) int64, xn (3,nc) (a
+    caller that evaluates many residuals allocates them once)."""
+    nc = cidx.shape[0]
     npar = cpar.shape[1]
     has_pull = npar > 9              # a 9-column cpar: the wall cannot pull
-    act = np.empty(nc, np.int64)     # the nodes that may touch the wall, in order
-    xn = np.empty((3, nc))           # their v, w; then ρ, n1, n2 (rows 2, 0, 1)
+    # act: the nodes that may touch the wall, in order; xn: their v, w; then ρ, n1, n2 (rows 2, 0, 1)
     na = 0
     stribeck = False
     for m in range(nc):

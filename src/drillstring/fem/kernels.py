@@ -30,7 +30,7 @@ from numba import njit
 
 from . import lanes_gen
 from ._lanes import LANES, NOUT, NROW, element_lanes
-from .contact import contact_pass
+from .contact import contact_pass, contact_pass_into
 from .loads import drag_node, unbalance_node
 
 _DRAG_V_REG = 1e-4   # m/s, regularization of |V| in the fluid drag
@@ -324,8 +324,20 @@ def element_pass_lanes(qf, vf, af, geo, lanes, ray_a, ray_b, f, fm, P):
     fm += Σ Tᵀ M T a, P (ne,) the axial force. The law written out over lanes (module
     :mod:`.lanes_gen`); the same operations as the sweeps of :func:`element_pass`'s compact
     predecessor, bit for bit."""
+    element_pass_lanes_into(qf, vf, af, geo, lanes, ray_a, ray_b, f, fm, P, np.empty(lanes_out_size(lanes)))
+
+
+@njit(cache=True)
+def lanes_out_size(lanes):
+    """The size of the lane kernel's output (its scratch) for the element data ``lanes``."""
+    return lanes.shape[0] // NROW * NOUT
+
+
+@njit(cache=True)
+def element_pass_lanes_into(qf, vf, af, geo, lanes, ray_a, ray_b, f, fm, P, out):
+    """:func:`element_pass_lanes` with the lane kernel's output in ``out`` (the caller's
+    scratch, :func:`lanes_out_size`; every entry the scatter reads is written first)."""
     ne = P.shape[0]
-    out = np.empty(lanes.shape[0] // NROW * NOUT)
     element_lanes(np.ascontiguousarray(qf), np.ascontiguousarray(vf), np.ascontiguousarray(af), geo, lanes, ne,
                   ray_a, ray_b, out)
     _scatter_lanes(out, ne, f, fm if af.shape[0] > 0 else fm[:0], P)
@@ -336,8 +348,16 @@ def dynamic_element_pass(qf, vf, af, geo, Pfix, Tb, dmis, EAL, rp, col, ev, grp,
                          ray_a, ray_b, f, fm, P):
     """The element forces of a dynamic residual: :func:`element_pass_lanes` when the model
     has lane data (lanes with chunks), else :func:`element_pass`."""
+    dynamic_element_pass_into(qf, vf, af, geo, Pfix, Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, lanes, ray_a, ray_b,
+                              f, fm, P, np.empty(lanes_out_size(lanes)))
+
+
+@njit(cache=True)
+def dynamic_element_pass_into(qf, vf, af, geo, Pfix, Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, lanes,
+                              ray_a, ray_b, f, fm, P, out):
+    """:func:`dynamic_element_pass` with the lane kernel's scratch ``out`` from the caller."""
     if lanes.shape[0] > 0:
-        element_pass_lanes(qf, vf, af, geo, lanes, ray_a, ray_b, f, fm, P)
+        element_pass_lanes_into(qf, vf, af, geo, lanes, ray_a, ray_b, f, fm, P, out)
     else:
         element_pass(qf, vf, af, True, 1.0, geo, Pfix, Tb, dmis, EAL, rp, col, ev, grp, gcol, gv, ray_a, ray_b,
                      f, fm, P)
@@ -348,17 +368,34 @@ def dynamic_forces(qf, vf, af, md):
     """Both passes of a dynamic residual at full qf, vf (af empty: no inertia) of the model
     ``md`` (:class:`ResidualData`): the full force f, inertia M a (empty without af), element
     axial forces P, and the contact force (nc,4) and normal force (nc,) at the contact nodes."""
-    nf = qf.shape[0]
-    f = np.zeros(nf)
-    fm = np.zeros(nf if af.shape[0] > 0 else 0)
-    P = np.empty(md.Tb.shape[1])
-    dynamic_element_pass(qf, vf, af, md.geo, md.Pfix, md.Tb, md.dmis, md.EAL, md.rp, md.col, md.ev, md.grp, md.gcol,
-                         md.gv, md.lanes, md.ray_a, md.ray_b, f, fm, P)
-    fc = np.zeros((md.cidx.shape[0], 4))
-    Fn = np.zeros(md.cidx.shape[0])
-    node_pass(qf, vf, af, True, f, fm, md.cidx, md.cpar, md.me, md.ub, md.dcoef, md.sdof, md.sk, md.bnode, md.bM,
-              md.bG, md.ray_a, md.ray_b, fc, Fn)
+    f, fm, P, out, act, xn = forces_workspace(md, qf.shape[0], af.shape[0] > 0)
+    fc = np.empty((md.cidx.shape[0], 4))
+    Fn = np.empty(md.cidx.shape[0])
+    dynamic_forces_into(qf, vf, af, md, f, fm, P, fc, Fn, out, act, xn)
     return f, fm, P, fc, Fn
+
+
+@njit(cache=True)
+def forces_workspace(md, nf, inertia):
+    """The arrays :func:`dynamic_forces_into` works in, for the model ``md`` with nf DOFs: f, fm
+    (nf,; fm empty without inertia), P (ne,), the lane kernel's scratch and the contact sweep's
+    (:func:`.contact.contact_pass_into`). A caller that evaluates many residuals allocates them
+    once (every allocation per residual costs, and fresh memory is cold in the cache)."""
+    nc = md.cidx.shape[0]
+    return (np.empty(nf), np.empty(nf if inertia else 0), np.empty(md.Tb.shape[1]),
+            np.empty(lanes_out_size(md.lanes)), np.empty(nc, np.int64), np.empty((3, nc)))
+
+
+@njit(cache=True)
+def dynamic_forces_into(qf, vf, af, md, f, fm, P, fc, Fn, out, act, xn):
+    """:func:`dynamic_forces` into the caller's arrays (:func:`forces_workspace`; fc (nc,4), Fn
+    (nc,)): f and fm are zeroed here, then both passes add into them."""
+    f[:] = 0.0
+    fm[:] = 0.0
+    dynamic_element_pass_into(qf, vf, af, md.geo, md.Pfix, md.Tb, md.dmis, md.EAL, md.rp, md.col, md.ev, md.grp,
+                              md.gcol, md.gv, md.lanes, md.ray_a, md.ray_b, f, fm, P, out)
+    node_pass_into(qf, vf, af, True, f, fm, md.cidx, md.cpar, md.me, md.ub, md.dcoef, md.sdof, md.sk, md.bnode, md.bM,
+                   md.bG, md.ray_a, md.ray_b, fc, Fn, act, xn)
 
 
 @njit(cache=True)
@@ -367,7 +404,16 @@ def node_pass(qf, vf, af, dyn, f, fm, cidx, cpar, me, ub, dcoef, sdof, sk, bnode
     """Node forces into full vectors: f += springs − contact, and with dyn the Rayleigh and
     gyroscopic forces of point masses, − unbalance, − drag; fm += point-mass inertia.
     fc (nc,4) and Fn (nc,) receive the contact force and normal force at the contact nodes."""
-    contact_pass(qf, vf, cidx, cpar, fc, Fn, f)
+    nc = cidx.shape[0]
+    node_pass_into(qf, vf, af, dyn, f, fm, cidx, cpar, me, ub, dcoef, sdof, sk, bnode, bM, bG, ray_a, ray_b, fc, Fn,
+                   np.empty(nc, np.int64), np.empty((3, nc)))
+
+
+@njit(cache=True)
+def node_pass_into(qf, vf, af, dyn, f, fm, cidx, cpar, me, ub, dcoef, sdof, sk, bnode, bM, bG, ray_a, ray_b,
+                   fc, Fn, act, xn):
+    """:func:`node_pass` with the contact sweep's scratch act (nc,), xn (3,nc) from the caller."""
+    contact_pass_into(qf, vf, cidx, cpar, fc, Fn, f, act, xn)
     for m in range(sdof.shape[0]):
         i = sdof[m]
         f[i] += sk[m] * qf[i]

@@ -78,6 +78,14 @@ def _predict(v_n, a_n, h, beta, gamma, a_prev):
     c0 = np.empty(n)
     vt = np.empty(n)
     x = np.empty(n)
+    _predict_into(v_n, a_n, h, beta, gamma, a_prev, c0, vt, x)
+    return c0, vt, x
+
+
+@njit(cache=True)
+def _predict_into(v_n, a_n, h, beta, gamma, a_prev, c0, vt, x):
+    """:func:`_predict` into the caller's c0, vt, x (n,)."""
+    n = v_n.shape[0]
     cb = h * h * (0.5 - beta)
     cg = h * (1.0 - gamma)
     ch = 0.5 * h * h
@@ -89,20 +97,27 @@ def _predict(v_n, a_n, h, beta, gamma, a_prev):
         x[i] = h * v_n[i] + ch * a_n[i]
         if extrapolate:
             x[i] += ce * (a_n[i] - a_prev[i])
-    return c0, vt, x
 
 
 @njit(cache=True, fastmath={"reassoc", "contract"})
 def _update(x, d_neg, lam):
     """x − λ d_neg and ‖d_neg‖ (d_neg = S⁻¹R, the Newton correction with its sign flipped; the
     sum reassociated so that it vectorizes, NaN and inf still propagate)."""
+    out = np.empty(x.shape[0])
+    return out, _update_into(x, d_neg, lam, out)
+
+
+@njit(cache=True, fastmath={"reassoc", "contract"})
+def _update_into(x, d_neg, lam, out):
+    """:func:`_update` into the caller's out (n,), which must not overlap x or d_neg (the
+    vectorized sum's run-time overlap check would fall back to the serial sum); returns
+    ‖d_neg‖."""
     n = x.shape[0]
-    out = np.empty(n)
     s = 0.0
     for i in range(n):
         out[i] = x[i] - lam * d_neg[i]
         s += d_neg[i] * d_neg[i]
-    return out, np.sqrt(s)
+    return np.sqrt(s)
 
 
 @njit(cache=True)

@@ -32,9 +32,9 @@ import numpy as np
 from numba import njit
 
 from ..controls import pi_torque
-from ..fem.kernels import dynamic_forces, expand_free, reduce_forces
+from ..fem.kernels import dynamic_forces_into, expand_free, forces_workspace, reduce_forces
 from ..fem.tangent import tangent_kernel
-from ..integrators.generalized_alpha import _predict, _update, balance_into, kinematics_into
+from ..integrators.generalized_alpha import _predict_into, _update_into, balance_into, kinematics_into
 from ..integrators.linalg import _MAX_GROWTH, Factorization, _bt_factor6, _bt_solve6
 from .bitrock import LAW_PI_TOP_DRIVE, LAW_RATE_INDEPENDENT_BIT, rate_independent_law
 from .resume import _worst_excess
@@ -77,19 +77,33 @@ def balance_kernel(x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, free, pdof, 
     array handed back to Python costs its boxing, as much as a sweep over it.
     """
     n = free.shape[0]
+    nf = md.grav.shape[0]
     red = np.empty((6, n))             # written in place: no temporaries, no row copies
-    full = np.empty((3, md.grav.shape[0]))     # every entry set by expand_free (fixed DOFs 0)
+    full = np.empty((3, nf))           # every entry set by expand_free (fixed DOFs 0)
+    fc = np.empty((md.cidx.shape[0], 4))
+    Fn = np.empty(md.cidx.shape[0])
+    nR, ref = _balance_into(x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, pdof, pq, pv, pa, red_idx, kind, dofs,
+                            par, md, red, full, fc, Fn, forces_workspace(md, nf, True))
+    return red, nR, ref, full, fc, Fn
+
+
+@njit(cache=True)
+def _balance_into(x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, pdof, pq, pv, pa, red_idx, kind, dofs, par, md,
+                  red, full, fc, Fn, ws):
+    """:func:`balance_kernel` into the caller's arrays: red (6,n), full (3,nf), fc (nc,4), Fn
+    (nc,) (all overwritten), ws the forces' scratch (:func:`~drillstring.fem.kernels.forces_workspace`,
+    with inertia). Returns ‖R‖, R_ref."""
     R, g, a, v, q, Ma = red[0], red[1], red[2], red[3], red[4], red[5]
     kinematics_into(x, c0, q_n, v_tilde, bh2, gh, a, v, q)
     qf, vf, af = full[0], full[1], full[2]
     expand_free(q, v, a, md.runs, pdof, pq, pv, qf, vf, af)
-    f, fm, _, fc, Fn = dynamic_forces(qf, vf, af, md)
+    f, fm, P, out, act, xn = ws
+    dynamic_forces_into(qf, vf, af, md, f, fm, P, fc, Fn, out, act, xn)
     reduce_forces(f, fm, md.grav, md.loads, md.Mfp, pa, md.runs, g, Ma)
     _point_laws(kind, dofs, par, qf, vf, red_idx, g)
     for p in range(pdof.shape[0]):      # after the passes: the observer's full a has a_p too
         af[pdof[p]] = pa[p]
-    nR, ref = balance_into(Ma, Ma_n, g, f_n, cm, cf, R)
-    return red, nR, ref, full, fc, Fn
+    return balance_into(Ma, Ma_n, g, f_n, cm, cf, R)
 
 
 class _FusedBalance:
@@ -289,15 +303,38 @@ def run_steps(q, v, a, g, Ma, a_prev, G, H, Pinv, index, fresh_start, ts, PQ, PV
     """
     cm, cf = 1.0 - am, 1.0 - af
     bh2, gh = beta * h * h, gamma * h
+    n, nf, nc = free.shape[0], md.grav.shape[0], md.cidx.shape[0]
+    # Every array of the batch is allocated here, once: the evaluations write into them (an
+    # allocation per evaluation costs, and fresh memory is cold). Rows (6, n) of balance_kernel:
+    # four in turn, for the accepted state (q_n, ...), the one before it (its a is a_p, and the
+    # batch returns it), the Newton iterate and the trial iterate; the full vectors and contact
+    # forces of the iterate and the trial; the increments x of both.
+    pool = np.empty((4, 6, n))
+    fulls = np.empty((2, 3, nf))
+    fcs = np.empty((2, nc, 4))
+    fns = np.empty((2, nc))
+    xs = np.empty((2, n))
+    c0, v_tilde, Ma_n, f_n = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    ws = forces_workspace(md, nf, True)
+    st = pv = -1                       # pool rows of the state and of the one before (−1: the caller's)
     q_n, v_n, a_n, g_n, Ma_last, a_p = q, v, a, g, Ma, a_prev
     last, a_before = np.empty((6, 0)), a     # the last accepted step's rows, its a_n (none yet)
     for m in range(ts.shape[0]):
-        c0, v_tilde, x = _predict(v_n, a_n, h, beta, gamma, a_p)
-        Ma_n = am * Ma_last
-        f_n = af * g_n
-        red, nR, ref, full, fc, Fn = balance_kernel(
-            x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, free, pdof, PQ[m], PV[m], PA[m], red_idx, kind, dofs,
-            PAR[m], md)
+        cur = 0                        # the two pool rows neither state holds: iterate and trial
+        while cur == st or cur == pv:
+            cur += 1
+        tri = cur + 1
+        while tri == st or tri == pv:
+            tri += 1
+        k = 0                          # fulls/fcs/fns/xs [k]: the iterate's, [1 − k]: the trial's
+        x = xs[k]
+        _predict_into(v_n, a_n, h, beta, gamma, a_p, c0, v_tilde, x)
+        for i in range(n):
+            Ma_n[i] = am * Ma_last[i]
+            f_n[i] = af * g_n[i]
+        red, full, fc, Fn = pool[cur], fulls[k], fcs[k], fns[k]
+        nR, ref = _balance_into(x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, pdof, PQ[m], PV[m], PA[m],
+                                red_idx, kind, dofs, PAR[m], md, red, full, fc, Fn, ws)
         if not np.isfinite(nR):
             return m, BATCH_NEEDS_PYTHON, G, H, Pinv, last, a_before
         Gm, Hm, Pm = G, H, Pinv        # this step's factorization (the step's start: the last accepted)
@@ -315,12 +352,13 @@ def run_steps(q, v, a, g, Ma, a_prev, G, H, Pinv, index, fresh_start, ts, PQ, PV
         while it < max_iter:
             it += 1
             d_neg = _bt_solve6(Gm, Hm, Pm, index, red[0])
-            x_new, nd = _update(x, d_neg, 1.0)
+            x_new = xs[1 - k]
+            nd = _update_into(x, d_neg, 1.0, x_new)
             if not np.isfinite(nd):
                 return m, BATCH_NEEDS_PYTHON, G, H, Pinv, last, a_before
-            red2, nR2, ref2, full2, fc2, Fn2 = balance_kernel(
-                x_new, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, free, pdof, PQ[m], PV[m], PA[m], red_idx, kind,
-                dofs, PAR[m], md)
+            red2, full2, fc2, Fn2 = pool[tri], fulls[1 - k], fcs[1 - k], fns[1 - k]
+            nR2, ref2 = _balance_into(x_new, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, pdof, PQ[m], PV[m],
+                                      PA[m], red_idx, kind, dofs, PAR[m], md, red2, full2, fc2, Fn2, ws)
             if nR2 > nR:
                 if fresh:              # _attempt's line search: Python's step
                     return m, BATCH_NEEDS_PYTHON, G, H, Pinv, last, a_before
@@ -334,6 +372,7 @@ def run_steps(q, v, a, g, Ma, a_prev, G, H, Pinv, index, fresh_start, ts, PQ, PV
                 continue
             x = x_new
             red, nR, ref, full, fc, Fn = red2, nR2, ref2, full2, fc2, Fn2
+            cur, tri, k = tri, cur, 1 - k
             if nd <= rtol_q * np.sqrt(_dot(red[4])) + atol_q and nR <= rtol_r * ref + atol_r:
                 done = True
                 break
@@ -364,7 +403,8 @@ def run_steps(q, v, a, g, Ma, a_prev, G, H, Pinv, index, fresh_start, ts, PQ, PV
         NFAC[m] = n_fac
         _terms_row(kind, dofs, PAR[m], full[0], full[1], TERMS[m])
         a_p = a_before = a_n
-        last = red                     # a fresh array per evaluation: kept, not copied
+        pv, st = st, cur               # the state's rows become the one before; the iterate's, the state
+        last = red
         q_n, v_n, a_n, g_n, Ma_last = red[4], red[3], red[2], red[1], red[5]
     return ts.shape[0], BATCH_FULL, G, H, Pinv, last, a_before
 
