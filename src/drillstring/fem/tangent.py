@@ -18,8 +18,11 @@ is :mod:`.kernels`'; the element and node loops here reuse its sweeps. SI units 
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from llvmlite import ir
+from numba import njit, types
+from numba.extending import intrinsic
 
+from ..integrators.linalg import _I32, _bcast, _c_f64, _lanes, _load6, _ptr, _store6, _zero6
 from .contact import contact_node
 from .kernels import _DRAG_V_REG, _chord_state, _gather, _rotate, _rows
 from .loads import drag_node, unbalance_node
@@ -81,29 +84,91 @@ def _all_free(fr, o):
     return True
 
 
-@njit(cache=True)
-def _tangent_quadrant(e, i0, j0, Pe, spe, g, axial_row, KGn, Gn, vd, geo, dyn, cK, cC, B):
-    """B (6×6) += cK K + cC C of element e's rows i0.., columns j0.. (0 or 6): the entries of
-    :func:`tangent_kernel`'s element loop with the same operations, for an element whose DOFs
-    are all free (no per-entry masks and no 12×12 temporaries: the loops over columns
-    vectorize)."""
-    for r in range(6):
-        i = i0 + r
+def _row_variant(geo, dyn):
+    """(geo, dyn) of :func:`_tangent_row6` as compile-time constants (None: not literal)."""
+    if not (isinstance(geo, types.IntegerLiteral) and isinstance(dyn, types.BooleanLiteral)):
+        return None
+    return geo.literal_value, dyn.literal_value
+
+
+@intrinsic
+def _tangent_row6(typingctx, B, ib, KG, ik, Gm, ig, ar, ia, Pe, gi, spe, vdi, cK, cC, geo, dyn):
+    """B[ib : ib+6] += cK·vk + cC·vc, six entries of one row of an element's node block, as
+    6-wide vectors (one <4 x double>, one <2 x double>; :mod:`..integrators.linalg`): per entry c
+
+        vk = Pe·KG[ik+c] (+ gi·ar[ia+c] for geo 1; 0.0 for geo 0),
+        vc = spe·Gm[ig+c] (+ vdi on entry 3; 0.0 without dyn),
+
+    the very multiplications and additions of the scalar loop in the same order (lanes are
+    independent, no fast-math flags: no FMA contraction; vdi is added to lane 3 alone, so the
+    other lanes do not get a +0.0 that would turn a −0.0 into +0.0), hence the same bits.
+    geo (0, 1, 2) and dyn are literals: one straight-line variant each."""
+    var = _row_variant(geo, dyn)
+    if var is None or not _c_f64(B, KG, Gm, ar):
+        return None
+    g_, d_ = var
+    sig = types.void(B, types.intp, KG, types.intp, Gm, types.intp, ar, types.intp, types.float64, types.float64,
+                     types.float64, types.float64, types.float64, types.float64, geo, dyn)
+
+    def codegen(context, builder, signature, args):
+        b, ib_, kg, ik_, gm, ig_, a, ia_, pe, g, sp, vdi_, ck, cc, _, _ = args
+        pb = _ptr(context, builder, B, b)
+        if g_ == 0:
+            vk = _zero6()
+        else:
+            vk = _lanes(builder.fmul, _bcast(builder, pe), _load6(builder, _ptr(context, builder, KG, kg), ik_))
+            if g_ == 1:
+                vk = _lanes(builder.fadd, vk, _lanes(builder.fmul, _bcast(builder, g),
+                                                     _load6(builder, _ptr(context, builder, ar, a), ia_)))
+        if d_:
+            vc = _lanes(builder.fmul, _bcast(builder, sp), _load6(builder, _ptr(context, builder, Gm, gm), ig_))
+            three = ir.Constant(_I32, 3)
+            v3 = builder.fadd(builder.extract_element(vc[0], three), vdi_)
+            vc = (builder.insert_element(vc[0], v3, three), vc[1])
+        else:
+            vc = _zero6()
+        val = _lanes(builder.fadd, _lanes(builder.fmul, _bcast(builder, ck), vk),
+                     _lanes(builder.fmul, _bcast(builder, cc), vc))
+        _store6(builder, pb, ib_, _lanes(builder.fadd, _load6(builder, pb, ib_), val))
+        return context.get_dummy_value()
+
+    return sig, codegen
+
+
+@njit(cache=True, inline="always")
+def _element_rows(e, Pe, spe, g, vd, KG, Gm, ar, geo, dyn, cK, cC, D, L, U):
+    """Element e's 144 entries cK K + cC C added to its four node blocks D[e], U[e], L[e],
+    D[e+1] (all DOFs free), row by row (:func:`_tangent_row6`, geo and dyn literal). Each block
+    entry gets one addition per element, so the order of rows and blocks within an element does
+    not change any sum. KG, Gm (ne·144,), ar (ne·12,): K_G and G in node frames and ∂P/∂q, flat."""
+    for i in range(12):
         gi = g[i, e] if geo == 1 else 0.0
         vdi = 0.5 * vd[i, e] if dyn else 0.0
-        for c in range(6):
-            j = j0 + c
-            vk = 0.0
-            if geo != 0:
-                vk = Pe * KGn[e, i, j]
-                if geo == 1:
-                    vk += gi * axial_row[e, j]
-            vc = 0.0
-            if dyn:
-                vc = spe * Gn[e, i, j]
-                if c == 3:
-                    vc += vdi
-            B[r, c] += cK * vk + cC * vc
+        k = 144 * e + 12 * i
+        a = 12 * e
+        if i < 6:
+            b0, bl, b1, br = D, 36 * e + 6 * i, U, 36 * e + 6 * i
+        else:
+            b0, bl, b1, br = L, 36 * e + 6 * (i - 6), D, 36 * (e + 1) + 6 * (i - 6)
+        _tangent_row6(b0, bl, KG, k, Gm, k, ar, a, Pe, gi, spe, vdi, cK, cC, geo, dyn)
+        _tangent_row6(b1, br, KG, k + 6, Gm, k + 6, ar, a + 6, Pe, gi, spe, vdi, cK, cC, geo, dyn)
+
+
+@njit(cache=True, inline="always")
+def _element_free(e, Pe, spe, g, vd, KG, Gm, ar, geo, dyn, cK, cC, D, L, U):
+    """:func:`_element_rows` with geo and dyn as literals (dyn False only with geo ≠ 0)."""
+    if geo == 1:
+        if dyn:
+            _element_rows(e, Pe, spe, g, vd, KG, Gm, ar, 1, True, cK, cC, D, L, U)
+        else:
+            _element_rows(e, Pe, spe, g, vd, KG, Gm, ar, 1, False, cK, cC, D, L, U)
+    elif geo == 2:
+        if dyn:
+            _element_rows(e, Pe, spe, g, vd, KG, Gm, ar, 2, True, cK, cC, D, L, U)
+        else:
+            _element_rows(e, Pe, spe, g, vd, KG, Gm, ar, 2, False, cK, cC, D, L, U)
+    else:
+        _element_rows(e, Pe, spe, g, vd, KG, Gm, ar, 0, True, cK, cC, D, L, U)
 
 
 @njit(cache=True)
@@ -231,12 +296,11 @@ def tangent_kernel(qf, vf, dyn, scale, geo, Pfix, Tb, dmis, EAL, rp, col, ev, gr
     if geo != 0 or dyn:
         if not dyn:
             vd, sp = d, P             # unread without dyn
-        for e in range(ne):
+        KG, Gm, ar = KGn.reshape(-1), Gn.reshape(-1), axial_row.reshape(-1)
+        Df, Lf, Uf = D.reshape(-1), L.reshape(-1), U.reshape(-1)
+        for e in range(ne):    # in element order: D[e] gets element e − 1's part, then e's
             if blocks and _all_free(fr, 6 * e):   # straight into the four node blocks
-                _tangent_quadrant(e, 0, 0, P[e], sp[e], g, axial_row, KGn, Gn, vd, geo, dyn, cK, cC, D[e])
-                _tangent_quadrant(e, 0, 6, P[e], sp[e], g, axial_row, KGn, Gn, vd, geo, dyn, cK, cC, U[e])
-                _tangent_quadrant(e, 6, 0, P[e], sp[e], g, axial_row, KGn, Gn, vd, geo, dyn, cK, cC, L[e])
-                _tangent_quadrant(e, 6, 6, P[e], sp[e], g, axial_row, KGn, Gn, vd, geo, dyn, cK, cC, D[e + 1])
+                _element_free(e, P[e], sp[e], g, vd, KG, Gm, ar, geo, dyn, cK, cC, Df, Lf, Uf)
                 continue
             for i in range(12):
                 for j in range(12):
