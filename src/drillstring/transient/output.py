@@ -136,6 +136,14 @@ def _json_attr(v):
 #: Largest row buffer of one group (floats, 8 MiB): a group flushes when it is full even between
 #: checkpoints, so the memory stays bounded however long the checkpoint interval is.
 BUFFER_FLOATS = 2 ** 20
+#: Jobs (segments, checkpoints) handed to the writer thread and not yet written, at most; beyond
+#: that the loop waits for the thread. The compiled batches hold the GIL for a whole batch (tens
+#: of ms), so the thread, which needs the GIL back after each of its I/O calls, can fall behind
+#: the loop; an unbounded queue then held every segment's rows (a 1 s run with a checkpoint every
+#: 10 ms grew by 300 MB). Two checkpoints' worth (segment + checkpoint each).
+MAX_PENDING = 4
+#: Rows a group's buffer starts with (it doubles as needed up to the group's cap).
+INITIAL_ROWS = 256
 
 
 def _group_columns(variables, dims) -> dict:
@@ -180,6 +188,11 @@ class ResultWriter:
     :meth:`close`. With ``background`` (the default) a segment whose buffer filled up is written
     by the writer's own thread (HDF5, fsync, SHA-256, manifest) while the run goes on; the
     segments and manifests are written by that one thread in the order they were handed over.
+    Each group has two row buffers for the whole run, the loop filling one while the thread
+    writes the other (the loop waits for the thread when both are in its hands), and at most
+    :data:`MAX_PENDING` jobs wait for the thread (the loop waits beyond that): the memory stays
+    bounded however far the thread falls behind, and the run allocates no row buffer after its
+    second segment (fresh blocks for every segment fragmented the C heap, which then grew).
     :meth:`flush` returns only when every segment handed over is durable and named by the
     manifest, so a checkpoint written after it never names rows that are not on disk; rows not
     yet flushed when a run is killed are recomputed from the last checkpoint on resume (the
@@ -201,8 +214,10 @@ class ResultWriter:
             cap = max(1, min(self.flush_every, BUFFER_FLOATS // max(width, 1)))
             self._layout[key] = (cols, width, cap)
         self._groups = list(self._layout)
-        self._rows = {key: None for key in self._groups}
-        self._free = {key: [] for key in self._groups}   # buffers the writer thread has written, for reuse
+        self._rows = {key: None for key in self._groups}   # the buffer each group fills
+        self._spare = {key: [] for key in self._groups}    # its buffers the writer thread has written
+        self._made = {key: 0 for key in self._groups}      # buffers made for the group (at most 2)
+        self._put_meta = None     # (names, shapes) of the whole variables in the last segment written
         self._k = {key: 0 for key in self._groups}
         self._background = bool(background)
         self._queue: queue.Queue | None = None
@@ -305,9 +320,28 @@ class ResultWriter:
         return self.counts.get("snapshot", 0)
 
     # -- the observers' interface
-    def _buffer(self, key, cap, width):
-        free = self._free[key]
-        buf = self._rows[key] = free.pop() if free else np.empty((cap, width))
+    def _buffer(self, key, need, width):
+        """The row buffer of the group ``key`` with room for ``need`` rows (≤ the group's cap): the
+        one being filled, else a written one back from the thread, else a new one while the group
+        has fewer than two, else (both with the thread) one once the thread is done; grown by
+        doubling (its filled rows copied), so a buffer holds about what one segment needs."""
+        buf = self._rows[key]
+        if buf is None:
+            spare = self._spare[key]
+            if not spare and self._made[key] >= 2 and self._queue is not None:
+                self._queue.join()      # the thread is a whole segment behind: wait (it has the GIL then)
+            if spare:
+                buf = spare.pop()
+            else:                       # (or the thread failed: its error is raised at the next flush)
+                buf = np.empty((min(need, INITIAL_ROWS), width))
+                self._made[key] += 1
+            self._rows[key] = buf
+        if buf.shape[0] < need:
+            cap = self._layout[key][2]
+            grown = np.empty((min(cap, max(need, 2 * buf.shape[0])), width))
+            k = self._k[key]
+            grown[:k] = buf[:k]
+            buf = self._rows[key] = grown
         return buf
 
     def append(self, owner: str, dim: str, row):
@@ -315,10 +349,8 @@ class ResultWriter:
         order declared, each flattened) or a dict name -> value."""
         key = (owner, dim)
         cols, width, cap = self._layout[key]
-        buf = self._rows[key]
-        if buf is None:
-            buf = self._buffer(key, cap, width)
         k = self._k[key]
+        buf = self._buffer(key, k + 1, width)
         if isinstance(row, dict):
             for name, a, b, _ in cols:
                 buf[k, a:b] = np.ravel(row[name])
@@ -336,11 +368,9 @@ class ResultWriter:
         rows = np.asarray(rows, float).reshape(-1, width)
         i = 0
         while i < rows.shape[0]:
-            buf = self._rows[key]
-            if buf is None:
-                buf = self._buffer(key, cap, width)
             k = self._k[key]
             n = min(cap - k, rows.shape[0] - i)
+            buf = self._buffer(key, k + n, width)
             buf[k:k + n] = rows[i:i + n]
             self._k[key] = k + n
             i += n
@@ -374,7 +404,7 @@ class ResultWriter:
             for dim, (keys, k) in rows.items():
                 for key in keys:
                     blocks.append((key, self._rows[key], self._k[key], k))
-                    self._rows[key] = None           # the buffer is the segment's now
+                    self._rows[key] = None           # the buffer is the segment's until written
                     self._k[key] = 0
                 self.counts[dim] += k
             job = functools.partial(self._write_segment, f"seg-{self._n_seg:06d}.h5", blocks,
@@ -390,7 +420,7 @@ class ResultWriter:
 
     def _submit(self, job):
         if self._thread is None:
-            self._queue = queue.Queue()
+            self._queue = queue.Queue(MAX_PENDING)    # put() waits while it is full (bounded memory)
             self._thread = threading.Thread(target=self._work, name=f"results-store:{self.path.name}", daemon=True)
             self._thread.start()
         self._queue.put(job)
@@ -449,10 +479,14 @@ class ResultWriter:
             f.create_dataset("puts", data=flat)
         commit_file(tmp, self.store / name)
         for key, buf, _, _ in blocks:
-            self._free[key].append(buf)        # written: the loop may fill it again
+            self._spare[key].append(buf)       # written: the loop may fill it again
+        shapes = [list(np.shape(puts[n])) for n in put_names]
+        if self._put_meta is not None and self._put_meta == (put_names, shapes):
+            put_names, shapes = self._put_meta   # the same lists as the segment before (the manifest
+        else:                                    # holds one record per segment for the whole run)
+            self._put_meta = (put_names, shapes)
         seg = {"file": name, "sha256": _sha256(self.store / name), "rows": rows, "layout": "group-rows",
-               "groups": [list(key) for key, _, _, _ in blocks], "puts": put_names,
-               "put_shapes": [list(np.shape(puts[n])) for n in put_names]}
+               "groups": [list(key) for key, _, _, _ in blocks], "puts": put_names, "put_shapes": shapes}
         self.manifest["segments"].append(seg)
         self.manifest["attrs"] = attrs
         _write_json(self.store / MANIFEST, self.manifest)
