@@ -94,6 +94,22 @@ def contact_pass(qf, vf, cidx, cpar, fc, Fn, f):
 def contact_pass_into(qf, vf, cidx, cpar, fc, Fn, f, act, xn):
     """:func:`contact_pass` with its scratch from the caller: act (nc,) int64, xn (3,nc) (a
     caller that evaluates many residuals allocates them once)."""
+    na = contact_law_into(qf, vf, cidx, cpar, fc, Fn, act, xn)
+    for k in range(na):              # f −= the force on the string, at the nodes the law ran at
+        m = act[k]
+        o = 6 * cidx[m]
+        f[o] -= fc[m, 0]
+        f[o + 1] -= fc[m, 1]
+        f[o + 2] -= fc[m, 2]
+        f[o + 3] -= fc[m, 3]
+
+
+@njit(cache=True, error_model="numpy")
+def contact_law_into(qf, vf, cidx, cpar, fc, Fn, act, xn):
+    """The law of :func:`contact_pass_into` alone: fc, Fn (zero where the law did not run, which
+    is exactly its result there) and the number na of nodes it ran at, act[:na]. A caller that
+    takes −fc into its forces itself (``kernels.reduced_forces_into``) subtracts fc at every
+    contact node: at the others fc is +0.0, and x − (+0.0) is x for every x, −0.0 included."""
     nc = cidx.shape[0]
     npar = cpar.shape[1]
     has_pull = npar > 9              # a 9-column cpar: the wall cannot pull
@@ -143,10 +159,7 @@ def contact_pass_into(qf, vf, cidx, cpar, fc, Fn, f, act, xn):
         Fn[m] = F
         f0, f1, f2, f3 = a * va, -F * n1 - fp * n2, -F * n2 + fp * n1, R * fp
         fc[m, 0], fc[m, 1], fc[m, 2], fc[m, 3] = f0, f1, f2, f3
-        f[o] -= f0
-        f[o + 1] -= f1
-        f[o + 2] -= f2
-        f[o + 3] -= f3
+    return na
 
 
 @njit(cache=True, error_model="numpy")

@@ -30,7 +30,7 @@ from numba import njit
 
 from . import lanes_gen
 from ._lanes import LANES, NOUT, NROW, element_lanes
-from .contact import contact_pass, contact_pass_into
+from .contact import contact_law_into, contact_pass, contact_pass_into
 from .loads import drag_node, unbalance_node
 
 _DRAG_V_REG = 1e-4   # m/s, regularization of |V| in the fluid drag
@@ -368,7 +368,7 @@ def dynamic_forces(qf, vf, af, md):
     """Both passes of a dynamic residual at full qf, vf (af empty: no inertia) of the model
     ``md`` (:class:`ResidualData`): the full force f, inertia M a (empty without af), element
     axial forces P, and the contact force (nc,4) and normal force (nc,) at the contact nodes."""
-    f, fm, P, out, act, xn = forces_workspace(md, qf.shape[0], af.shape[0] > 0)
+    f, fm, P, out, act, xn, _ = forces_workspace(md, qf.shape[0], af.shape[0] > 0)
     fc = np.empty((md.cidx.shape[0], 4))
     Fn = np.empty(md.cidx.shape[0])
     dynamic_forces_into(qf, vf, af, md, f, fm, P, fc, Fn, out, act, xn)
@@ -377,13 +377,138 @@ def dynamic_forces(qf, vf, af, md):
 
 @njit(cache=True)
 def forces_workspace(md, nf, inertia):
-    """The arrays :func:`dynamic_forces_into` works in, for the model ``md`` with nf DOFs: f, fm
-    (nf,; fm empty without inertia), P (ne,), the lane kernel's scratch and the contact sweep's
-    (:func:`.contact.contact_pass_into`). A caller that evaluates many residuals allocates them
+    """The arrays :func:`dynamic_forces_into` and :func:`reduced_forces_into` work in, for the
+    model ``md`` with nf DOFs: f, fm (nf,; fm empty without inertia), P (ne,), the lane kernel's
+    scratch, the contact sweep's (:func:`.contact.contact_pass_into`) and the contact slot of
+    each node (:func:`contact_slots`). A caller that evaluates many residuals allocates them
     once (every allocation per residual costs, and fresh memory is cold in the cache)."""
     nc = md.cidx.shape[0]
     return (np.empty(nf), np.empty(nf if inertia else 0), np.empty(md.Tb.shape[1]),
-            np.empty(lanes_out_size(md.lanes)), np.empty(nc, np.int64), np.empty((3, nc)))
+            np.empty(lanes_out_size(md.lanes)), np.empty(nc, np.int64), np.empty((3, nc)),
+            contact_slots(md.cidx, nf // 6))
+
+
+@njit(cache=True)
+def contact_slots(cidx, nn):
+    """slot (nn,): m where node cidx[m] is, −1 at the other nodes; empty unless cidx is strictly
+    increasing and within the nn nodes (then :func:`reduced_forces_into` takes the general path:
+    a node listed twice takes the law twice there)."""
+    slot = np.full(nn, -1, np.int64)
+    for m in range(cidx.shape[0]):
+        if cidx[m] < 0 or cidx[m] >= nn or (m > 0 and cidx[m] <= cidx[m - 1]):
+            return np.empty(0, np.int64)
+        slot[cidx[m]] = m
+    return slot
+
+
+@njit(cache=True)
+def reduced_forces_into(qf, vf, af, md, red_idx, pa, g, Ma, fc, Fn, ws):
+    """The reduced force g = f − gravity − loads + M_fp a_p and M a (n,) of the dynamic residual
+    at full qf, vf, af (with inertia) of the model ``md``, with the contact force fc (nc,4) and
+    F_n (nc,): :func:`dynamic_forces_into` then :func:`reduce_forces`, the same operations on
+    every entry in the same order. ``red_idx`` (nf,): the reduced index of each DOF (−1 fixed),
+    ``ws``: :func:`forces_workspace` with inertia.
+
+    Where the model has lane data and no springs, drag or point masses (and its contact nodes
+    are strictly increasing), without the full vectors f, fm: each node's entries are summed
+    once, from the lane kernel's output, in the order the scatter and the node pass add them
+    (+0.0, then the element before, the element after, − contact, − unbalance), then gravity
+    and loads are taken off and the result stored at its reduced index. That is one pass
+    instead of zeroing f and fm, the scatter's, the node pass's and the reduction's."""
+    f, fm, P, out, act, xn, slot = ws
+    nf = qf.shape[0]
+    nn = nf // 6
+    me = md.me
+    if not (md.lanes.shape[0] > 0 and md.sdof.shape[0] == 0 and md.dcoef.shape[0] == 0 and md.bnode.shape[0] == 0
+            and slot.shape[0] == nn and (me.shape[0] == 0 or me.shape[0] == nn) and af.shape[0] == nf
+            and red_idx.shape[0] == nf and nf == 6 * nn):
+        dynamic_forces_into(qf, vf, af, md, f, fm, P, fc, Fn, out, act, xn)
+        reduce_forces(f, fm, md.grav, md.loads, md.Mfp, pa, md.runs, g, Ma)
+        return
+    ne = md.Tb.shape[1]
+    element_lanes(qf, vf, af, md.geo, md.lanes, ne, md.ray_a, md.ray_b, out)
+    contact_law_into(qf, vf, md.cidx, md.cpar, fc, Fn, act, xn)
+    grav, loads = md.grav, md.loads
+    # the unbalance first, in a sweep of its own (a libm call inside the assembly loop below
+    # would spill its registers at every node), into entries 1, 2 of each node of f (which this
+    # path does not use otherwise)
+    for j in range(me.shape[0]):
+        if me[j] != 0.0:
+            fv, fw, _, _, _, _ = unbalance_node(qf[6 * j + 3], vf[6 * j + 3], me[j], md.ub[j])
+            f[6 * j + 1] = fv
+            f[6 * j + 2] = fw
+    unb = me.shape[0] > 0
+    for j in range(nn):
+        o = 6 * j
+        f0 = f1 = f2 = f3 = f4 = f5 = 0.0
+        m0 = m1 = m2 = m3 = m4 = m5 = 0.0
+        if j >= 1:                     # the element before: its rows 6–11 (scatter order)
+            w = NOUT * LANES * ((j - 1) // LANES) + (j - 1) % LANES
+            f0 += out[w + LANES * 6]
+            f1 += out[w + LANES * 7]
+            f2 += out[w + LANES * 8]
+            f3 += out[w + LANES * 9]
+            f4 += out[w + LANES * 10]
+            f5 += out[w + LANES * 11]
+            m0 += out[w + LANES * 18]
+            m1 += out[w + LANES * 19]
+            m2 += out[w + LANES * 20]
+            m3 += out[w + LANES * 21]
+            m4 += out[w + LANES * 22]
+            m5 += out[w + LANES * 23]
+        if j < ne:                     # the element after: its rows 0–5
+            w = NOUT * LANES * (j // LANES) + j % LANES
+            f0 += out[w]
+            f1 += out[w + LANES * 1]
+            f2 += out[w + LANES * 2]
+            f3 += out[w + LANES * 3]
+            f4 += out[w + LANES * 4]
+            f5 += out[w + LANES * 5]
+            m0 += out[w + LANES * 12]
+            m1 += out[w + LANES * 13]
+            m2 += out[w + LANES * 14]
+            m3 += out[w + LANES * 15]
+            m4 += out[w + LANES * 16]
+            m5 += out[w + LANES * 17]
+        m = slot[j]
+        if m >= 0:
+            f0 -= fc[m, 0]
+            f1 -= fc[m, 1]
+            f2 -= fc[m, 2]
+            f3 -= fc[m, 3]
+        if unb and me[j] != 0.0:
+            f1 -= f[o + 1]
+            f2 -= f[o + 2]
+        # g = f − gravity − loads, M a, at the reduced index of each free DOF
+        k = red_idx[o + 0]
+        if k >= 0:
+            g[k] = f0 - grav[o + 0] - loads[o + 0]
+            Ma[k] = m0
+        k = red_idx[o + 1]
+        if k >= 0:
+            g[k] = f1 - grav[o + 1] - loads[o + 1]
+            Ma[k] = m1
+        k = red_idx[o + 2]
+        if k >= 0:
+            g[k] = f2 - grav[o + 2] - loads[o + 2]
+            Ma[k] = m2
+        k = red_idx[o + 3]
+        if k >= 0:
+            g[k] = f3 - grav[o + 3] - loads[o + 3]
+            Ma[k] = m3
+        k = red_idx[o + 4]
+        if k >= 0:
+            g[k] = f4 - grav[o + 4] - loads[o + 4]
+            Ma[k] = m4
+        k = red_idx[o + 5]
+        if k >= 0:
+            g[k] = f5 - grav[o + 5] - loads[o + 5]
+            Ma[k] = m5
+    n = g.shape[0]
+    for p in range(pa.shape[0]):       # as reduce_forces: after the whole force
+        if pa[p] != 0.0:
+            for k in range(n):
+                g[k] += md.Mfp[p, k] * pa[p]
 
 
 @njit(cache=True)

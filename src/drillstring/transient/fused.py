@@ -32,7 +32,7 @@ import numpy as np
 from numba import njit
 
 from ..controls import pi_torque
-from ..fem.kernels import dynamic_forces_into, expand_free, forces_workspace, reduce_forces
+from ..fem.kernels import expand_free, forces_workspace, reduced_forces_into
 from ..fem.tangent import tangent_kernel
 from ..integrators.generalized_alpha import _predict_into, _update_into, balance_into, kinematics_into
 from ..integrators.linalg import _MAX_GROWTH, Factorization, _bt_factor6, _bt_solve6
@@ -97,9 +97,7 @@ def _balance_into(x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, pdof, pq, pv,
     kinematics_into(x, c0, q_n, v_tilde, bh2, gh, a, v, q)
     qf, vf, af = full[0], full[1], full[2]
     expand_free(q, v, a, md.runs, pdof, pq, pv, qf, vf, af)
-    f, fm, P, out, act, xn = ws
-    dynamic_forces_into(qf, vf, af, md, f, fm, P, fc, Fn, out, act, xn)
-    reduce_forces(f, fm, md.grav, md.loads, md.Mfp, pa, md.runs, g, Ma)
+    reduced_forces_into(qf, vf, af, md, red_idx, pa, g, Ma, fc, Fn, ws)
     _point_laws(kind, dofs, par, qf, vf, red_idx, g)
     for p in range(pdof.shape[0]):      # after the passes: the observer's full a has a_p too
         af[pdof[p]] = pa[p]
