@@ -113,7 +113,9 @@ def _sha256(path: Path) -> str:
 def _write_json(path: Path, data: dict) -> None:
     tmp = path.with_name(path.name + ".tmp")
     with open(tmp, "w", encoding="utf-8") as f:
-        json.dump(data, f)
+        # json.dumps (the C encoder) writes the same text as json.dump, whose pure-Python encoder
+        # leaves reference cycles behind at every call (garbage until the next collection)
+        f.write(json.dumps(data))
     commit_file(tmp, path)
 
 
@@ -782,20 +784,23 @@ def _copy_tree(data: dict) -> dict:
     return {k: (_copy_tree(v) if isinstance(v, dict) else np.array(v)) for k, v in data.items()}
 
 
+def _flatten(d: dict, prefix: str, flat: dict) -> dict:
+    """flat[prefix + 'a/b'] = the array of d['a']['b'], in the dicts' order. (A module function:
+    a recursive closure is a reference cycle that kept every checkpoint's arrays until the next
+    garbage collection.)"""
+    for k, v in d.items():
+        if isinstance(v, dict):
+            _flatten(v, f"{prefix}{k}/", flat)
+        else:
+            flat[f"{prefix}{k}"] = np.asarray(v)
+    return flat
+
+
 def save_checkpoint(results: Path, data: dict) -> Path:
     """Write the checkpoint of ``results`` to a temporary name, fsync it and rename it (a kill at
     any instant leaves the previous checkpoint or the new one, whole); nested dicts are
     flattened with '/', strings kept as 0-d unicode arrays."""
-    flat = {}
-
-    def put(prefix, d):
-        for k, v in d.items():
-            if isinstance(v, dict):
-                put(f"{prefix}{k}/", v)
-            else:
-                flat[f"{prefix}{k}"] = np.asarray(v)
-
-    put("", data)
+    flat = _flatten(data, "", {})
     path = checkpoint_path(results)
     tmp = path.with_name(path.name + ".tmp")
     with open(tmp, "wb") as f:
