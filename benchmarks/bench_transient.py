@@ -36,8 +36,9 @@ from numba import njit  # noqa: E402
 
 from drillstring.case import load_case  # noqa: E402
 from drillstring.transient import prepare, run_transient  # noqa: E402
-from drillstring.integrators.linalg import Factorization, _bt_solve6  # noqa: E402
+from drillstring.integrators.linalg import Factorization, _bt_factor6, _bt_solve6  # noqa: E402
 from drillstring.transient.build import mesh_of  # noqa: E402
+from drillstring.transient.fused import _refactor  # noqa: E402
 from drillstring.transient.observe import Observer  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -362,8 +363,8 @@ def _rss_mib():
         return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 
 
-def run_once(args, profile, verbose, elements=None):
-    """One benchmark run; returns its figures (dict)."""
+def run_once(args, profile, verbose, elements=None, observers=()):
+    """One benchmark run; returns its figures (dict); ``observers``: more observers of the run."""
     case = bench_case(args.duration, args.dt, elements)
     t0 = time.perf_counter()
     prep = prepare(case)
@@ -386,7 +387,7 @@ def run_once(args, profile, verbose, elements=None):
             tracemalloc.start()
         t0, c0 = time.perf_counter(), time.process_time()
         if not profile:
-            run_transient(case, out, prepared=prep, progress=progress, observers=[final], **kw)
+            run_transient(case, out, prepared=prep, progress=progress, observers=[final, *observers], **kw)
         else:
             prof.enable()
             run_transient(case, out, prepared=prep, progress=progress, observers=[final], **kw)
@@ -409,6 +410,11 @@ def run_once(args, profile, verbose, elements=None):
            "solves_per_step_cost": loop / steps / t_solve, "newton_per_step": nit / steps,
            "solves_per_step_cpu": summ["loop_cpu_s"] / steps / c_solve, "c_lapack": c_lapack,
            "lapack_solves_per_step_cpu": summ["loop_cpu_s"] / steps / c_lapack}
+    if elements:     # what --elements' table reads besides (counts per step, the run's state)
+        res.update(steps=steps, fac_per_step=nfac / steps, c_solve=c_solve,
+                   res_per_step=(pb.n_force + summ.get("compiled_residuals", 0)) / steps,
+                   loop_cpu_step=summ["loop_cpu_s"] / steps, obs_cpu_step=(summ.get("observer_cpu_s") or 0.0) / steps,
+                   prep=prep, state=final.state())
     if not verbose:
         return res
     per = loop / steps
@@ -475,19 +481,116 @@ def run_once(args, profile, verbose, elements=None):
     return res
 
 
+class _Iterations(Observer):
+    """Histogram of the Newton iterations per accepted step (a batch in one bincount)."""
+
+    name = "bench_iterations"
+
+    def __init__(self):
+        self.counts = np.zeros(32, np.int64)
+
+    def step(self, s, writer):
+        self.counts[min(int(s.n_iter), 31)] += 1
+
+    def observe_batch(self, b, writer):
+        self.counts += np.bincount(np.minimum(np.asarray(b.n_iter, np.int64), 31), minlength=32)
+
+
+@njit
+def _refactor_loop(n, qf, vf, tan, kind, dofs, par, red, cK, cC):
+    """n refactorizations as the compiled stepping loop pays them (fused._refactor: the constant
+    blocks copied, the tangent, the point laws' entries, the finiteness checks, the block LU)."""
+    ok = True
+    for _ in range(n):
+        ok &= _refactor(qf, vf, tan, kind, dofs, par, red, cK, cC)[3]
+    return ok
+
+
+@njit
+def _factor_loop(n, D, L, U):
+    for _ in range(n):
+        _bt_factor6(D, L, U)
+
+
+def unit_cpu_parts(prep, q, v):
+    """CPU time (s) of one residual (the Newton iterate's compiled evaluation through its hook),
+    one tangent (the iteration matrix's node blocks: the refactorization of the compiled loop,
+    ``fused._refactor``, less its block LU) and one block LU of it, at the state (q, v), the
+    last two in compiled loops; and the working set (bytes) of the residual's data (with q, v,
+    a, f), the tangent's (K_G, G in node frames, ∂P/∂q, the blocks) and the factorization's."""
+    pb, solver, m = prep.problem, prep.solver, prep.model
+    h = prep.spec.dt
+    am, af, beta, gamma = solver.alpha_m, solver.alpha_f, solver.beta, solver.gamma
+    cM, cC, cK = (1 - am) / (beta * h * h), (1 - af) * gamma / (beta * h), 1 - af
+    z = np.zeros(q.size)
+    x = 1e-6 * np.random.default_rng(0).standard_normal(q.size)
+    bal = pb._balance
+    c_res = _cpu_time(lambda: bal(0.5, x, z, q, v, beta * h * h, gamma * h, z, z, 1 - am, 1 - af), 100, 9)
+    bal._at(0.5)
+    qf, vf, _ = m.expand(q, 0.5, v)
+    none = np.zeros(0)
+    tan = (m._tangent_args(none, none, True, 1.0)[2:], m._tangent_node_args(True), m._fr,
+           *m._constant_blocks(cM, cC, cK))
+    args = (qf, vf, tan, bal.kind, bal.dofs, bal.par, bal.red, float(cK), float(cC))
+    if not _refactor_loop(1, *args):
+        raise RuntimeError("the state's iteration matrix does not factorize in blocks")
+    D, L, U = (B.copy() for B in tan[3:])
+    c_ref = _cpu_time(lambda: _refactor_loop(10, *args), 1, 9) / 10
+    c_fac = _cpu_time(lambda: _factor_loop(10, D, L, U), 1, 9) / 10
+    md = m.kernel_args
+    ws_res = sum(a.nbytes for a in md if isinstance(a, np.ndarray)) + 4 * 3 * m.n_nodes * 6 * 8
+    ws_tan = m.KGn.nbytes + m.Gn.nbytes + m.axial_row.nbytes + 3 * 36 * 8 * m.n_nodes
+    ws_fac = 3 * 36 * 8 * m.n_nodes
+    return c_res, c_ref - c_fac, c_fac, (ws_res, ws_tan, ws_fac)
+
+
 def scaling(args):
-    """--elements: cost per step against the element count (same run, mesh scaled)."""
+    """--elements: cost per step against the element count (same run, mesh scaled): per mesh the
+    cost per step, the counts per step (Newton iterations with their histogram, residuals,
+    factorizations, observers), each evaluation's CPU cost alone and per element, and the step's
+    CPU split into them, so that the part that grows faster than the elements shows."""
     warm = argparse.Namespace(**{**vars(args), "duration": 0.05, "memory": False})
     run_once(warm, profile=False, verbose=False)     # the compiled code loaded before the first row
-    print(f"{'elements':>8} {'unknowns':>8} {'ms/step':>8} {'solve µs':>9} {'solves/step':>11} {'µs/element':>10} "
-          f"{'Newton/step':>11} {'solves/step (CPU)':>17}")
+    rows = []
     for ne in args.elements:
         case = bench_case(args.duration, args.dt, ne)
         n_el = mesh_of(case).n_nodes - 1
-        r = run_once(args, profile=False, verbose=False, elements=ne)
+        hist = _Iterations()
+        r = run_once(args, profile=False, verbose=False, elements=ne, observers=[hist])
+        c_res, c_tan, c_fac, ws = unit_cpu_parts(r["prep"], *r["state"])
+        r.update(n_el=n_el, hist=hist.counts.copy(), c_res=c_res, c_tan=c_tan, c_fac=c_fac, ws=ws)
+        del r["prep"], r["state"]
+        rows.append(r)
+    print(f"{'elements':>8} {'unknowns':>8} {'ms/step':>8} {'solve µs':>9} {'solves/step':>11} {'µs/element':>10} "
+          f"{'Newton/step':>11} {'solves/step (CPU)':>17}")
+    for r in rows:
+        n_el = r["n_el"]
         print(f"{n_el:8d} {6 * (n_el + 1):8d} {r['ms_step']:8.3f} {r['t_solve'] * 1e6:9.1f} "
               f"{r['solves_per_step_cost']:11.2f} {r['ms_step'] * 1e3 / n_el:10.3f} {r['newton_per_step']:11.3f} "
               f"{r['solves_per_step_cpu']:17.2f}")
+    print("\ncounts per step (Newton iterations: histogram of the steps by their iteration count)")
+    print(f"{'elements':>8} {'Newton':>7} {'residuals':>9} {'factoriz.':>9} {'observers µs':>12}  histogram 1/2/3/4/5+")
+    for r in rows:
+        h = r["hist"]
+        print(f"{r['n_el']:8d} {r['newton_per_step']:7.3f} {r['res_per_step']:9.3f} {r['fac_per_step']:9.4f} "
+              f"{r['obs_cpu_step'] * 1e6:12.1f}  " + "/".join(str(int(x)) for x in (*h[1:5], h[5:].sum())))
+    print("\none evaluation, CPU µs (ns per element); working set MB (residual data / tangent data / factorization; "
+          "L2 2 MB per core here)")
+    print(f"{'elements':>8} {'residual':>16} {'solve':>16} {'tangent':>16} {'factorization':>16}  working set")
+    for r in rows:
+        ne = r["n_el"]
+        cells = [f"{c * 1e6:7.1f} ({c * 1e9 / ne:5.0f})" for c in (r["c_res"], r["c_solve"], r["c_tan"], r["c_fac"])]
+        print(f"{ne:8d} " + " ".join(f"{c:>16}" for c in cells) + "  " + " / ".join(f"{w / 2**20:.2f}" for w in r["ws"]))
+    print("\nCPU per step, µs (ns per element): counts per step × the costs alone; rest = the loop's CPU − the parts "
+          "(the evaluations costing more inside the loop than alone, the loop's own work)")
+    print(f"{'elements':>8} {'residuals':>14} {'solves':>14} {'tangent+fact.':>14} {'observers':>14} {'rest':>14} "
+          f"{'loop':>14}")
+    for r in rows:
+        ne = r["n_el"]
+        parts = [r["res_per_step"] * r["c_res"], r["newton_per_step"] * r["c_solve"],
+                 r["fac_per_step"] * (r["c_tan"] + r["c_fac"]), r["obs_cpu_step"]]
+        parts += [r["loop_cpu_step"] - sum(parts), r["loop_cpu_step"]]
+        print(f"{ne:8d} " + " ".join(f"{f'{p * 1e6:6.1f} ({p * 1e9 / ne:4.0f})':>14}" for p in parts))
 
 
 if __name__ == "__main__":
