@@ -83,3 +83,18 @@ def test_contact_slots_only_for_increasing_nodes():
     assert K.contact_slots(np.array([3, 1]), 6).size == 0
     assert K.contact_slots(np.array([1, 1]), 6).size == 0
     assert K.contact_slots(np.array([6]), 6).size == 0
+
+
+def test_refactorizations_finite_check_is_isfinite_all():
+    """transient.fused._all_finite (an integer max over the bits) against np.isfinite(...).all():
+    inf, −inf, NaN of either sign, the largest and smallest doubles, ±0 at random places."""
+    from drillstring.transient.fused import _all_finite
+    rng = np.random.default_rng(0)
+    for shape in [(5, 6, 6), (0, 6, 6), (1, 6, 6), (37, 6, 6)]:
+        X = rng.standard_normal(shape) * 10.0 ** rng.integers(-300, 300, shape)
+        assert _all_finite(X) == np.isfinite(X).all()
+        for bad in (np.inf, -np.inf, np.nan, -np.nan, 1.7976931348623157e308, 5e-324, -0.0, 0.0):
+            if X.size:
+                Y = X.copy()
+                Y.flat[rng.integers(X.size)] = bad
+                assert _all_finite(Y) == np.isfinite(Y).all()
