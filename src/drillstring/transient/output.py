@@ -19,7 +19,7 @@ Why segments rather than one growing HDF5 file or Zarr: HDF5 updates its metadat
 kill during a write leaves a file that does not open (the bug this replaces); Zarr writes each
 chunk as its own object but updates each array's shape separately, so a kill between two arrays
 leaves variables of different lengths, and its checksums are an optional codec. Closed segments
-renamed into place are atomic per flush with the libraries already used (h5py, h5netcdf), and
+renamed into place are atomic per flush with the library already used (h5py), and
 the manifest's checksums cover every byte.
 
 Segments are written by the writer's own thread while the run goes on (:class:`ResultWriter`):
@@ -52,7 +52,6 @@ import zipfile
 from dataclasses import dataclass
 from pathlib import Path
 
-import h5netcdf
 import h5py
 import numpy as np
 
@@ -252,12 +251,12 @@ class ResultWriter:
                 shutil.rmtree(old)
         building.mkdir(parents=True)
         hdr_tmp = building / "header.nc.tmp"
-        with h5netcdf.File(hdr_tmp, "w") as f:
-            f.dimensions = {d: n for d, n in dims.items() if n is not None}
-            for v, values in constants:
-                values = np.asarray(values)
-                var = f.create_variable(v.name, v.dims, values.dtype, data=values, **_checked(values))
-                var.attrs.update(long_name=v.long_name, **({"units": v.units} if v.units else {}))
+        # the constants as a netCDF-4 file through h5py (write_netcdf4; h5netcdf took ~20 ms for
+        # these four variables), read back by _read_header
+        write_netcdf4(hdr_tmp, {d: n for d, n in dims.items() if n is not None},
+                      [(v.name, tuple(v.dims), np.asarray(values),
+                        {"long_name": v.long_name, **({"units": v.units} if v.units else {})})
+                       for v, values in constants], {}, track_order=True)
         commit_file(hdr_tmp, building / "header.nc")
         self.manifest = {
             "format": FORMAT, "run_id": run_id, "dims": dims,
@@ -591,6 +590,34 @@ def _last_puts(store: Path, segments: list, m: dict) -> dict:
     return {k: np.asarray(data[k], float) for k in seg["puts"] if k in data}
 
 
+#: netCDF-4's own attributes of a variable (h5netcdf hides them; write_netcdf4 writes them itself)
+_NC4_ATTRS = frozenset({"DIMENSION_LIST", "REFERENCE_LIST", "CLASS", "NAME", "_Netcdf4Dimid", "_Netcdf4Coordinates",
+                        "_nc3_strict", "_FillValue"})
+
+
+def _read_header(path: Path):
+    """(values, {name: (dims, attributes)}, {dimension: size}) of a store's ``header.nc``, a
+    netCDF-4 file (written by h5netcdf in older stores, by :func:`write_netcdf4` now) read with
+    h5py alone, as h5netcdf reads it: variables in creation order, their attributes without
+    netCDF-4's own (h5netcdf took ~15 ms to open this file of four variables)."""
+    values, meta, dims = {}, {}, {}
+    with h5py.File(path, "r") as f:
+        for name, ds in f.items():
+            attrs = ds.attrs
+            if attrs.get("CLASS") is not None and bytes(attrs["CLASS"]) == b"DIMENSION_SCALE":
+                dims[name] = int(ds.shape[0])
+                if bytes(attrs.get("NAME", b"")).startswith(_NOT_A_VARIABLE):
+                    continue                       # a dimension only
+                vdims = (name,)
+            elif "DIMENSION_LIST" in attrs:
+                vdims = tuple(f[refs[0]].name.lstrip("/") for refs in attrs["DIMENSION_LIST"])
+            else:
+                vdims = ()
+            values[name] = ds[()]
+            meta[name] = (vdims, {k: v for k, v in attrs.items() if k not in _NC4_ATTRS})
+    return values, meta, dims
+
+
 def _store_content(store: Path):
     """(dimension sizes, variables [(name, dims, values, attributes)], global attributes) of the
     store, every segment checked: the content of :func:`store_dataset` without xarray."""
@@ -614,10 +641,7 @@ def _store_content(store: Path):
                 parts.setdefault(v["name"], []).append(part)
     puts = _last_puts(store, m["segments"], m)
     try:
-        with h5netcdf.File(store / "header.nc", "r") as f:
-            header = {n: v[...] for n, v in f.variables.items()}
-            const_meta = {n: (tuple(v.dimensions), dict(v.attrs)) for n, v in f.variables.items()}
-            header_dims = {n: len(d) for n, d in f.dimensions.items()}
+        header, const_meta, header_dims = _read_header(store / "header.nc")
     except Exception as exc:   # noqa: BLE001 (checked by its SHA-256 above; anything else is damage too)
         raise StoreError("results", str(store / "header.nc"), f"cannot be read ({type(exc).__name__})") from None
     counts = {d: sum(s["rows"].get(d, 0) for s in m["segments"]) for d in unlimited}
@@ -663,7 +687,7 @@ def _labels(sizes, attrs, attr="monitor_labels", name="monitor_label", dim="moni
     return (name, (dim,), np.array(labels, dtype=str), var(None, long_name))
 
 
-def write_netcdf4(path: Path, sizes: dict, variables: list, attrs: dict, coords=()) -> None:
+def write_netcdf4(path: Path, sizes: dict, variables: list, attrs: dict, coords=(), track_order=False) -> None:
     """Write a netCDF-4 file with h5py alone, as xarray's ``to_netcdf(engine="h5netcdf")`` writes
     these variables: dimension scales (a variable named as its one dimension is that dimension's
     coordinate, every other dimension a bare scale), ``_Netcdf4Dimid`` / ``_Netcdf4Coordinates``,
@@ -674,6 +698,8 @@ def write_netcdf4(path: Path, sizes: dict, variables: list, attrs: dict, coords=
     ``variables``: (name, dims, values, attributes) in order. Writing the 61 variables of a
     transient run takes a few tens of ms this way; through xarray and h5netcdf it took 0.35–0.6 s
     (h5netcdf looks every dimension and variable up by name again for each variable it creates).
+    ``track_order``: the root group keeps the variables' creation order (the store's header, read
+    back in that order, as h5netcdf wrote it; the results file keeps HDF5's default).
     """
     enc = []
     for name, dims, values, a in variables:
@@ -693,7 +719,7 @@ def write_netcdf4(path: Path, sizes: dict, variables: list, attrs: dict, coords=
             dimid.setdefault(d, len(dimid))
     own = {name for name, dims, _, _ in enc if dims == (name,)}
     coord_dims = {name: set(dims[:1]) for name, dims, _, _ in enc if name in coords}
-    with h5py.File(path, "w") as f:
+    with h5py.File(path, "w", **({"track_order": True} if track_order else {})) as f:
         scales = {}
         for d, i in dimid.items():
             if d in own:
