@@ -20,7 +20,10 @@ seen where the Newton iteration asks for it. Per step it records:
   (on → off or off → on) during the step.
 
 ``--newton key=value`` replaces NewtonOptions fields for an experiment (results then differ from
-the default path; the default path is not changed). The run's results are compared with the
+the default path; the default path is not changed); ``--contact-scale F`` scales the wall's
+contact stiffness (N/m per node) for the experiment, e.g. by the ratio of element lengths, so
+that the wall's stiffness per metre (and the contact frequency √(k/m_node)) stays that of a
+coarser mesh. The run's results are compared with the
 default run's at the last step (max relative difference of q per DOF kind). Wall time is not the
 point here: the Python path is slower than the batches.
 """
@@ -125,8 +128,11 @@ class _Trace:
         return self._mat(t1, q, v, cM, cC, cK)
 
 
-def run(n_el, duration, newton=None):
+def run(n_el, duration, newton=None, contact_scale=1.0):
     case = bench_case(duration, 1.5e-3, n_el)
+    if contact_scale != 1.0:    # every hole section's wall stiffness (N/m per node) scaled
+        case = case.replace(hole_sections=[h.model_copy(update={"contact_stiffness": h.contact_stiffness * contact_scale})
+                                           for h in case.hole_sections])
     prep = prepare(case)
     if newton:
         solver = prep.solver
@@ -212,6 +218,9 @@ def main():
     ap.add_argument("--duration", type=float, default=0.9)
     ap.add_argument("--newton", nargs="*", default=[], metavar="KEY=VALUE",
                     help="NewtonOptions fields for an experiment (also runs the default for comparison)")
+    ap.add_argument("--contact-scale", type=float, default=1.0,
+                    help="experiment: the wall's contact stiffness (per node) times this factor, e.g. the ratio of "
+                         "element lengths, for a wall stiffness per metre independent of the mesh")
     args = ap.parse_args()
     newton = {k: float(v) for k, v in (kv.split("=") for kv in args.newton)}
     for ne in args.elements:
@@ -219,9 +228,9 @@ def main():
         print("default Newton options:", {k: getattr(prep.solver.newton, k) for k in
                                           ("rtol_q", "atol_q", "rtol_r", "atol_r", "refactor_ratio", "max_iter")})
         report(prep, trace, con)
-        if newton:
-            print("experiment:", newton)
-            p2, t2, c2 = run(ne, args.duration, newton)
+        if newton or args.contact_scale != 1.0:
+            print("experiment:", newton, "contact stiffness ×", args.contact_scale)
+            p2, t2, c2 = run(ne, args.duration, newton, args.contact_scale)
             report(p2, t2, c2, ref_q=(con.q, con))
 
 
