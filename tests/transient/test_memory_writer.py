@@ -101,4 +101,5 @@ def test_writer_memory_is_bounded_when_its_thread_lags(tmp_path, monkeypatch):
     want = np.concatenate([rows + 1000 * i for i in range(30)])
     np.testing.assert_array_equal(ds["time"].values, want[:, 0])     # every row, in order
     np.testing.assert_array_equal(ds["x"].values, want[:, 1:])
-    assert len(output.read_manifest(output.store_path(tmp_path / "run.nc"))["segments"]) == 31
+    # a segment per flush; the close changed only the attributes (kept in the manifest)
+    assert len(output.read_manifest(output.store_path(tmp_path / "run.nc"))["segments"]) == 30

@@ -238,6 +238,7 @@ class ResultWriter:
         # from here on the manifest is written by _write_segment only (one thread, in order); the
         # loop's thread keeps the attributes and the segment numbering
         self._attrs = dict(self.manifest["attrs"])
+        self._attrs_dirty = False
         self._n_seg = len(self.manifest["segments"])
         self._closed = False
 
@@ -381,12 +382,15 @@ class ResultWriter:
     def put(self, name: str, values):
         """Write a variable without an unlimited dimension whole (e.g. a profile along MD); it
         goes to disk with the next flush."""
-        self._puts[name] = np.array(values, dtype=float)
-        self._dirty = True
+        new = np.array(values, dtype=float)
+        old = self._puts.get(name)
+        if old is None or old.shape != new.shape or old.tobytes() != new.tobytes():
+            self._puts[name] = new
+            self._dirty = True       # the next flush writes a segment even without rows
 
     def set_attrs(self, attrs: dict):
         self._attrs.update({k: _json_attr(v) for k, v in attrs.items()})
-        self._dirty = True
+        self._attrs_dirty = True
 
     # -- writing
     def flush(self, wait: bool = True):
@@ -410,7 +414,14 @@ class ResultWriter:
                 self.counts[dim] += k
             job = functools.partial(self._write_segment, f"seg-{self._n_seg:06d}.h5", blocks,
                                     {d: k for d, (_, k) in rows.items()}, dict(self._puts), dict(self._attrs))
-            self._dirty = False
+        elif self._attrs_dirty:
+            # only the attributes changed (a run's end after its last checkpoint: the summary,
+            # ``complete``): they live in the manifest, so no segment (HDF5 file, fsync, SHA-256)
+            job = functools.partial(self._write_attrs, dict(self._attrs))
+        else:
+            job = None
+        if job is not None:
+            self._dirty = self._attrs_dirty = False
             if self._background:
                 self._submit(job)
             else:
@@ -439,6 +450,7 @@ class ResultWriter:
             except BaseException as exc:   # noqa: BLE001 (raised in the loop's thread at the next flush)
                 self._error = exc
             finally:
+                job = None      # not held while waiting for the next: it holds a segment's rows or a checkpoint
                 self._queue.task_done()
 
     def checkpoint(self, data: dict, save=None) -> None:
@@ -492,6 +504,11 @@ class ResultWriter:
         self.manifest["attrs"] = attrs
         _write_json(self.store / MANIFEST, self.manifest)
 
+    def _write_attrs(self, attrs):
+        """The manifest again (temporary name, fsync, rename) with these global attributes."""
+        self.manifest["attrs"] = attrs
+        _write_json(self.store / MANIFEST, self.manifest)
+
     def _var_meta(self, name):
         for v in self.manifest["variables"]:
             if v["name"] == name:
@@ -511,7 +528,7 @@ class ResultWriter:
             return
         try:
             self._attrs["complete"] = int(bool(complete))
-            self._dirty = True
+            self._attrs_dirty = True
             try:
                 self.flush()
             finally:
