@@ -377,10 +377,11 @@ def run_once(args, profile, verbose, elements=None, observers=()):
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "bench.nc"
         prof = cProfile.Profile()
-        rss = []     # (simulated t, resident MiB) as the run goes: flat if nothing accumulates
+        rss = []     # (simulated t, resident MiB, traced MiB) as the run goes: flat if nothing accumulates
 
         def progress(info):
-            rss.append((info["t"], _rss_mib()))
+            traced_now = tracemalloc.get_traced_memory()[0] / 2**20 if tracemalloc.is_tracing() else np.nan
+            rss.append((info["t"], _rss_mib(), traced_now))
 
         kw = {"batches": False} if args.no_batches else {}   # (the code before the batches has no such argument)
         if args.memory:
@@ -465,12 +466,20 @@ def run_once(args, profile, verbose, elements=None, observers=()):
               f"the loop's CPU time {summ['loop_cpu_s'] / steps * 1e3:.3f} ms per step "
               f"({summ['loop_cpu_s'] / loop * 100:.0f} % of its wall time: the rest waited for a core)")
     if len(rss) >= 4:
-        t_s, m_s = np.array(rss).T
-        # the second half: after the warm-up (caches, the first flush fills the store's buffers)
-        half = t_s >= 0.5 * t_s[-1]
-        slope = np.polyfit(t_s[half], m_s[half], 1)[0] if half.sum() >= 2 else float("nan")
-        print(f"resident memory {m_s[0]:.1f} MiB at t = {t_s[0]:.2f} s, {m_s[-1]:.1f} MiB at t = {t_s[-1]:.2f} s; "
-              f"slope over the second half {slope:+.4f} MiB per simulated s")
+        t_s, m_s, tr_s = np.array(rss).T
+        at = [min(int(q * len(t_s)), len(t_s) - 1) for q in (0.0, 0.1, 0.25, 0.5, 0.75, 1.0)]
+        print("resident memory (MiB at simulated s): " + ", ".join(f"{m_s[i]:.1f} at {t_s[i]:.1f}" for i in at)
+              + ("" if np.isnan(tr_s).all() else "; tracemalloc: " + ", ".join(f"{tr_s[i]:.2f} at {t_s[i]:.1f}"
+                                                                            for i in at)))
+        # after the warm-up: the writer's two row buffers are filled by the second checkpoint
+        # (output.ResultWriter), the compiled code is loaded in the first batch
+        warm = 2 * prep.spec.output.checkpoint_interval
+        for label, sel in ((f"after the warm-up (t >= {warm:g} s)", t_s >= warm), ("over the second half",
+                                                                                   t_s >= 0.5 * t_s[-1])):
+            if sel.sum() >= 3 and np.ptp(t_s[sel]) > 0:
+                slope = np.polyfit(t_s[sel], m_s[sel], 1)[0]
+                tr = "" if np.isnan(tr_s).all() else f", tracemalloc {np.polyfit(t_s[sel], tr_s[sel], 1)[0]:+.4f}"
+                print(f"memory slope {label}: resident {slope:+.4f} MiB per simulated s{tr}")
     if traced is not None:
         print(f"tracemalloc: {traced[0] / 2**20:.2f} MiB held at the end, peak {traced[1] / 2**20:.2f} MiB")
     if profile:
