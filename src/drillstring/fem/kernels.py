@@ -585,28 +585,42 @@ def contact_forces(qf, vf, cidx, cpar):
 
 
 @njit(cache=True)
+def _copy_run(src, k0, dst, i0, ln):
+    """dst[i0:i0 + ln] = src[k0:k0 + ln] as a loop over the two views: it vectorizes, and costs
+    less than half of numba's slice assignment (which checks for overlap and indexes generically)."""
+    s = src[k0:k0 + ln]
+    d = dst[i0:i0 + ln]
+    for j in range(ln):
+        d[j] = s[j]
+
+
+@njit(cache=True)
 def expand_free(q, v, a, runs, pdof, pq, pv, qf, vf, af):
     """Full vectors from the free DOFs: qf, vf (and af unless empty) take q, v, a at the free
     DOFs (``runs``: :func:`free_runs`) and the prescribed values pq, pv at ``pdof`` (their
     acceleration stays 0 here: it enters the residual through M_fp a_p, see
-    :func:`reduce_forces`). Slice copies per run: they vectorize, an indexed loop does not. The
-    fixed DOFs between the runs are set to 0 here, so qf, vf, af may come uninitialized."""
+    :func:`reduce_forces`). Copies per run (:func:`_copy_run`): they vectorize, an indexed loop
+    does not. The fixed DOFs between the runs are set to 0 here, so qf, vf, af may come
+    uninitialized."""
     inertia = af.shape[0] > 0
     end = 0                          # the end of the last run: fixed DOFs up to the next one
     for r in range(runs.shape[0]):
         k0, i0, ln = runs[r, 0], runs[r, 1], runs[r, 2]
-        qf[end:i0] = 0.0
-        vf[end:i0] = 0.0
-        qf[i0:i0 + ln] = q[k0:k0 + ln]
-        vf[i0:i0 + ln] = v[k0:k0 + ln]
+        for i in range(end, i0):
+            qf[i] = 0.0
+            vf[i] = 0.0
+        _copy_run(q, k0, qf, i0, ln)
+        _copy_run(v, k0, vf, i0, ln)
         if inertia:
-            af[end:i0] = 0.0
-            af[i0:i0 + ln] = a[k0:k0 + ln]
+            for i in range(end, i0):
+                af[i] = 0.0
+            _copy_run(a, k0, af, i0, ln)
         end = i0 + ln
-    qf[end:] = 0.0
-    vf[end:] = 0.0
-    if inertia:
-        af[end:] = 0.0
+    for i in range(end, qf.shape[0]):
+        qf[i] = 0.0
+        vf[i] = 0.0
+        if inertia:
+            af[i] = 0.0
     for p in range(pdof.shape[0]):
         qf[pdof[p]] = pq[p]
         vf[pdof[p]] = pv[p]
