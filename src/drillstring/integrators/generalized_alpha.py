@@ -72,7 +72,7 @@ class _StepCache:
 @njit(cache=True)
 def _predict(v_n, a_n, h, beta, gamma, a_prev):
     """c0 = h v + h²(½ − β) a, ṽ = v + h(1 − γ) a and the constant-acceleration predictor
-    x = h v + ½ h² a of the step increment, in one sweep; with a_prev (not empty) the
+    x = h v + ½ h² a of the step increment; with a_prev (not empty) the
     extrapolated one, x + β h² (a_n − a_prev) (a_{n+1} ≈ 2 a_n − a_{n−1})."""
     n = v_n.shape[0]
     c0 = np.empty(n)
@@ -90,13 +90,18 @@ def _predict_into(v_n, a_n, h, beta, gamma, a_prev, c0, vt, x):
     cg = h * (1.0 - gamma)
     ch = 0.5 * h * h
     ce = beta * h * h
-    extrapolate = a_prev.shape[0] == n
+    # one sweep per output: a loop writing three arrays needs more run-time overlap checks than
+    # LLVM's vectorizer allows and stays scalar (the same operations per entry either way)
     for i in range(n):
         c0[i] = h * v_n[i] + cb * a_n[i]
+    for i in range(n):
         vt[i] = v_n[i] + cg * a_n[i]
-        x[i] = h * v_n[i] + ch * a_n[i]
-        if extrapolate:
-            x[i] += ce * (a_n[i] - a_prev[i])
+    if a_prev.shape[0] == n:
+        for i in range(n):
+            x[i] = h * v_n[i] + ch * a_n[i] + ce * (a_n[i] - a_prev[i])
+    else:
+        for i in range(n):
+            x[i] = h * v_n[i] + ch * a_n[i]
 
 
 @njit(cache=True, fastmath={"reassoc", "contract"})
@@ -122,11 +127,14 @@ def _update_into(x, d_neg, lam, out):
 
 @njit(cache=True)
 def kinematics_into(x, c0, q_n, v_tilde, bh2, gh, a, v, q):
-    """a = (x − c0)/(β h²), v = ṽ + γ h a, q = q_n + x in one sweep, into a, v, q."""
-    for i in range(x.shape[0]):
-        ai = (x[i] - c0[i]) / bh2
-        a[i] = ai
-        v[i] = v_tilde[i] + gh * ai
+    """a = (x − c0)/(β h²), v = ṽ + γ h a, q = q_n + x into a, v, q: a sweep per output, so
+    that each vectorizes (see :func:`_predict_into`)."""
+    n = x.shape[0]
+    for i in range(n):
+        a[i] = (x[i] - c0[i]) / bh2
+    for i in range(n):
+        v[i] = v_tilde[i] + gh * a[i]
+    for i in range(n):
         q[i] = q_n[i] + x[i]
 
 
