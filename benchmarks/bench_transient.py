@@ -600,6 +600,14 @@ def scaling(args):
                  r["fac_per_step"] * (r["c_tan"] + r["c_fac"]), r["obs_cpu_step"]]
         parts += [r["loop_cpu_step"] - sum(parts), r["loop_cpu_step"]]
         print(f"{ne:8d} " + " ".join(f"{f'{p * 1e6:6.1f} ({p * 1e9 / ne:4.0f})':>14}" for p in parts))
+    r0 = rows[0]
+    print(f"\nagainst the first mesh ({r0['n_el']} elements), per element: the loop's CPU per step, the residual's cost "
+          "alone, the counts per step (the why: benchmarks/diag_scaling.py)")
+    for r in rows:
+        g = lambda k, per=True: (r[k] / r["n_el"]) / (r0[k] / r0["n_el"]) if per else r[k] / r0[k]  # noqa: E731
+        print(f"{r['n_el']:8d}  loop ×{g('loop_cpu_step'):.2f}, residual ×{g('c_res'):.2f}, solve ×{g('c_solve'):.2f}, "
+              f"residuals/step ×{g('res_per_step', False):.2f}, Newton/step ×{g('newton_per_step', False):.2f}, "
+              f"factorizations/step ×{g('fac_per_step', False):.2f}")
 
 
 if __name__ == "__main__":
