@@ -26,14 +26,13 @@ def _bits(x):
 def _both(m, qf, vf, af, pa):
     md = m.kernel_args
     n, nf, nc = m.n, qf.size, md.cidx.size
-    red_idx = np.ascontiguousarray(m.asm.reduced_index, np.int64)
     Mfp = md.Mfp if pa.size else np.zeros((0, n))
     md = md._replace(Mfp=Mfp)
     ws = K.forces_workspace(md, nf, True)
     ws[1][:] = np.nan                          # fm: left alone by the one-pass assembly
     got = [np.full(n, np.nan), np.full(n, np.nan), np.full((nc, 4), np.nan), np.full(nc, np.nan)]
-    K.reduced_forces_into(qf, vf, af, md, red_idx, pa, got[0], got[1], got[2], got[3], ws)
-    f, fm, P, out, act, xn, _ = K.forces_workspace(md, nf, True)
+    K.reduced_forces_into(qf, vf, af, md, pa, got[0], got[1], got[2], got[3], ws)
+    f, fm, P, out, act, xn, _, _, _ = K.forces_workspace(md, nf, True)
     fc, Fn = np.empty((nc, 4)), np.empty(nc)
     K.dynamic_forces_into(qf, vf, af, md, f, fm, P, fc, Fn, out, act, xn)
     g, Ma = np.empty(n), np.empty(n)
@@ -65,6 +64,17 @@ def test_one_pass_assembly_is_the_passes_bit_for_bit(seed):
             assert np.array_equal(_bits(x), _bits(y))
         assert np.isnan(f_ws).all()            # the one-pass path was taken
     assert (want[3] > 0).any() and (want[3] == 0).any()
+    nodek = K.forces_workspace(md, qf.size, True)[8]
+    assert (nodek >= 0).any() and (nodek < 0).any()    # nodes with fixed DOFs take the indexed stores
+
+
+def test_run_index_is_the_runs():
+    free = np.array([0, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 19, 20, 21, 22, 23, 24])
+    ridx, nodek = K.run_index(K.free_runs(free), 30)
+    want = -np.ones(30, np.int64)
+    want[free] = np.arange(free.size)
+    assert ridx.tolist() == want.tolist()
+    assert nodek.tolist() == [-1, 1, 7, -1, -1]
 
 
 @pytest.mark.parametrize("drag,mass", [(True, False), (False, True)])

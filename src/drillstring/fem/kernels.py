@@ -368,7 +368,7 @@ def dynamic_forces(qf, vf, af, md):
     """Both passes of a dynamic residual at full qf, vf (af empty: no inertia) of the model
     ``md`` (:class:`ResidualData`): the full force f, inertia M a (empty without af), element
     axial forces P, and the contact force (nc,4) and normal force (nc,) at the contact nodes."""
-    f, fm, P, out, act, xn, _ = forces_workspace(md, qf.shape[0], af.shape[0] > 0)
+    f, fm, P, out, act, xn, _, _, _ = forces_workspace(md, qf.shape[0], af.shape[0] > 0)
     fc = np.empty((md.cidx.shape[0], 4))
     Fn = np.empty(md.cidx.shape[0])
     dynamic_forces_into(qf, vf, af, md, f, fm, P, fc, Fn, out, act, xn)
@@ -383,9 +383,31 @@ def forces_workspace(md, nf, inertia):
     each node (:func:`contact_slots`). A caller that evaluates many residuals allocates them
     once (every allocation per residual costs, and fresh memory is cold in the cache)."""
     nc = md.cidx.shape[0]
+    ridx, nodek = run_index(md.runs, nf)
     return (np.empty(nf), np.empty(nf if inertia else 0), np.empty(md.Tb.shape[1]),
             np.empty(lanes_out_size(md.lanes)), np.empty(nc, np.int64), np.empty((3, nc)),
-            contact_slots(md.cidx, nf // 6))
+            contact_slots(md.cidx, nf // 6), ridx, nodek)
+
+
+@njit(cache=True)
+def run_index(runs, nf):
+    """From the runs of free DOFs (:func:`free_runs`): the reduced index of each of the nf DOFs
+    (−1 fixed), and per node the reduced index of its first DOF where all six are free and
+    consecutive there (−1 elsewhere)."""
+    ridx = np.full(nf, -1, np.int64)
+    for r in range(runs.shape[0]):
+        k0, i0, ln = runs[r, 0], runs[r, 1], runs[r, 2]
+        for j in range(ln):
+            ridx[i0 + j] = k0 + j
+    nodek = np.full(nf // 6, -1, np.int64)
+    for n in range(nf // 6):
+        k = ridx[6 * n]
+        ok = k >= 0
+        for c in range(1, 6):
+            ok = ok and ridx[6 * n + c] == k + c
+        if ok:
+            nodek[n] = k
+    return ridx, nodek
 
 
 @njit(cache=True)
@@ -402,12 +424,12 @@ def contact_slots(cidx, nn):
 
 
 @njit(cache=True)
-def reduced_forces_into(qf, vf, af, md, red_idx, pa, g, Ma, fc, Fn, ws):
+def reduced_forces_into(qf, vf, af, md, pa, g, Ma, fc, Fn, ws):
     """The reduced force g = f − gravity − loads + M_fp a_p and M a (n,) of the dynamic residual
     at full qf, vf, af (with inertia) of the model ``md``, with the contact force fc (nc,4) and
     F_n (nc,): :func:`dynamic_forces_into` then :func:`reduce_forces`, the same operations on
-    every entry in the same order. ``red_idx`` (nf,): the reduced index of each DOF (−1 fixed),
-    ``ws``: :func:`forces_workspace` with inertia.
+    every entry in the same order, at the free DOFs of ``md.runs``. ``ws``:
+    :func:`forces_workspace` with inertia.
 
     Where the model has lane data and no springs, drag or point masses (and its contact nodes
     are strictly increasing), without the full vectors f, fm: each node's entries are summed
@@ -415,13 +437,13 @@ def reduced_forces_into(qf, vf, af, md, red_idx, pa, g, Ma, fc, Fn, ws):
     (+0.0, then the element before, the element after, − contact, − unbalance), then gravity
     and loads are taken off and the result stored at its reduced index. That is one pass
     instead of zeroing f and fm, the scatter's, the node pass's and the reduction's."""
-    f, fm, P, out, act, xn, slot = ws
+    f, fm, P, out, act, xn, slot, ridx, nodek = ws
     nf = qf.shape[0]
     nn = nf // 6
     me = md.me
     if not (md.lanes.shape[0] > 0 and md.sdof.shape[0] == 0 and md.dcoef.shape[0] == 0 and md.bnode.shape[0] == 0
             and slot.shape[0] == nn and (me.shape[0] == 0 or me.shape[0] == nn) and af.shape[0] == nf
-            and red_idx.shape[0] == nf and nf == 6 * nn):
+            and ridx.shape[0] == nf and nf == 6 * nn):
         dynamic_forces_into(qf, vf, af, md, f, fm, P, fc, Fn, out, act, xn)
         reduce_forces(f, fm, md.grav, md.loads, md.Mfp, pa, md.runs, g, Ma)
         return
@@ -479,31 +501,46 @@ def reduced_forces_into(qf, vf, af, md, red_idx, pa, g, Ma, fc, Fn, ws):
         if unb and me[j] != 0.0:
             f1 -= f[o + 1]
             f2 -= f[o + 2]
-        # g = f − gravity − loads, M a, at the reduced index of each free DOF
-        k = red_idx[o + 0]
-        if k >= 0:
-            g[k] = f0 - grav[o + 0] - loads[o + 0]
-            Ma[k] = m0
-        k = red_idx[o + 1]
-        if k >= 0:
-            g[k] = f1 - grav[o + 1] - loads[o + 1]
-            Ma[k] = m1
-        k = red_idx[o + 2]
-        if k >= 0:
-            g[k] = f2 - grav[o + 2] - loads[o + 2]
-            Ma[k] = m2
-        k = red_idx[o + 3]
-        if k >= 0:
-            g[k] = f3 - grav[o + 3] - loads[o + 3]
-            Ma[k] = m3
-        k = red_idx[o + 4]
-        if k >= 0:
-            g[k] = f4 - grav[o + 4] - loads[o + 4]
-            Ma[k] = m4
-        k = red_idx[o + 5]
-        if k >= 0:
-            g[k] = f5 - grav[o + 5] - loads[o + 5]
-            Ma[k] = m5
+        # g = f − gravity − loads, M a, at the reduced index of each free DOF (the runs')
+        kb = nodek[j]
+        if kb >= 0:                    # all six free, consecutive: no index per DOF
+            g[kb + 0] = f0 - grav[o + 0] - loads[o + 0]
+            g[kb + 1] = f1 - grav[o + 1] - loads[o + 1]
+            g[kb + 2] = f2 - grav[o + 2] - loads[o + 2]
+            g[kb + 3] = f3 - grav[o + 3] - loads[o + 3]
+            g[kb + 4] = f4 - grav[o + 4] - loads[o + 4]
+            g[kb + 5] = f5 - grav[o + 5] - loads[o + 5]
+            Ma[kb + 0] = m0
+            Ma[kb + 1] = m1
+            Ma[kb + 2] = m2
+            Ma[kb + 3] = m3
+            Ma[kb + 4] = m4
+            Ma[kb + 5] = m5
+        else:
+            k = ridx[o + 0]
+            if k >= 0:
+                g[k] = f0 - grav[o + 0] - loads[o + 0]
+                Ma[k] = m0
+            k = ridx[o + 1]
+            if k >= 0:
+                g[k] = f1 - grav[o + 1] - loads[o + 1]
+                Ma[k] = m1
+            k = ridx[o + 2]
+            if k >= 0:
+                g[k] = f2 - grav[o + 2] - loads[o + 2]
+                Ma[k] = m2
+            k = ridx[o + 3]
+            if k >= 0:
+                g[k] = f3 - grav[o + 3] - loads[o + 3]
+                Ma[k] = m3
+            k = ridx[o + 4]
+            if k >= 0:
+                g[k] = f4 - grav[o + 4] - loads[o + 4]
+                Ma[k] = m4
+            k = ridx[o + 5]
+            if k >= 0:
+                g[k] = f5 - grav[o + 5] - loads[o + 5]
+                Ma[k] = m5
     n = g.shape[0]
     for p in range(pa.shape[0]):       # as reduce_forces: after the whole force
         if pa[p] != 0.0:

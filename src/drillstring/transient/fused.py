@@ -97,7 +97,7 @@ def _balance_into(x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, pdof, pq, pv,
     kinematics_into(x, c0, q_n, v_tilde, bh2, gh, a, v, q)
     qf, vf, af = full[0], full[1], full[2]
     expand_free(q, v, a, md.runs, pdof, pq, pv, qf, vf, af)
-    reduced_forces_into(qf, vf, af, md, red_idx, pa, g, Ma, fc, Fn, ws)
+    reduced_forces_into(qf, vf, af, md, pa, g, Ma, fc, Fn, ws)
     _point_laws(kind, dofs, par, qf, vf, red_idx, g)
     for p in range(pdof.shape[0]):      # after the passes: the observer's full a has a_p too
         af[pdof[p]] = pa[p]
