@@ -143,8 +143,9 @@ BUFFER_FLOATS = 2 ** 20
 #: the loop; an unbounded queue then held every segment's rows (a 1 s run with a checkpoint every
 #: 10 ms grew by 300 MB). Two checkpoints' worth (segment + checkpoint each).
 MAX_PENDING = 4
-#: Rows a group's buffer starts with (it doubles as needed up to the group's cap).
-INITIAL_ROWS = 256
+#: Bytes a group's row buffer starts with (at least one row; it doubles as needed up to the
+#: group's cap, so it ends near what one segment needs: 3334 monitor rows, 11 snapshots)
+INITIAL_BYTES = 64 * 1024
 
 
 def _group_columns(variables, dims) -> dict:
@@ -324,8 +325,8 @@ class ResultWriter:
     # -- the observers' interface
     def _buffer(self, key, need, width):
         """The row buffer of the group ``key`` with room for ``need`` rows (≤ the group's cap): the
-        one being filled, else a written one back from the thread, else a new one while the group
-        has fewer than two, else (both with the thread) one once the thread is done; grown by
+        one being filled, else a written one back from the thread (the second is made at the
+        group's first flush), else (both with the thread) one once the thread is done; grown by
         doubling (its filled rows copied), so a buffer holds about what one segment needs."""
         buf = self._rows[key]
         if buf is None:
@@ -335,7 +336,7 @@ class ResultWriter:
             if spare:
                 buf = spare.pop()
             else:                       # (or the thread failed: its error is raised at the next flush)
-                buf = np.empty((min(need, INITIAL_ROWS), width))
+                buf = np.empty((min(self._layout[key][2], max(need, INITIAL_BYTES // (8 * width))), width))
                 self._made[key] += 1
             self._rows[key] = buf
         if buf.shape[0] < need:
@@ -408,9 +409,13 @@ class ResultWriter:
             blocks = []
             for dim, (keys, k) in rows.items():
                 for key in keys:
-                    blocks.append((key, self._rows[key], self._k[key], k))
+                    buf = self._rows[key]
+                    blocks.append((key, buf, self._k[key], k))
                     self._rows[key] = None           # the buffer is the segment's until written
                     self._k[key] = 0
+                    if self._made[key] < 2:          # the group's second buffer now, as large as the first
+                        self._spare[key].append(np.empty_like(buf))   # (not when the thread first lags)
+                        self._made[key] += 1
                 self.counts[dim] += k
             job = functools.partial(self._write_segment, f"seg-{self._n_seg:06d}.h5", blocks,
                                     {d: k for d, (_, k) in rows.items()}, dict(self._puts), dict(self._attrs))
