@@ -14,6 +14,13 @@ parts that change with the state:
 
 The data layout (chord-frame matrices on their nonzero pattern, ``Tb``, ``slots``, ``cpar``)
 is :mod:`.kernels`'; the element and node loops here reuse its sweeps. SI units throughout.
+
+In the block path an element whose 12 DOFs are all free adds its entries row by row, six at a
+time as LLVM vectors (:func:`_tangent_row6`, built from :mod:`..integrators.linalg`'s helpers):
+per entry the multiplications and additions of the plain loop, in the same order and without
+FMA, hence the same bits (tests/fem/test_tangent_bits.py); the others take the masked 12×12
+loop. numba caches per file: after editing ``kernels.py``, ``contact.py``, ``loads.py`` or
+``linalg.py``, clear this module's cache too.
 """
 from __future__ import annotations
 
