@@ -32,7 +32,7 @@ import numpy as np
 from numba import njit
 
 from ..controls import pi_torque
-from ..fem.kernels import expand_free, forces_workspace, reduced_forces_into
+from ..fem.kernels import _copy_run, expand_free, forces_workspace, reduced_forces_into
 from ..fem.tangent import tangent_kernel
 from ..integrators.generalized_alpha import _predict_into, _update_into, balance_into, kinematics_into
 from ..integrators.linalg import _MAX_GROWTH, Factorization, _bt_factor6, _bt_solve6
@@ -396,11 +396,12 @@ def run_steps(q, v, a, g, Ma, a_prev, G, H, Pinv, index, fresh_start, ts, PQ, PV
         if hole_idx.shape[0] > 0 and _worst_excess(full[0], hole_idx, clearance, lim) >= 0:
             return m, BATCH_NEEDS_PYTHON, G, H, Pinv, last, a_before
         G, H, Pinv = Gm, Hm, Pm
-        QF[m] = full[0]
-        VF[m] = full[1]
-        AF[m] = full[2]
-        FC[m] = fc
-        FN[m] = Fn
+        # the accepted step's rows, copied as loops (numba's slice assignment costs more)
+        _copy_run(full[0], 0, QF[m], 0, nf)
+        _copy_run(full[1], 0, VF[m], 0, nf)
+        _copy_run(full[2], 0, AF[m], 0, nf)
+        _copy_run(fc.reshape(4 * nc), 0, FC[m].reshape(4 * nc), 0, 4 * nc)
+        _copy_run(Fn, 0, FN[m], 0, nc)
         NIT[m] = it
         NFAC[m] = n_fac
         _terms_row(kind, dofs, PAR[m], full[0], full[1], TERMS[m])
