@@ -648,32 +648,46 @@ def _store_content(store: Path):
     if _sha256(store / "header.nc") != m["header_sha256"]:
         raise StoreError("results", str(store / "header.nc"), "is damaged (SHA-256 differs from the manifest's)")
     unlimited = [d for d, n in m["dims"].items() if n is None]
-    parts: dict[str, list] = {}
     for seg in m["segments"]:
         verify_segment(store, seg)
+    counts = {d: sum(s["rows"].get(d, 0) for s in m["segments"]) for d in unlimited}
+    shapes = {d: (counts[d] if n is None else n) for d, n in m["dims"].items()}
+    # each variable along an unlimited dimension filled segment by segment into its whole array
+    # (one segment's rows in memory besides the result; concatenating the parts of every
+    # segment at the end held the results twice)
+    rows: dict[str, list] = {}       # name -> [values, rows filled]
     for seg in m["segments"]:
         data = _read_segment(store, seg, m)
         for v in m["variables"]:
             d = v["dims"][0] if v["dims"] else None
             if d in unlimited and d in seg["rows"]:
                 if v["name"] in data:
-                    part = data[v["name"]]
+                    part = np.asarray(data[v["name"]])
                 else:   # a group with no samples in this segment (groups along d are appended together)
                     part = np.full((seg["rows"][d],) + tuple(m["dims"][x] for x in v["dims"][1:]), np.nan)
-                parts.setdefault(v["name"], []).append(part)
+                entry = rows.setdefault(v["name"], [None, 0])
+                if entry[0] is None:
+                    entry[0] = np.empty((counts[d],) + part.shape[1:], part.dtype)
+                elif np.result_type(entry[0], part) != entry[0].dtype:     # as np.concatenate would
+                    entry[0] = entry[0].astype(np.result_type(entry[0], part))
+                k = entry[1]
+                if k + part.shape[0] > entry[0].shape[0] or part.shape[1:] != entry[0].shape[1:]:
+                    raise StoreError("results", str(Path(store) / seg["file"]),
+                                     f"does not match the manifest (rows of {v['name']!r})")
+                entry[0][k:k + part.shape[0]] = part
+                entry[1] = k + part.shape[0]
+        del data
     puts = _last_puts(store, m["segments"], m)
     try:
         header, const_meta, header_dims = _read_header(store / "header.nc")
     except Exception as exc:   # noqa: BLE001 (checked by its SHA-256 above; anything else is damage too)
         raise StoreError("results", str(store / "header.nc"), f"cannot be read ({type(exc).__name__})") from None
-    counts = {d: sum(s["rows"].get(d, 0) for s in m["segments"]) for d in unlimited}
-    shapes = {d: (counts[d] if n is None else n) for d, n in m["dims"].items()}
     variables = {}
     for v in m["variables"]:
         dims = tuple(v["dims"])
         shape = tuple(shapes[d] for d in dims)
         if dims and dims[0] in unlimited:
-            values = np.concatenate(parts[v["name"]]) if v["name"] in parts else np.full(shape, np.nan)
+            values = rows[v["name"]][0] if v["name"] in rows else np.full(shape, np.nan)
         else:
             values = puts.get(v["name"], np.zeros(shape))
         variables[v["name"]] = (dims, np.asarray(values), {"units": v["units"], "long_name": v["long_name"]})
