@@ -5,9 +5,10 @@
 Runs the benchmark case of ``bench_transient.py`` for ``--state-time`` simulated seconds (a
 state with nodes on and off the wall), then times, in compiled loops (no Python between calls),
 each piece of one residual: the element pass, the node pass (contact, unbalance, drag, point
-masses), the contact sweep alone, kinematics-free expand/reduce, the whole ``dynamic_forces``
-and ``residual_kernel``, the tangent into node blocks, and one banded solve of the same size
-as the unit. CPU time (``time.process_time``) per call: the median of ``--blocks`` blocks of
+masses), the contact sweep alone, kinematics-free expand/reduce, the whole ``dynamic_forces``,
+the batches' one-pass forces (``reduced_forces_into``), ``residual_kernel``, the batches' whole
+Newton iterate (kinematics, forces, balance into their scratch), the tangent into node blocks,
+and one banded solve of the same size as the unit. CPU time (``time.process_time``) per call: the median of ``--blocks`` blocks of
 ``--n`` calls (a shared machine's waiting for a core is not counted). Runs on one core.
 """
 from __future__ import annotations
@@ -30,6 +31,7 @@ from drillstring.fem import kernels as K  # noqa: E402
 from drillstring.fem.contact import contact_pass  # noqa: E402
 from drillstring.integrators.linalg import Factorization, _bt_solve6  # noqa: E402
 from drillstring.transient import prepare, run_transient  # noqa: E402
+from drillstring.transient.fused import _balance_into  # noqa: E402
 from drillstring.transient.observe import Observer  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -92,6 +94,23 @@ def _loop_expand_reduce(n, q, v, a, free, pdof, pq, pv, pa, md, qf, vf, af, f, f
 
 
 @njit
+def _loop_reduced(n, qf, vf, af, md, pa, g, Ma, fc, Fn, ws):
+    for _ in range(n):
+        K.reduced_forces_into(qf, vf, af, md, pa, g, Ma, fc, Fn, ws)
+
+
+@njit
+def _loop_iterate(n, x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, pdof, pq, pv, pa, red_idx, kind, dofs, par, md,
+                  red, full, fc, Fn, ws):
+    s = 0.0
+    for _ in range(n):
+        nR, ref = _balance_into(x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, pdof, pq, pv, pa, red_idx, kind,
+                                dofs, par, md, red, full, fc, Fn, ws)
+        s += nR
+    return s
+
+
+@njit
 def _loop_solve(n, G, H, Pinv, index, b):
     s = 0.0
     for _ in range(n):
@@ -143,6 +162,10 @@ def main():
     fact = Factorization(prep.problem.iteration_matrix(t, q, v, cM, cC, cK))
     G, H, Pinv, index = fact._lu
     b = np.random.default_rng(0).standard_normal(model.n)
+    ws = K.forces_workspace(md, nf, True)      # the scratch a batch allocates once
+    hook = prep.problem._balance
+    hook._at(t)
+    x, c0 = 1e-6 * b, np.zeros(model.n)        # an increment near the state (the iterate's kinematics)
     n, nb = args.n, args.blocks
     rows = [
         ("banded solve (unit)", lambda k: _loop_solve(k, G, H, Pinv, index, b)),
@@ -153,7 +176,12 @@ def main():
                                                           vf.copy(), af.copy(), f, fm, np.empty(model.n),
                                                           np.empty(model.n))),
         ("dynamic_forces (both passes)", lambda k: _loop_forces(k, qf, vf, af, md)),
+        ("one-pass forces g, M a", lambda k: _loop_reduced(k, qf, vf, af, md, pa, np.empty(model.n),
+                                                                  np.empty(model.n), fc, Fn, ws)),
         ("residual_kernel (whole)", lambda k: _loop_residual(k, q, v, a, free, pdof, pq, pv, pa, md)),
+        ("Newton iterate (_balance_into)", lambda k: _loop_iterate(
+            k, x, c0, q, v, s.beta * h * h, s.gamma * h, c0, c0, 1 - s.alpha_m, 1 - s.alpha_f, hook.pdof, pq, pv,
+            pa, hook.red, hook.kind, hook.dofs, hook.par, md, np.empty((6, model.n)), np.empty((3, nf)), fc, Fn, ws)),
         ("iteration matrix (Python call)", lambda k: [prep.problem.iteration_matrix(t, q, v, cM, cC, cK)
                                                      for _ in range(k)]),
     ]
