@@ -273,7 +273,9 @@ def _terms_row(kind, dofs, par, qf, vf, out):
             out[0] = pi_torque(p[0], p[1], vf[i], qf[i], p[2], p[3], p[4], p[5])[0]
 
 
-@njit(cache=True)
+# nogil: a batch is ~40 ms of compiled code that touches no Python object; without the GIL the
+# results writer's thread (output.py) writes its segments on the other core meanwhile.
+@njit(cache=True, nogil=True)
 def run_steps(q, v, a, g, Ma, a_prev, G, H, Pinv, index, fresh_start, ts, PQ, PV, PA, PAR, am, af, beta, gamma, h, cK, cC,
               max_iter, rtol_q, atol_q, rtol_r, atol_r, refactor_ratio, hole_idx, clearance, lim,
               free, pdof, red_idx, kind, dofs, md, tan, QF, VF, AF, FC, FN, NIT, NFAC, TERMS):
