@@ -38,7 +38,8 @@ from drillstring.case import load_case  # noqa: E402
 from drillstring.transient import prepare, run_transient  # noqa: E402
 from drillstring.integrators.linalg import Factorization, _bt_factor6, _bt_solve6  # noqa: E402
 from drillstring.transient.build import mesh_of  # noqa: E402
-from drillstring.transient.fused import _refactor  # noqa: E402
+from drillstring.fem.kernels import forces_workspace  # noqa: E402
+from drillstring.transient.fused import _balance_into, _refactor  # noqa: E402
 from drillstring.transient.observe import Observer  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -292,6 +293,43 @@ def solve_units(prep, q, v, blocks=25):
     return {"ours": (w_o, c_o, r_o), "lapack": (w_l, c_l, r_l), "kl": kl, "ku": ku, "blocks": blocks}
 
 
+@njit
+def _iterate_loop(n, x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, pdof, pq, pv, pa, red_idx, kind, dofs, par, md,
+                  red, full, fc, Fn, ws):
+    """n residuals as the compiled batches pay them (fused._balance_into into arrays allocated
+    once, as run_steps does); returns the sum of the norms (kept, so nothing is optimized away)."""
+    s = 0.0
+    for _ in range(n):
+        s += _balance_into(x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, pdof, pq, pv, pa, red_idx, kind, dofs,
+                           par, md, red, full, fc, Fn, ws)[0]
+    return s
+
+
+def residual_timer(prep, q, v, t=0.5):
+    """A callable f(k) evaluating k residuals at the state (q, v) (free DOFs) the way the stepping
+    loop does: the compiled batches' evaluation into preallocated arrays where the model has the
+    fused path (its Python hook, ``balance``, allocates and boxes its results: 30-40 % more per
+    call, which the batches do not pay), else the model's residual through Python."""
+    pb, solver = prep.problem, prep.solver
+    h = prep.spec.dt
+    am, af, beta, gamma = solver.alpha_m, solver.alpha_f, solver.beta, solver.gamma
+    z = np.zeros(q.size)
+    x = 1e-6 * np.random.default_rng(0).standard_normal(q.size)
+    bal = pb._balance
+    if bal is None:
+        def f(k):
+            for _ in range(k):
+                prep.model.residual_inertia(t, q, v, z)
+        return f
+    pq, pv, pa = bal._at(t)
+    md = prep.model.kernel_args
+    nf, nc = md.grav.shape[0], md.cidx.shape[0]
+    bufs = (np.empty((6, q.size)), np.empty((3, nf)), np.empty((nc, 4)), np.empty(nc), forces_workspace(md, nf, True))
+    args = (x, z, q, v, beta * h * h, gamma * h, z, z, 1.0 - am, 1.0 - af, bal.pdof, pq, pv, pa, bal.red, bal.kind,
+            bal.dofs, bal.par, md, *bufs)
+    return lambda k: _iterate_loop(k, *args)
+
+
 def unit_costs(prep, q, v):
     """Median times (s) of one banded solve, one residual (the Newton iterate's whole compiled
     evaluation) and one tangent + factorization, at the state (q, v) (free DOFs) of this model;
@@ -307,33 +345,29 @@ def unit_costs(prep, q, v):
 
     units = solve_units(prep, q, v)
     t_solve, c_solve = units["ours"][:2]
-    n = q.size
-    z = np.zeros(n)
-    bal = pb._balance
-    b = np.random.default_rng(0).standard_normal(q.size)
-    if bal is not None:
-        x = 1e-6 * b
-        t_res = _median_time(lambda: bal(t, x, z, q, v, beta * h * h, gamma * h, z, z, 1 - am, 1 - af), 200)
+    res = residual_timer(prep, q, v, t)
+    t_res = _median_time(lambda: res(10), 20) / 10
+    if pb._balance is not None:     # as the compiled batches refactorize
+        args = _refactor_args(prep, q, v, t)
+        t_fac = _median_time(lambda: _refactor_loop(5, *args), 10) / 5
     else:
-        t_res = _median_time(lambda: prep.model.residual_inertia(t, q, v, z), 200)
-    t_fac = _median_time(factor, 50)
+        t_fac = _median_time(factor, 50)
     return t_solve, t_res, t_fac, c_solve, units
 
 
 def unit_cpu_costs(prep, q, v):
-    """CPU time (s) of one residual (the compiled evaluation through its Python hook) and one
-    tangent + factorization at the state (q, v), as :func:`unit_costs` times them in wall time."""
+    """CPU time (s) of one residual (:func:`residual_timer`) and one tangent + factorization at
+    the state (q, v), each as the stepping loop pays it: with the fused path, the compiled
+    refactorization of the batches (:func:`unit_cpu_parts`), else the Python path's."""
     pb, solver = prep.problem, prep.solver
+    if pb._balance is not None:
+        c_res, c_tan, c_lu, _ = unit_cpu_parts(prep, q, v)
+        return c_res, c_tan + c_lu
     h = prep.spec.dt
     am, af, beta, gamma = solver.alpha_m, solver.alpha_f, solver.beta, solver.gamma
     cM, cC, cK = (1 - am) / (beta * h * h), (1 - af) * gamma / (beta * h), 1 - af
-    z = np.zeros(q.size)
-    x = 1e-6 * np.random.default_rng(0).standard_normal(q.size)
-    bal = pb._balance
-    if bal is not None:
-        c_res = _cpu_time(lambda: bal(0.5, x, z, q, v, beta * h * h, gamma * h, z, z, 1 - am, 1 - af), 100, 9)
-    else:
-        c_res = _cpu_time(lambda: prep.model.residual_inertia(0.5, q, v, z), 100, 9)
+    res = residual_timer(prep, q, v)
+    c_res = _cpu_time(lambda: res(100), 1, 9) / 100
     c_fac = _cpu_time(lambda: Factorization(pb.iteration_matrix(0.5, q, v, cM, cC, cK)), 20, 7)
     return c_res, c_fac
 
@@ -521,28 +555,37 @@ def _factor_loop(n, D, L, U):
         _bt_factor6(D, L, U)
 
 
-def unit_cpu_parts(prep, q, v):
-    """CPU time (s) of one residual (the Newton iterate's compiled evaluation through its hook),
-    one tangent (the iteration matrix's node blocks: the refactorization of the compiled loop,
-    ``fused._refactor``, less its block LU) and one block LU of it, at the state (q, v), the
-    last two in compiled loops; and the working set (bytes) of the residual's data (with q, v,
-    a, f), the tangent's (K_G, G in node frames, ∂P/∂q, the blocks) and the factorization's."""
+def _refactor_args(prep, q, v, t=0.5):
+    """The arguments of :func:`_refactor_loop` at the state (q, v) (free DOFs) of a model with
+    the fused path: the refactorization as the compiled batches call it."""
     pb, solver, m = prep.problem, prep.solver, prep.model
     h = prep.spec.dt
     am, af, beta, gamma = solver.alpha_m, solver.alpha_f, solver.beta, solver.gamma
     cM, cC, cK = (1 - am) / (beta * h * h), (1 - af) * gamma / (beta * h), 1 - af
-    z = np.zeros(q.size)
-    x = 1e-6 * np.random.default_rng(0).standard_normal(q.size)
     bal = pb._balance
-    c_res = _cpu_time(lambda: bal(0.5, x, z, q, v, beta * h * h, gamma * h, z, z, 1 - am, 1 - af), 100, 9)
-    bal._at(0.5)
-    qf, vf, _ = m.expand(q, 0.5, v)
+    bal._at(t)
+    qf, vf, _ = m.expand(q, t, v)
     none = np.zeros(0)
     tan = (m._tangent_args(none, none, True, 1.0)[2:], m._tangent_node_args(True), m._fr,
            *m._constant_blocks(cM, cC, cK))
     args = (qf, vf, tan, bal.kind, bal.dofs, bal.par, bal.red, float(cK), float(cC))
     if not _refactor_loop(1, *args):
         raise RuntimeError("the state's iteration matrix does not factorize in blocks")
+    return args
+
+
+def unit_cpu_parts(prep, q, v):
+    """CPU time (s) of one residual (the Newton iterate's compiled evaluation, as the batches pay
+    it: :func:`residual_timer`), one tangent (the iteration matrix's node blocks: the
+    refactorization of the compiled loop, ``fused._refactor``, less its block LU) and one block
+    LU of it, at the state (q, v), all in compiled loops; and the working set (bytes) of the
+    residual's data (with q, v, a, f), the tangent's (K_G, G in node frames, ∂P/∂q, the blocks)
+    and the factorization's."""
+    m = prep.model
+    res = residual_timer(prep, q, v)
+    c_res = _cpu_time(lambda: res(100), 1, 9) / 100
+    args = _refactor_args(prep, q, v)
+    tan = args[2]
     D, L, U = (B.copy() for B in tan[3:])
     c_ref = _cpu_time(lambda: _refactor_loop(10, *args), 1, 9) / 10
     c_fac = _cpu_time(lambda: _factor_loop(10, D, L, U), 1, 9) / 10
