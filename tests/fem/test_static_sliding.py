@@ -130,3 +130,32 @@ def test_sliding_drag_is_the_wall_friction(solved):
     ss = evaluate_case(case)["sliding"].hook_load
     assert h < ss
     assert h == pytest.approx(ss, rel=0.10)
+
+
+def test_unstable_step_follows_the_most_negative_mode():
+    """The saddle of the 15 m mesh is left along the mode of its most negative ω² (of K_lin(P,
+    contact springs) against M: the negative ones are as many as K_lin's negative pivots), found
+    by shift-invert at σ = 0, with the sign fixed by the node that moves most: it moves by +its
+    radial clearance whatever sign the eigensolver returns."""
+    import scipy.linalg as sla
+
+    from drillstring.fem.buckling import contact_springs
+    from drillstring.fem.static import _lateral_index, _unstable_step
+
+    model, _, _ = fe_model(_well("15 m"))
+    model.set_loads(bit_loads(model, WOB, 0.0))
+    st = solve_static(model, kinematic_velocity(model, 1.0, 0.0))
+    n_neg, step = _unstable_step(model, st.q)
+    qf = model.expand(st.q, 0.0)[0]
+    K = model.linear_stiffness(model.axial_forces(qf), contact_springs(model, qf)).toarray()
+    M = model.mass().toarray()
+    w2, phi = sla.eigh(K, M)
+    assert n_neg == st.unstable_modes == np.sum(w2 < 0) > 0
+    ref = phi[:, 0]
+    cos = ref @ M @ step / np.sqrt((ref @ M @ ref) * (step @ M @ step))
+    # the dense and the Lanczos eigenvector of a simple eigenvalue agree to ~1e-8 (ARPACK's
+    # tolerance is machine precision; the gap to the next ω² is measured in s⁻² here)
+    assert abs(abs(cos) - 1.0) < 1e-8
+    lat, clr = _lateral_index(model)
+    j = int(np.argmax(np.abs(step[lat])))
+    assert step[lat][j] == pytest.approx(clr[j], rel=1e-12)     # +clearance: the sign rule

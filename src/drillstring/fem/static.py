@@ -398,16 +398,27 @@ def _unstable_step(model, q):
     n_neg = negative_eigenvalues(Ks)
     if n_neg <= 0:
         return n_neg, None
-    try:   # the most negative ω² (1/s²): shift-invert well below them
-        v0 = np.random.default_rng(0).standard_normal(Ks.shape[0])    # reproducible runs
-        w2, phi = spla.eigsh(Ks, k=min(n_neg, 6), M=model.mass().tocsc(), sigma=-1e4, which="LM", v0=v0)
-    except (spla.ArpackNoConvergence, spla.ArpackError, RuntimeError) as exc:
-        log.warning("static: no unstable mode found (%s)", exc)
-        return n_neg, None
+    # The most negative ω² (1/s²), by shift-invert at σ = 0: the generalized eigenvalues below 0
+    # are as many as K's negative pivots (Sylvester), and they are exactly the n_neg smallest
+    # algebraic 1/ω², far from the positive ones, so Lanczos takes a few dozen iterations. (A
+    # shift far below them, σ = −1e4 s⁻² against ω² of −0.05 … −8 s⁻², left them and the lowest
+    # positive ones nearly equidistant from σ: 184 000 iterations, 15–30 s per call.)
+    v0 = np.random.default_rng(0).standard_normal(Ks.shape[0])    # reproducible runs
+    M = model.mass().tocsc()
+    try:
+        w2, phi = spla.eigsh(Ks, k=min(n_neg, Ks.shape[0] - 2), M=M, sigma=0.0, which="SA", v0=v0)
+    except (spla.ArpackNoConvergence, spla.ArpackError, RuntimeError):
+        try:   # K singular at σ = 0 (a zero ω²): a shift below the negative ones
+            w2, phi = spla.eigsh(Ks, k=min(n_neg, 6), M=M, sigma=-1e4, which="LM", v0=v0)
+        except (spla.ArpackNoConvergence, spla.ArpackError, RuntimeError) as exc:
+            log.warning("static: no unstable mode found (%s)", exc)
+            return n_neg, None
     phi = phi[:, int(np.argmin(w2))]
     lat, clr = _lateral_index(model)
     j = int(np.argmax(np.abs(phi[lat])))
-    return n_neg, phi * (clr[j] / max(abs(phi[lat][j]), 1e-300))
+    # a mode's sign is arbitrary (ARPACK's differs between shifts and versions): the node that
+    # moves most moves by +its clearance, so the run does not depend on the eigensolver's choice
+    return n_neg, phi * (clr[j] / (phi[lat][j] if phi[lat][j] != 0.0 else 1e-300))
 
 
 def _stabilize(model, q, v_kin, tol, opt):
