@@ -29,13 +29,12 @@ from numba import njit  # noqa: E402
 
 from drillstring.fem import kernels as K  # noqa: E402
 from drillstring.fem.contact import contact_pass  # noqa: E402
-from drillstring.integrators.linalg import Factorization, _bt_solve6  # noqa: E402
+from drillstring.integrators.linalg import Factorization  # noqa: E402
 from drillstring.transient import prepare, run_transient  # noqa: E402
-from drillstring.transient.fused import _balance_into  # noqa: E402
 from drillstring.transient.observe import Observer  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_transient import bench_case  # noqa: E402
+from bench_transient import _iterate_loop, _solve_loop, bench_case  # noqa: E402
 
 
 class _Last(Observer):
@@ -99,25 +98,6 @@ def _loop_reduced(n, qf, vf, af, md, pa, g, Ma, fc, Fn, ws):
         K.reduced_forces_into(qf, vf, af, md, pa, g, Ma, fc, Fn, ws)
 
 
-@njit
-def _loop_iterate(n, x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, pdof, pq, pv, pa, red_idx, kind, dofs, par, md,
-                  red, full, fc, Fn, ws):
-    s = 0.0
-    for _ in range(n):
-        nR, ref = _balance_into(x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, pdof, pq, pv, pa, red_idx, kind,
-                                dofs, par, md, red, full, fc, Fn, ws)
-        s += nR
-    return s
-
-
-@njit
-def _loop_solve(n, G, H, Pinv, index, b):
-    s = 0.0
-    for _ in range(n):
-        s += _bt_solve6(G, H, Pinv, index, b)[0]
-    return s
-
-
 def cpu_per_call(f, n, blocks):
     """Median over ``blocks`` of the CPU time per call of f(n) (which runs n calls)."""
     f(1)
@@ -168,7 +148,7 @@ def main():
     x, c0 = 1e-6 * b, np.zeros(model.n)        # an increment near the state (the iterate's kinematics)
     n, nb = args.n, args.blocks
     rows = [
-        ("banded solve (unit)", lambda k: _loop_solve(k, G, H, Pinv, index, b)),
+        ("banded solve (unit)", lambda k: _solve_loop(k, G, H, Pinv, index, b)),
         ("element pass", lambda k: _loop_elements(k, qf, vf, af, md, f, fm, P)),
         ("node pass", lambda k: _loop_nodes(k, qf, vf, af, md, f, fm, fc, Fn)),
         ("  of it contact sweep", lambda k: _loop_contact(k, qf, vf, md, f, fc, Fn)),
@@ -179,7 +159,7 @@ def main():
         ("one-pass forces g, M a", lambda k: _loop_reduced(k, qf, vf, af, md, pa, np.empty(model.n),
                                                                   np.empty(model.n), fc, Fn, ws)),
         ("residual_kernel (whole)", lambda k: _loop_residual(k, q, v, a, free, pdof, pq, pv, pa, md)),
-        ("Newton iterate (_balance_into)", lambda k: _loop_iterate(
+        ("Newton iterate (_balance_into)", lambda k: _iterate_loop(
             k, x, c0, q, v, s.beta * h * h, s.gamma * h, c0, c0, 1 - s.alpha_m, 1 - s.alpha_f, hook.pdof, pq, pv,
             pa, hook.red, hook.kind, hook.dofs, hook.par, md, np.empty((6, model.n)), np.empty((3, nf)), fc, Fn, ws)),
         ("iteration matrix (Python call)", lambda k: [prep.problem.iteration_matrix(t, q, v, cM, cC, cK)
