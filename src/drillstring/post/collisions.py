@@ -123,13 +123,23 @@ def collision_batch_nodes(t, qf, idx, clearance, C, h, st, hist, edges, delta, f
     observed (their time still advances the clock).
     """
     for b in range(t.size):
-        dt = t[b] - clock[0]
-        clock[0] = t[b]
-        if t[b] < start_time - 1e-12 or idx.size == 0:
-            continue
-        clock[1] += dt
-        clock[2] = dt
-        collision_step_nodes(t[b], dt, qf[b], idx, clearance, C[b], h, st, hist, edges, delta, force)
+        observed, dt = _advance_clock(t[b], clock, start_time, idx.size > 0)
+        if observed:
+            collision_step_nodes(t[b], dt, qf[b], idx, clearance, C[b], h, st, hist, edges, delta, force)
+
+
+@njit(cache=True)
+def _advance_clock(t, clock, start_time, watching):
+    """The batch loops' clock (see :func:`collision_batch_nodes`) advanced to the step ending at
+    t (s); returns (whether the step is observed: from ``start_time`` on and with nodes to
+    watch, its length dt in s)."""
+    dt = t - clock[0]
+    clock[0] = t
+    if t < start_time - 1e-12 or not watching:
+        return False, dt
+    clock[1] += dt
+    clock[2] = dt
+    return True, dt
 
 
 @njit(cache=True)
@@ -155,13 +165,9 @@ def collision_batch_contact(t, qf, idx, clearance, fn, h, st, hist, edges, delta
     """:func:`collision_batch_nodes` with :func:`collision_step_contact`: fn (B, nc), the
     contact kernel's normal forces at the contact nodes idx, instead of C (B, 3, nn)."""
     for b in range(t.size):
-        dt = t[b] - clock[0]
-        clock[0] = t[b]
-        if t[b] < start_time - 1e-12 or idx.size == 0:
-            continue
-        clock[1] += dt
-        clock[2] = dt
-        collision_step_contact(t[b], dt, qf[b], idx, clearance, fn[b], h, st, hist, edges, delta, force)
+        observed, dt = _advance_clock(t[b], clock, start_time, idx.size > 0)
+        if observed:
+            collision_step_contact(t[b], dt, qf[b], idx, clearance, fn[b], h, st, hist, edges, delta, force)
 
 
 def summary(st: np.ndarray, hist: np.ndarray, window: float, tributary: np.ndarray, dt: float,
