@@ -151,15 +151,17 @@ def _synthetic(nt=400, seed=3):
     return t, qf, idx, c, C, h
 
 
-def _collide(t, qf, idx, c, C, h, splits):
+def _collide(t, qf, idx, c, C, h, splits, batch=col.collision_batch_nodes):
+    """(event state, histogram, clock) after the steps in batches cut at ``splits``; C is the
+    wall forces ``batch`` takes (collision_batch_nodes: C (B, 3, nn); collision_batch_contact:
+    the normal forces at the contact slots, (B, nc))."""
     st = col.new_state(idx.size)
     hist = np.zeros((idx.size, col.FORCE_BIN_EDGES.size - 1))
     clock = np.array([0.0, 0.0, 0.0])
     d, f = np.zeros(idx.size), np.zeros(idx.size)
     a = 0
     for b in list(splits) + [t.size]:
-        col.collision_batch_nodes(t[a:b], qf[a:b], idx, c, C[a:b], h, st, hist, col.FORCE_BIN_EDGES, d, f, clock,
-                                  0.0)
+        batch(t[a:b], qf[a:b], idx, c, C[a:b], h, st, hist, col.FORCE_BIN_EDGES, d, f, clock, 0.0)
         a = b
     return st, hist, clock
 
@@ -257,22 +259,10 @@ def test_collision_events_from_the_kernel_forces_equal_those_from_C():
     fn = np.ascontiguousarray(C[:, 0, idx])
     fn[fn == 0.0] = -1.0           # the kernel's F_n off the wall may be <= 0: C holds 0 there
 
-    def contact(splits):
-        st = col.new_state(idx.size)
-        hist = np.zeros((idx.size, col.FORCE_BIN_EDGES.size - 1))
-        clock = np.array([0.0, 0.0, 0.0])
-        d, f = np.zeros(idx.size), np.zeros(idx.size)
-        a = 0
-        for b in list(splits) + [t.size]:
-            col.collision_batch_contact(t[a:b], qf[a:b], idx, c, fn[a:b], h, st, hist, col.FORCE_BIN_EDGES, d, f,
-                                        clock, 0.0)
-            a = b
-        return st, hist, clock
-
     for splits in ([], list(range(1, t.size)), [1, 57, 200, 201]):
         ref = _collide(t, qf, idx, c, C, h, splits)
         assert ref[0][col.COUNT].sum() == 7       # the events the history has (the test above)
-        for a, b in zip(contact(splits), ref):
+        for a, b in zip(_collide(t, qf, idx, c, fn, h, splits, col.collision_batch_contact), ref):
             np.testing.assert_array_equal(a, b)
 
 
