@@ -368,7 +368,7 @@ def dynamic_forces(qf, vf, af, md):
     """Both passes of a dynamic residual at full qf, vf (af empty: no inertia) of the model
     ``md`` (:class:`ResidualData`): the full force f, inertia M a (empty without af), element
     axial forces P, and the contact force (nc,4) and normal force (nc,) at the contact nodes."""
-    f, fm, P, out, act, xn, _, _, _ = forces_workspace(md, qf.shape[0], af.shape[0] > 0)
+    f, fm, P, out, act, xn = forces_scratch(md, qf.shape[0], af.shape[0] > 0)
     fc = np.empty((md.cidx.shape[0], 4))
     Fn = np.empty(md.cidx.shape[0])
     dynamic_forces_into(qf, vf, af, md, f, fm, P, fc, Fn, out, act, xn)
@@ -382,11 +382,18 @@ def forces_workspace(md, nf, inertia):
     scratch, the contact sweep's (:func:`.contact.contact_pass_into`) and the contact slot of
     each node (:func:`contact_slots`). A caller that evaluates many residuals allocates them
     once (every allocation per residual costs, and fresh memory is cold in the cache)."""
-    nc = md.cidx.shape[0]
+    f, fm, P, out, act, xn = forces_scratch(md, nf, inertia)
     ridx, nodek = run_index(md.runs, nf)
+    return f, fm, P, out, act, xn, contact_slots(md.cidx, nf // 6), ridx, nodek
+
+
+@njit(cache=True)
+def forces_scratch(md, nf, inertia):
+    """The scratch of :func:`dynamic_forces_into` (the first six arrays of
+    :func:`forces_workspace`, without the index maps only :func:`reduced_forces_into` reads)."""
+    nc = md.cidx.shape[0]
     return (np.empty(nf), np.empty(nf if inertia else 0), np.empty(md.Tb.shape[1]),
-            np.empty(lanes_out_size(md.lanes)), np.empty(nc, np.int64), np.empty((3, nc)),
-            contact_slots(md.cidx, nf // 6), ridx, nodek)
+            np.empty(lanes_out_size(md.lanes)), np.empty(nc, np.int64), np.empty((3, nc)))
 
 
 @njit(cache=True)

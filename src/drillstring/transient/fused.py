@@ -65,7 +65,7 @@ def _point_laws(kind, dofs, par, qf, vf, red, r):
 
 @njit(cache=True)
 def balance_kernel(x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, free, pdof, pq, pv, pa, red_idx,
-                   kind, dofs, par, md):
+                   kind, dofs, par, md, ws):
     """Kinematics, residual with point laws, and balance at the increment x (module docstring).
 
     :func:`~drillstring.integrators.generalized_alpha.kinematics`, the residual of
@@ -74,7 +74,9 @@ def balance_kernel(x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, free, pdof, 
     :func:`~drillstring.integrators.generalized_alpha.balance`, in one call. Returns ``red``
     (6,n): the rows R, g, a, v, q, M a (the integrator's), ‖R‖, R_ref, ``full`` (3,nf): the rows
     q, v, a of all DOFs, the contact forces (nc,4) and normal forces (nc,). Stacked rows: every
-    array handed back to Python costs its boxing, as much as a sweep over it.
+    array handed back to Python costs its boxing, as much as a sweep over it. ``ws``: the forces'
+    scratch and index maps (:func:`~drillstring.fem.kernels.forces_workspace`, with inertia),
+    kept by the caller from call to call.
     """
     n = free.shape[0]
     nf = md.grav.shape[0]
@@ -83,7 +85,7 @@ def balance_kernel(x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, free, pdof, 
     fc = np.empty((md.cidx.shape[0], 4))
     Fn = np.empty(md.cidx.shape[0])
     nR, ref = _balance_into(x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, pdof, pq, pv, pa, red_idx, kind, dofs,
-                            par, md, red, full, fc, Fn, forces_workspace(md, nf, True))
+                            par, md, red, full, fc, Fn, ws)
     return red, nR, ref, full, fc, Fn
 
 
@@ -124,6 +126,7 @@ class _FusedBalance:
         self.par = np.zeros((n, _N_PAR))
         self._t = None
         self._pres = None
+        self._ws = None         # (the model's ResidualData, its forces_workspace): one per model data
         self.last = None        # (q, v, full q, full v, full a) of the last call
 
     def _at(self, t):
@@ -139,9 +142,12 @@ class _FusedBalance:
 
     def __call__(self, t, x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf):
         pq, pv, pa = self._at(t)
+        md = self.model.kernel_args
+        if self._ws is None or self._ws[0] is not md:     # scratch and index maps, made once (not per call)
+            self._ws = (md, forces_workspace(md, md.grav.shape[0], True))
         red, nR, ref, full, fc, Fn = balance_kernel(
             x, c0, q_n, v_tilde, bh2, gh, Ma_n, f_n, cm, cf, self.free, self.pdof, pq, pv, pa, self.red,
-            self.kind, self.dofs, self.par, self.model.kernel_args)
+            self.kind, self.dofs, self.par, md, self._ws[1])
         R, g, a, v, q, Ma = red
         qf, vf, af = full
         self.model.note_contact(qf, vf, fc, Fn)
